@@ -1,0 +1,401 @@
+//! The event-driven driver: adaptive Dormand–Prince steps within a mode, location of the
+//! switching surfaces on the dense output refined on the Runge–Kutta solution itself,
+//! transitions between modes with their saltation matrices, and the fundamental matrix
+//! Φ(t, t0) carried across all of it.
+//!
+//! The loop reads top to bottom: take a step; reject it if its error is too large; look for
+//! the first surface of the mode that the step crossed; if one was crossed, shorten the
+//! step to the crossing, switch the mode and apply the saltation matrix; otherwise accept.
+//! An [`Observer`] sees each accepted piece of trajectory (with its dense output) and each
+//! event, and may cancel the run; the driver itself stores nothing, so a long run with a
+//! no-op observer does not allocate.
+
+use super::filippov::Filippov;
+use super::locate::{bracket_root, refine};
+use super::mode::{Boundary, EventKind, Mode, Surface, SurfaceKind, event_kinds};
+use super::rk::Dp5;
+use super::saltation::{SaltationError, saltation_matrix};
+use crate::model::Form;
+use nalgebra::{SMatrix, SVector};
+use num_dual::{DualSVec64, jacobian};
+
+/// Integration settings.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Options {
+    /// Relative tolerance of the local error.
+    pub rtol: f64,
+    /// Absolute tolerance of the local error.
+    pub atol: f64,
+    /// Largest step; bounds how much of a surface a single step can skip over.
+    pub h_max: f64,
+    /// Carry the fundamental matrix (variational equations and saltation matrices).
+    pub variational: bool,
+    /// Stop with an error after this many accepted steps.
+    pub max_steps: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { rtol: 1e-10, atol: 1e-12, h_max: 0.25, variational: true, max_steps: 50_000_000 }
+    }
+}
+
+impl Options {
+    fn validate(&self) -> Result<(), IntegrationError> {
+        let bad = |what: &str, v: f64| IntegrationError::BadOptions(format!("{what} = {v} must be a finite number > 0"));
+        for (what, v) in [("rtol", self.rtol), ("atol", self.atol), ("h_max", self.h_max)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(what, v));
+            }
+        }
+        if self.rtol < 1e-15 {
+            return Err(IntegrationError::BadOptions(format!("rtol = {} is below what f64 can resolve (1e-15)", self.rtol)));
+        }
+        Ok(())
+    }
+}
+
+/// Why an integration stopped early.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum IntegrationError {
+    #[error("invalid integration option: {0}")]
+    BadOptions(String),
+    #[error("initial state is not finite: {0}")]
+    BadInitial(String),
+    #[error("step size too small (h = {h:e}) at t = {t}, in mode {mode}")]
+    StepTooSmall { t: f64, h: f64, mode: String },
+    #[error("the state became non-finite at t = {t}, in mode {mode}")]
+    NonFinite { t: f64, mode: String },
+    #[error("left the domain of the coordinates at t = {t}: {reason}")]
+    Domain { t: f64, reason: &'static str },
+    #[error("more than {steps} steps before t = {t}")]
+    MaxSteps { t: f64, steps: u64 },
+    #[error("{count} events at t = {t} without time advancing (Zeno behaviour)")]
+    Zeno { t: f64, count: usize },
+    #[error("at t = {t}: {source}")]
+    Saltation { t: f64, source: SaltationError },
+    #[error("cancelled at t = {t}")]
+    Cancelled { t: f64 },
+}
+
+/// One logged event: a contact changing its state at a switching boundary.
+#[derive(Clone, Debug)]
+pub struct Event<const N: usize> {
+    pub t: f64,
+    pub kind: EventKind,
+    /// The boundary whose surface was reached.
+    pub boundary: Boundary,
+    /// The state at the event (after projection onto a sliding surface).
+    pub z: SVector<f64, N>,
+    pub before: Mode,
+    pub after: Mode,
+    /// The saltation matrix applied to Φ at this event.
+    pub saltation: SMatrix<f64, N, N>,
+}
+
+/// One accepted piece of trajectory, with its dense output.
+pub struct StepView<'a, const N: usize> {
+    pub t0: f64,
+    pub t1: f64,
+    pub z0: &'a SVector<f64, N>,
+    pub z1: &'a SVector<f64, N>,
+    pub mode: Mode,
+    stepper: &'a Dp5<N>,
+}
+
+impl<const N: usize> StepView<'_, N> {
+    /// The state at t ∈ [t0, t1] from the dense output (order 4).
+    pub fn at(&self, t: f64) -> SVector<f64, N> {
+        let h = self.t1 - self.t0;
+        if h == 0.0 {
+            return *self.z1;
+        }
+        self.stepper.dense(self.z0, self.z1, h, (t - self.t0) / h)
+    }
+}
+
+/// Sees the run as it goes; every method has a no-op default.
+pub trait Observer<const N: usize> {
+    fn on_step(&mut self, _step: &StepView<'_, N>) {}
+    fn on_event(&mut self, _event: &Event<N>) {}
+    /// Polled once per step: `true` stops the run with [`IntegrationError::Cancelled`].
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// An observer that does nothing.
+pub struct NoObserver;
+impl<const N: usize> Observer<N> for NoObserver {}
+
+/// Counters of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Stats {
+    pub steps: u64,
+    pub rejected: u64,
+    pub events: u64,
+    /// Evaluations of the vector field (each with its Jacobian when Φ is carried).
+    pub rhs_evals: u64,
+}
+
+/// Where a run ended.
+#[derive(Clone, Debug)]
+pub struct Outcome<const N: usize> {
+    pub t: f64,
+    pub z: SVector<f64, N>,
+    /// Φ(t, t0), saltation matrices included (identity when not carried).
+    pub phi: SMatrix<f64, N, N>,
+    pub mode: Mode,
+    pub stats: Stats,
+}
+
+/// Per-surface bookkeeping: the value at the step start, and whether the surface has been
+/// seen strictly inside the mode (a surface just crossed starts at ≈0 and is not armed
+/// until the trajectory has moved off it, so it is not found again at once).
+#[derive(Clone, Copy, Debug)]
+struct Watch {
+    surfaces: [Option<Surface>; 6],
+    start: [f64; 6],
+    armed: [bool; 6],
+}
+
+impl Watch {
+    fn new<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, mode: Mode, z: &SVector<f64, N>) -> Watch {
+        let mut w = Watch { surfaces: [None; 6], start: [0.0; 6], armed: [false; 6] };
+        for (i, &s) in sys.surfaces(mode).as_slice().iter().enumerate() {
+            w.surfaces[i] = Some(s);
+            w.start[i] = sys.surface_value(mode, s, z);
+            w.armed[i] = w.start[i] > 0.0;
+        }
+        w
+    }
+
+    fn advance<F: Form<N>, const N: usize>(&mut self, sys: &Filippov<F, N>, mode: Mode, z: &SVector<f64, N>) {
+        for i in 0..6 {
+            if let Some(s) = self.surfaces[i] {
+                self.start[i] = sys.surface_value(mode, s, z);
+                self.armed[i] |= self.start[i] > 0.0;
+            }
+        }
+    }
+}
+
+/// Integrate from (t0, z0) to t_end. Returns the end point with Φ(t_end, t0).
+pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    t0: f64,
+    z0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    obs: &mut O,
+) -> Result<Outcome<N>, IntegrationError> {
+    opts.validate()?;
+    if !z0.iter().all(|v| v.is_finite()) || !t0.is_finite() || !t_end.is_finite() {
+        return Err(IntegrationError::BadInitial(format!("t0 = {t0}, t_end = {t_end}, z0 = {:?}", z0.as_slice())));
+    }
+    let mut z = z0;
+    let mut mode = sys.initial_mode(&z);
+    sys.project_initial(mode, &mut z);
+    sys.form.check_domain(&z).map_err(|reason| IntegrationError::Domain { t: t0, reason })?;
+    let mut phi = SMatrix::<f64, N, N>::identity();
+    let mut stats = Stats::default();
+    mode = switch_modes(sys, mode, None, t0, &mut z, &mut phi, &mut stats, obs, opts.variational)?;
+    let mut rk = Dp5::<N>::default();
+    let mut watch = Watch::new(sys, mode, &z);
+    let mut t = t0;
+    let mut h = initial_step(sys, mode, &z, t_end - t0, opts);
+    let mut last_rejected = false;
+    let var = opts.variational;
+
+    while t < t_end {
+        if obs.cancelled() {
+            return Err(IntegrationError::Cancelled { t });
+        }
+        if stats.steps >= opts.max_steps {
+            return Err(IntegrationError::MaxSteps { t, steps: stats.steps });
+        }
+        let last = t + h >= t_end - 1e-14 * t_end.abs().max(1.0);
+        if last {
+            h = t_end - t;
+        }
+        rk.prepare(sys, mode, &z, var.then_some(&phi));
+        let (z1, phi1) = rk.step(sys, mode, &z, var.then_some(&phi), h);
+        let err = rk.error_norm(h, (&z, &z1), var.then_some((&phi, &phi1)), opts.rtol, opts.atol);
+
+        if !(err <= 1.0) {
+            stats.rejected += 1;
+            let shrink = if err.is_finite() { (0.9 * err.powf(-0.2)).max(0.2) } else { 0.25 };
+            h *= shrink;
+            last_rejected = true;
+            if h < 1e-14 * t.abs().max(1.0) {
+                return Err(if err.is_finite() {
+                    IntegrationError::StepTooSmall { t, h, mode: mode.describe() }
+                } else {
+                    IntegrationError::NonFinite { t, mode: mode.describe() }
+                });
+            }
+            continue;
+        }
+
+        if let Some((i, theta)) = first_crossing(sys, mode, &watch, &rk, (&z, &z1), h) {
+            let surface = watch.surfaces[i].expect("watched surface");
+            let (theta, ze, phie) = refine(sys, mode, surface, &mut rk, (&z, &z1), var.then_some(&phi), h, theta);
+            let te = t + theta * h;
+            stats.steps += 1;
+            obs.on_step(&StepView { t0: t, t1: te, z0: &z, z1: &ze, mode, stepper: &rk });
+            t = te;
+            z = ze;
+            phi = phie;
+            mode = switch_modes(sys, mode, Some(surface), t, &mut z, &mut phi, &mut stats, obs, var)?;
+            watch = Watch::new(sys, mode, &z);
+            rk.fsal = false;
+            sys.form.check_domain(&z).map_err(|reason| IntegrationError::Domain { t, reason })?;
+            continue;
+        }
+
+        stats.steps += 1;
+        obs.on_step(&StepView { t0: t, t1: t + h, z0: &z, z1: &z1, mode, stepper: &rk });
+        t = if last { t_end } else { t + h };
+        z = z1;
+        phi = phi1;
+        rk.accept();
+        watch.advance(sys, mode, &z);
+        sys.form.check_domain(&z).map_err(|reason| IntegrationError::Domain { t, reason })?;
+        let grow = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        h = (h * if last_rejected { grow.min(1.0) } else { grow }).min(opts.h_max);
+        last_rejected = false;
+    }
+    stats.rhs_evals += rk.evals;
+    Ok(Outcome { t, z, phi, mode, stats })
+}
+
+/// A first step of about 1 % of the scale over which the solution changes (Hairer's
+/// starting heuristic without its second-derivative refinement).
+fn initial_step<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    mode: Mode,
+    z: &SVector<f64, N>,
+    span: f64,
+    opts: &Options,
+) -> f64 {
+    let f = sys.field(mode, z);
+    let sc = |i: usize| opts.atol + opts.rtol * z[i].abs();
+    let d0 = (0..N).map(|i| (z[i] / sc(i)).powi(2)).sum::<f64>().sqrt();
+    let d1 = (0..N).map(|i| (f[i] / sc(i)).powi(2)).sum::<f64>().sqrt();
+    let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    h.min(opts.h_max).min(span.abs()).max(1e-12)
+}
+
+/// The earliest surface crossed within the step, as (index, θ of the bracketing interval's
+/// root on the dense output). Interior points θ = 1/3, 2/3 catch a surface that is
+/// crossed and re-crossed within one step.
+fn first_crossing<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    mode: Mode,
+    watch: &Watch,
+    rk: &Dp5<N>,
+    (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
+    h: f64,
+) -> Option<(usize, f64)> {
+    const NODES: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
+    let mut best: Option<(usize, f64)> = None;
+    for i in 0..6 {
+        let (Some(s), true) = (watch.surfaces[i], watch.armed[i]) else { continue };
+        let value = |theta: f64| {
+            let z = if theta == 1.0 { *z1 } else { rk.dense(z0, z1, h, theta) };
+            sys.surface_value(mode, s, &z)
+        };
+        let (mut a, mut va) = (0.0, watch.start[i]);
+        for &b in &NODES {
+            if best.is_some_and(|(_, tb)| tb <= a) {
+                break;
+            }
+            let vb = value(b);
+            if va > 0.0 && vb <= 0.0 {
+                let root = bracket_root(&value, (a, va), (b, vb));
+                if best.is_none_or(|(_, tb)| root < tb) {
+                    best = Some((i, root));
+                }
+                break;
+            }
+            (a, va) = (b, vb);
+        }
+    }
+    best
+}
+
+/// Apply the transition at a located surface (or, with `first` = None, only the ones the
+/// mode already calls for), and any further transitions that follow at the same instant:
+/// a surface of the new mode that the trajectory is on and leaving (see [`leaving`]).
+#[allow(clippy::too_many_arguments)]
+fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    mut mode: Mode,
+    first: Option<Surface>,
+    t: f64,
+    z: &mut SVector<f64, N>,
+    phi: &mut SMatrix<f64, N, N>,
+    stats: &mut Stats,
+    obs: &mut O,
+    var: bool,
+) -> Result<Mode, IntegrationError> {
+    const MAX_AT_ONCE: usize = 8;
+    let mut pending = first.or_else(|| leaving(sys, None, mode, z));
+    for _ in 0..MAX_AT_ONCE {
+        let Some(surface) = pending else { return Ok(mode) };
+        let next = sys.transition(mode, surface, z);
+        let f_minus = sys.field(mode, z);
+        let normal = surface_gradient(sys, mode, surface, z);
+        sys.project(mode, next, z);
+        let f_plus = sys.field(next, z);
+        stats.rhs_evals += 2;
+        let s = saltation_matrix(&f_minus, &f_plus, &normal).map_err(|source| IntegrationError::Saltation { t, source })?;
+        if var {
+            *phi = s * *phi;
+        }
+        for kind in event_kinds(&mode, &next) {
+            stats.events += 1;
+            obs.on_event(&Event { t, kind, boundary: surface.boundary(), z: *z, before: mode, after: next, saltation: s });
+        }
+        pending = leaving(sys, Some(mode), next, z);
+        mode = next;
+    }
+    Err(IntegrationError::Zeno { t, count: MAX_AT_ONCE })
+}
+
+/// A surface of `mode` that the state is on or past (h ≤ 0) and moving out through
+/// (dh/dt < 0): the mode is not consistent there and must switch at once.
+///
+/// Surfaces of a contact that has just changed state (from `previous`) are skipped: the
+/// transition rule has just chosen that state consistently, and its surfaces sit at h ≈ 0
+/// with dh/dt ≈ 0 at a sliding exit (the exit is tangential), where the sign of dh/dt is
+/// rounding noise.
+fn leaving<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    previous: Option<Mode>,
+    mode: Mode,
+    z: &SVector<f64, N>,
+) -> Option<Surface> {
+    let changed = |s: Surface| {
+        previous.is_some_and(|old| match s.kind {
+            SurfaceKind::Gap => old.wall != mode.wall,
+            _ => old.friction(s.contact) != mode.friction(s.contact) || old.wall != mode.wall && s.contact == super::mode::ContactId::Wall,
+        })
+    };
+    sys.surfaces(mode).as_slice().iter().copied().find(|&s| {
+        !changed(s)
+            && sys.surface_value(mode, s, z) <= 0.0
+            && surface_gradient(sys, mode, s, z).dot(&sys.field(mode, z)) < 0.0
+    })
+}
+
+/// ∇h of a surface at z (forward-mode AD).
+pub fn surface_gradient<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    mode: Mode,
+    s: Surface,
+    z: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    let (_, g) = jacobian(|zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([sys.surface_value(mode, s, &zd)]), z);
+    g.transpose()
+}

@@ -1,0 +1,93 @@
+//! An [`Observer`] that keeps what a run produced: samples of the state (at every step end,
+//! or on a uniform grid from the dense output) and the event log; it can also report
+//! progress and honour a cancellation flag.
+
+use super::integrate::{Event, Observer, StepView};
+use nalgebra::SVector;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Which samples to keep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Record {
+    /// No samples (events are still kept).
+    Nothing,
+    /// The end point of every step (event points included).
+    Steps,
+    /// A uniform grid t0, t0 + dt, … from the dense output.
+    Every(f64),
+}
+
+/// Keeps samples and events; optional progress callback and cancellation flag.
+pub struct Recorder<'a, const N: usize> {
+    record: Record,
+    pub samples: Vec<(f64, SVector<f64, N>)>,
+    pub events: Vec<Event<N>>,
+    next_index: u64,
+    started: bool,
+    t_first: f64,
+    progress: Option<Box<dyn FnMut(f64) + 'a>>,
+    cancel: Option<Arc<AtomicBool>>,
+}
+
+impl<'a, const N: usize> Recorder<'a, N> {
+    pub fn new(record: Record) -> Self {
+        Recorder {
+            record,
+            samples: Vec::new(),
+            events: Vec::new(),
+            next_index: 0,
+            started: false,
+            t_first: 0.0,
+            progress: None,
+            cancel: None,
+        }
+    }
+
+    /// Call `f(t)` after every step.
+    pub fn with_progress(mut self, f: impl FnMut(f64) + 'a) -> Self {
+        self.progress = Some(Box::new(f));
+        self
+    }
+
+    /// Stop the run when `flag` becomes true.
+    pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+}
+
+impl<const N: usize> Observer<N> for Recorder<'_, N> {
+    fn on_step(&mut self, step: &StepView<'_, N>) {
+        if !self.started {
+            self.started = true;
+            self.t_first = step.t0;
+            if self.record == Record::Steps {
+                self.samples.push((step.t0, *step.z0));
+            }
+        }
+        match self.record {
+            Record::Nothing => {}
+            Record::Steps => self.samples.push((step.t1, *step.z1)),
+            Record::Every(dt) => loop {
+                let t = self.t_first + self.next_index as f64 * dt;
+                if t > step.t1 {
+                    break;
+                }
+                self.samples.push((t, step.at(t)));
+                self.next_index += 1;
+            },
+        }
+        if let Some(p) = self.progress.as_mut() {
+            p(step.t1);
+        }
+    }
+
+    fn on_event(&mut self, event: &Event<N>) {
+        self.events.push(event.clone());
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+}

@@ -1,0 +1,206 @@
+//! The Dormand–Prince 5(4) embedded Runge–Kutta pair with its dense output of order 4
+//! (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.5 and II.6), applied to the state and,
+//! optionally, to the fundamental matrix through the variational equation Φ̇ = J(z) Φ.
+//!
+//! The stepper only takes steps of a given size in a given mode; step-size control, events
+//! and modes belong to the driver in `integrate`. Stage storage lives in the struct, on the
+//! stack for the model's small dimensions, so a step never allocates.
+
+use super::filippov::Filippov;
+use super::mode::Mode;
+use crate::model::Form;
+use nalgebra::{SMatrix, SVector};
+use num_dual::{DualSVec64, jacobian};
+
+// The nodes c = (0, 1/5, 3/10, 4/5, 8/9, 1, 1) are not needed: every form is autonomous.
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+];
+/// b − b̂: the difference of the 5th- and 4th-order weights (the error estimate).
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+/// Dense-output coefficients (Hairer's `dopri5`, CONTD5).
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
+
+/// The field of `mode` at `z`, and its Jacobian when asked for (forward-mode AD).
+pub fn field_and_jacobian<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    mode: Mode,
+    z: &SVector<f64, N>,
+) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    jacobian(|zd: SVector<DualSVec64<N>, N>| sys.field(mode, &zd), z)
+}
+
+/// One Dormand–Prince step's stages, for the state (`kz`) and the fundamental matrix (`kp`).
+#[derive(Clone, Debug)]
+pub struct Dp5<const N: usize> {
+    kz: [SVector<f64, N>; 7],
+    kp: [SMatrix<f64, N, N>; 7],
+    /// Whether `kz[0]`/`kp[0]` hold the field at the current point (first same as last).
+    pub fsal: bool,
+    /// Number of evaluations of the vector field (with or without Jacobian).
+    pub evals: u64,
+}
+
+impl<const N: usize> Default for Dp5<N> {
+    fn default() -> Self {
+        Dp5 { kz: [SVector::zeros(); 7], kp: [SMatrix::zeros(); 7], fsal: false, evals: 0 }
+    }
+}
+
+impl<const N: usize> Dp5<N> {
+    fn eval<F: Form<N>>(
+        &mut self,
+        sys: &Filippov<F, N>,
+        mode: Mode,
+        i: usize,
+        z: &SVector<f64, N>,
+        phi: Option<&SMatrix<f64, N, N>>,
+    ) {
+        self.evals += 1;
+        match phi {
+            Some(phi) => {
+                let (f, j) = field_and_jacobian(sys, mode, z);
+                self.kz[i] = f;
+                self.kp[i] = j * phi;
+            }
+            None => self.kz[i] = sys.field(mode, z),
+        }
+    }
+
+    /// The field at the start point (stage 1), unless it is still valid from the last step.
+    pub fn prepare<F: Form<N>>(
+        &mut self,
+        sys: &Filippov<F, N>,
+        mode: Mode,
+        z: &SVector<f64, N>,
+        phi: Option<&SMatrix<f64, N, N>>,
+    ) {
+        if !self.fsal {
+            self.eval(sys, mode, 0, z, phi);
+            self.fsal = true;
+        }
+    }
+
+    /// The derivative at the start point (valid after `prepare`).
+    pub fn start_derivative(&self) -> &SVector<f64, N> {
+        &self.kz[0]
+    }
+
+    /// The derivative at the end point of the last step (stage 7).
+    pub fn end_derivative(&self) -> &SVector<f64, N> {
+        &self.kz[6]
+    }
+
+    /// Take one step of size `h` from (z, Φ); returns the 5th-order (z, Φ) at t + h.
+    /// Stage 7 is the field at the new point, kept for the next step (FSAL).
+    pub fn step<F: Form<N>>(
+        &mut self,
+        sys: &Filippov<F, N>,
+        mode: Mode,
+        z: &SVector<f64, N>,
+        phi: Option<&SMatrix<f64, N, N>>,
+        h: f64,
+    ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+        debug_assert!(self.fsal, "prepare() before step()");
+        let mut zi = *z;
+        let mut pi = SMatrix::<f64, N, N>::zeros();
+        for i in 1..7 {
+            zi = *z;
+            for j in 0..i {
+                if A[i][j] != 0.0 {
+                    zi += self.kz[j] * (h * A[i][j]);
+                }
+            }
+            let stage_phi = phi.map(|phi| {
+                pi = *phi;
+                for j in 0..i {
+                    if A[i][j] != 0.0 {
+                        pi += self.kp[j] * (h * A[i][j]);
+                    }
+                }
+                pi
+            });
+            self.eval(sys, mode, i, &zi, stage_phi.as_ref());
+        }
+        (zi, pi)
+    }
+
+    /// Stage 7 becomes stage 1 of the next step (call after accepting a step).
+    pub fn accept(&mut self) {
+        self.kz[0] = self.kz[6];
+        self.kp[0] = self.kp[6];
+        self.fsal = true;
+    }
+
+    /// The RMS error estimate of the last step, scaled by atol + rtol·|y|
+    /// (Hairer's norm); Φ is included when `phi` is given.
+    pub fn error_norm(
+        &self,
+        h: f64,
+        (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
+        phi: Option<(&SMatrix<f64, N, N>, &SMatrix<f64, N, N>)>,
+        rtol: f64,
+        atol: f64,
+    ) -> f64 {
+        let mut ez = SVector::<f64, N>::zeros();
+        for (e, k) in E.iter().zip(&self.kz) {
+            ez += k * (h * e);
+        }
+        let mut sum = 0.0;
+        for i in 0..N {
+            let sc = atol + rtol * z0[i].abs().max(z1[i].abs());
+            sum += (ez[i] / sc).powi(2);
+        }
+        let mut count = N;
+        if let Some((p0, p1)) = phi {
+            let mut ep = SMatrix::<f64, N, N>::zeros();
+            for (e, k) in E.iter().zip(&self.kp) {
+                ep += k * (h * e);
+            }
+            for i in 0..N * N {
+                let sc = atol + rtol * p0[i].abs().max(p1[i].abs());
+                sum += (ep[i] / sc).powi(2);
+            }
+            count += N * N;
+        }
+        (sum / count as f64).sqrt()
+    }
+
+    /// Dense output of the state at θ ∈ [0, 1] of the last step (z0 → z1, size h).
+    pub fn dense(&self, z0: &SVector<f64, N>, z1: &SVector<f64, N>, h: f64, theta: f64) -> SVector<f64, N> {
+        let k = &self.kz;
+        let r2 = z1 - z0;
+        let r3 = k[0] * h - r2;
+        let r4 = r2 - k[6] * h - r3;
+        let mut r5 = SVector::<f64, N>::zeros();
+        for (d, ki) in D.iter().zip(k) {
+            if *d != 0.0 {
+                r5 += ki * (h * d);
+            }
+        }
+        let t1 = 1.0 - theta;
+        z0 + (r2 + (r3 + (r4 + r5 * t1) * theta) * t1) * theta
+    }
+}

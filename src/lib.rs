@@ -1,0 +1,15 @@
+//! stickwhirl: bifurcation analysis of the Stick-slip Whirl Model of drillstring dynamics
+//! (R. I. Leine, D. H. van Campen, W. J. G. Keultjes, J. Vib. Acoust. 124 (2002) 209–220).
+//!
+//! The crate is layered, and the dependencies point one way:
+//! `cli` → `plot` → `dynamics` → `model`.
+//! * [`model`]: parameters, force laws, vector fields of the smooth pieces.
+//! * [`dynamics`]: the Filippov system — modes, switching boundaries, sliding modes,
+//!   saltation matrices — and the project's own event-driven Runge–Kutta integrator.
+//! * [`plot`]: SVG figures.
+//! * [`cli`]: the command line.
+
+pub mod cli;
+pub mod dynamics;
+pub mod model;
+pub mod plot;
