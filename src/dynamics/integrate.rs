@@ -12,7 +12,7 @@
 
 use super::filippov::Filippov;
 use super::locate::{bracket_root, refine};
-use super::mode::{Boundary, EventKind, Mode, Surface, SurfaceKind, event_kinds};
+use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
 use super::rk::Dp5;
 use super::saltation::{SaltationError, saltation_matrix};
 use crate::model::Form;
@@ -340,7 +340,7 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
     var: bool,
 ) -> Result<Mode, IntegrationError> {
     const MAX_AT_ONCE: usize = 8;
-    let mut pending = first.or_else(|| leaving(sys, None, mode, z));
+    let mut pending = first.or_else(|| leaving(sys, mode, z));
     for _ in 0..MAX_AT_ONCE {
         let Some(surface) = pending else { return Ok(mode) };
         let next = sys.transition(mode, surface, z);
@@ -357,8 +357,8 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
             stats.events += 1;
             obs.on_event(&Event { t, kind, boundary: surface.boundary(), z: *z, before: mode, after: next, saltation: s });
         }
-        pending = leaving(sys, Some(mode), next, z);
         mode = next;
+        pending = leaving(sys, mode, z);
     }
     Err(IntegrationError::Zeno { t, count: MAX_AT_ONCE })
 }
@@ -366,26 +366,17 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
 /// A surface of `mode` that the state is on or past (h ≤ 0) and moving out through
 /// (dh/dt < 0): the mode is not consistent there and must switch at once.
 ///
-/// Surfaces of a contact that has just changed state (from `previous`) are skipped: the
-/// transition rule has just chosen that state consistently, and its surfaces sit at h ≈ 0
-/// with dh/dt ≈ 0 at a sliding exit (the exit is tangential), where the sign of dh/dt is
-/// rounding noise.
-fn leaving<F: Form<N>, const N: usize>(
-    sys: &Filippov<F, N>,
-    previous: Option<Mode>,
-    mode: Mode,
-    z: &SVector<f64, N>,
-) -> Option<Surface> {
-    let changed = |s: Surface| {
-        previous.is_some_and(|old| match s.kind {
-            SurfaceKind::Gap => old.wall != mode.wall,
-            _ => old.friction(s.contact) != mode.friction(s.contact) || old.wall != mode.wall && s.contact == super::mode::ContactId::Wall,
-        })
-    };
+/// A surface just crossed also sits at h ≈ 0, but the trajectory moves into the mode. At a
+/// sliding exit the new slip surface is left tangentially (dh/dt = 0 exactly, its sign then
+/// rounding noise), so dh/dt must be clearly negative: below −1e-9 |∇h| |f|, far above
+/// rounding (1e-16 relative) and far below any genuine exit rate.
+fn leaving<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, mode: Mode, z: &SVector<f64, N>) -> Option<Surface> {
     sys.surfaces(mode).as_slice().iter().copied().find(|&s| {
-        !changed(s)
-            && sys.surface_value(mode, s, z) <= 0.0
-            && surface_gradient(sys, mode, s, z).dot(&sys.field(mode, z)) < 0.0
+        if sys.surface_value(mode, s, z) > 0.0 {
+            return false;
+        }
+        let (n, f) = (surface_gradient(sys, mode, s, z), sys.field(mode, z));
+        n.dot(&f) < -1e-9 * n.norm() * f.norm()
     })
 }
 
