@@ -13,3 +13,4 @@ pub mod cli;
 pub mod dynamics;
 pub mod model;
 pub mod plot;
+pub mod session;

@@ -79,7 +79,7 @@ pub trait Form<const N: usize>: Sync {
     fn rotor_speed<D: Scalar>(&self, z: &SVector<D, N>) -> D;
     /// Radial displacement r.
     fn radius<D: Scalar>(&self, z: &SVector<D, N>) -> D;
-    /// Relative wall velocity v_rel = Ω r + w R (6.2); zero where there is no wall.
+    /// Relative wall velocity v_rel = Ω r + w R (6.2).
     fn slip_velocity<D: Scalar>(&self, z: &SVector<D, N>) -> D;
     /// Time derivatives (ẇ, v̇_rel) along ż: the rates the sticking closures hold at zero.
     fn slip_rates<D: Scalar>(&self, z: &SVector<D, N>, zdot: &SVector<D, N>) -> [D; 2];
@@ -138,8 +138,9 @@ impl Form<2> for StickSlip {
     fn radius<D: Scalar>(&self, _z: &SVector<D, 2>) -> D {
         D::zero()
     }
-    fn slip_velocity<D: Scalar>(&self, _z: &SVector<D, 2>) -> D {
-        D::zero()
+    /// With r ≡ 0 the rotor surface moves at v_rel = w R (it never touches the wall).
+    fn slip_velocity<D: Scalar>(&self, z: &SVector<D, 2>) -> D {
+        self.rotor_speed(z) * self.params.r
     }
     fn slip_rates<D: Scalar>(&self, _z: &SVector<D, 2>, zdot: &SVector<D, 2>) -> [D; 2] {
         [zdot[1], D::zero()]

@@ -1,1 +1,14 @@
-//! SVG figures (plotters, SVG backend only).
+//! SVG figures with plotters (its SVG backend only: text is written as SVG text, so no
+//! font files are needed on a headless workstation).
+
+mod timeseries;
+
+pub use timeseries::{SimulationTrace, simulation_svg};
+
+/// Why a figure could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot draw {path}: {message}")]
+pub struct PlotError {
+    pub path: std::path::PathBuf,
+    pub message: String,
+}

@@ -1,0 +1,445 @@
+//! `stickwhirl simulate`: one time integration, with CSV samples, a YAML event log and an
+//! SVG figure.
+
+use crate::dynamics::{
+    Event, Filippov, IntegrationError, Options, Outcome, Policy, Record, Recorder, integrate,
+};
+use crate::model::{
+    Coordinates, Form, FullPolar, FullStationary, ModelKind, Params, StickSlip, WhirlPolar,
+    WhirlStationary,
+};
+use crate::plot::{SimulationTrace, simulation_svg};
+use crate::session::Session;
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::SVector;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Print a line on stdout, ignoring a closed pipe (`stickwhirl … | head`).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The Stick-slip Whirl Model (9.1): lateral and torsional motion.
+    Full,
+    /// The Whirl Model (7.4): lateral motion at constant rotor speed w = ω.
+    Whirl,
+    /// The Stick-slip Model (8.1): torsion only, r = 0.
+    StickSlip,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CoordsArg {
+    /// r, rdot, Omega (r > 0 only).
+    Polar,
+    /// x, y, xdot, ydot (valid at r = 0).
+    Stationary,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    /// Event-driven Filippov treatment: stick and pure rolling as sliding modes.
+    Exact,
+    /// The switch model (Leine et al. 1998) with band half-width --eta.
+    Switch,
+}
+
+/// Integrate the model in time, exactly through its discontinuities.
+///
+/// Writes the samples to a CSV file (header: t, the state components by name, w, v_rel),
+/// optionally the event log as YAML and a figure as SVG, and prints a summary.
+///
+/// Default initial states: stick-slip (phi, phidot) = (0, 0); whirl r = 0.1 (polar) or
+/// x = 0.1 (stationary); full x = 0.01 (a small lateral imperfection: r = 0 is invariant)
+/// or r = 0.01 in polar coordinates; every other component 0.
+#[derive(Clone, Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SimulateArgs {
+    /// Which model.
+    #[arg(long, value_enum, default_value = "full")]
+    pub model: ModelArg,
+    /// Rotary-table speed ω [rad/s] (default: the session's).
+    #[arg(long, value_name = "W")]
+    pub omega: Option<f64>,
+    /// End time [s] (the run starts at t = 0).
+    #[arg(long, value_name = "T", default_value_t = 100.0)]
+    pub t_end: f64,
+    /// Initial state: `name=value` pairs (e.g. `x=0.1,phidot=-0.5`; unnamed components keep
+    /// their defaults) or all components in order (e.g. `0.1,0,0,0,0,0`).
+    #[arg(long, value_name = "STATE", allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Coordinates of the lateral motion (default: stationary for full, polar for whirl).
+    #[arg(long, value_enum)]
+    pub coords: Option<CoordsArg>,
+    /// Treatment of the dry friction.
+    #[arg(long, value_enum, default_value = "exact")]
+    pub mode: ModeArg,
+    /// Band half-width η of the switch model [rad/s or m/s].
+    #[arg(long, default_value_t = 1e-4)]
+    pub eta: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-10)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-12)]
+    pub atol: f64,
+    /// Sample the CSV on a uniform grid with this step (default: every integrator step).
+    #[arg(long, value_name = "DT")]
+    pub dt: Option<f64>,
+    /// CSV file of the samples.
+    #[arg(long, value_name = "FILE")]
+    pub csv: PathBuf,
+    /// YAML file of the run: settings, final state, counters and every event.
+    #[arg(long, value_name = "FILE.yaml")]
+    pub events: Option<PathBuf>,
+    /// SVG figure: w(t), r(t) and the (φ, dϕ/dt) phase portrait.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// What a run needs besides the form: settings resolved from the arguments.
+struct RunSpec<'a> {
+    model: ModelKind,
+    coords: Option<Coordinates>,
+    policy: Policy,
+    omega: f64,
+    t_end: f64,
+    initial: Option<&'a str>,
+    options: Options,
+    record: Record,
+    csv: Option<&'a Path>,
+    events: Option<&'a Path>,
+    svg: Option<&'a Path>,
+    progress: bool,
+}
+
+/// `stickwhirl simulate`.
+pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
+    let omega = a.omega.unwrap_or(session.omega);
+    check_number("--omega", omega, |v| v >= 0.0, ">= 0")?;
+    check_number("--t-end", a.t_end, |v| v > 0.0, "> 0")?;
+    check_number("--rtol", a.rtol, |v| (1e-15..1.0).contains(&v), "in [1e-15, 1)")?;
+    check_number("--atol", a.atol, |v| v > 0.0, "> 0")?;
+    let policy = match a.mode {
+        ModeArg::Exact => Policy::Exact,
+        ModeArg::Switch => {
+            check_number("--eta", a.eta, |v| v > 0.0, "> 0")?;
+            Policy::Switch { eta: a.eta }
+        }
+    };
+    let record = match a.dt {
+        Some(dt) => {
+            check_number("--dt", dt, |v| v > 0.0, "> 0")?;
+            Record::Every(dt)
+        }
+        None => Record::Steps,
+    };
+    let spec = RunSpec {
+        model: match a.model {
+            ModelArg::Full => ModelKind::Full,
+            ModelArg::Whirl => ModelKind::Whirl,
+            ModelArg::StickSlip => ModelKind::StickSlip,
+        },
+        coords: a.coords.map(|c| match c {
+            CoordsArg::Polar => Coordinates::Polar,
+            CoordsArg::Stationary => Coordinates::Stationary,
+        }),
+        policy,
+        omega,
+        t_end: a.t_end,
+        initial: a.initial.as_deref(),
+        options: Options { rtol: a.rtol, atol: a.atol, ..Options::default() },
+        record,
+        csv: Some(&a.csv),
+        events: a.events.as_deref(),
+        svg: a.svg.as_deref(),
+        progress: !a.quiet,
+    };
+    dispatch(&session.params, &spec)
+}
+
+/// `cargo run --release` without a command: the full model at the session's ω from a small
+/// lateral imperfection, a summary only.
+pub fn default_run(session: &Session) -> anyhow::Result<()> {
+    say!(
+        "stickwhirl: no command given; running the default simulation of the session `{}`.",
+        session.name
+    );
+    let spec = RunSpec {
+        model: ModelKind::Full,
+        coords: None,
+        policy: Policy::Exact,
+        omega: session.omega,
+        t_end: 200.0,
+        initial: None,
+        options: Options::default(),
+        record: Record::Nothing,
+        csv: None,
+        events: None,
+        svg: None,
+        progress: true,
+    };
+    dispatch(&session.params, &spec)?;
+    say!("\nTry `stickwhirl simulate --help` for the command line; `stickwhirl --help` lists the commands.");
+    Ok(())
+}
+
+fn check_number(flag: &str, v: f64, ok: impl Fn(f64) -> bool, rule: &str) -> anyhow::Result<()> {
+    if !v.is_finite() || !ok(v) {
+        bail!("{flag} = {v} is out of range: it must be a finite number {rule}");
+    }
+    Ok(())
+}
+
+fn dispatch(p: &Params, s: &RunSpec) -> anyhow::Result<()> {
+    let (params, omega) = (*p, s.omega);
+    let coords = s.coords.unwrap_or(match s.model {
+        ModelKind::Full => Coordinates::Stationary,
+        _ => Coordinates::Polar,
+    });
+    match (s.model, coords) {
+        (ModelKind::StickSlip, _) => run_form(StickSlip { params, omega }, s, [0.0, 0.0]),
+        (ModelKind::Whirl, Coordinates::Polar) => run_form(WhirlPolar { params, omega }, s, [0.1, 0.0, 0.0]),
+        (ModelKind::Whirl, Coordinates::Stationary) => {
+            run_form(WhirlStationary { params, omega }, s, [0.1, 0.0, 0.0, 0.0])
+        }
+        (ModelKind::Full, Coordinates::Polar) => {
+            run_form(FullPolar { params, omega }, s, [0.01, 0.0, 0.0, 0.0, 0.0])
+        }
+        (ModelKind::Full, Coordinates::Stationary) => {
+            run_form(FullStationary { params, omega }, s, [0.01, 0.0, 0.0, 0.0, 0.0, 0.0])
+        }
+    }
+}
+
+/// Parse `--initial` against the component names of a form.
+pub fn parse_initial<const N: usize>(text: &str, names: &[&str; N], default: [f64; N]) -> anyhow::Result<SVector<f64, N>> {
+    let mut z = default;
+    let parts: Vec<&str> = text.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    let number = |s: &str| -> anyhow::Result<f64> {
+        let v: f64 = s.parse().map_err(|_| anyhow::anyhow!("--initial: `{s}` is not a number"))?;
+        if !v.is_finite() {
+            bail!("--initial: `{s}` is not a finite number");
+        }
+        Ok(v)
+    };
+    if parts.iter().all(|p| p.contains('=')) {
+        for part in parts {
+            let (name, value) = part.split_once('=').expect("checked");
+            let Some(i) = names.iter().position(|n| *n == name.trim()) else {
+                bail!("--initial: unknown component `{}`; this form's components are {}", name.trim(), names.join(", "));
+            };
+            z[i] = number(value.trim())?;
+        }
+    } else if parts.len() == N {
+        for (slot, part) in z.iter_mut().zip(parts) {
+            *slot = number(part)?;
+        }
+    } else {
+        bail!(
+            "--initial: expected {N} values ({}) or name=value pairs, got `{text}`",
+            names.join(", ")
+        );
+    }
+    Ok(SVector::from(z))
+}
+
+fn run_form<F: Form<N>, const N: usize>(form: F, s: &RunSpec, default: [f64; N]) -> anyhow::Result<()> {
+    let z0 = match s.initial {
+        Some(text) => parse_initial(text, &F::NAMES, default)?,
+        None => SVector::from(default),
+    };
+    let sys = Filippov { form, policy: s.policy };
+    let bar = progress_bar(s.progress);
+    let mut rec = Recorder::new(s.record).with_progress(|t| bar.set_position((t / s.t_end * 1000.0) as u64));
+    let result = integrate(&sys, 0.0, z0, s.t_end, &s.options, &mut rec);
+    bar.finish_and_clear();
+    let out = result.map_err(|e| explain(e, s))?;
+    let summary = Summary::new::<F, N>(s, &z0, &out, &rec.events);
+    let _ = summary.print(&mut std::io::stdout());
+    let mut wrote = Vec::new();
+    if let Some(path) = s.csv {
+        write_csv(&sys, &rec.samples, path)?;
+        wrote.push(format!("{} ({} rows)", path.display(), rec.samples.len()));
+    }
+    if let Some(path) = s.events {
+        let text = yaml_serde::to_string(&summary).context("serialising the event log")?;
+        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        wrote.push(path.display().to_string());
+    }
+    if let Some(path) = s.svg {
+        simulation_svg(&trace(&sys, &rec.samples, s), path)?;
+        wrote.push(path.display().to_string());
+    }
+    if !wrote.is_empty() {
+        say!("wrote {}", wrote.join(", "));
+    }
+    Ok(())
+}
+
+fn explain(e: IntegrationError, s: &RunSpec) -> anyhow::Error {
+    let hint = match e {
+        IntegrationError::Domain { .. } => "; try --coords stationary",
+        IntegrationError::StepTooSmall { .. } => "; try a looser --rtol",
+        _ => "",
+    };
+    anyhow::anyhow!("the simulation at omega = {} stopped: {e}{hint}", s.omega)
+}
+
+fn progress_bar(show: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(1000), if show { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() });
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent}% ({elapsed} elapsed, {eta} left)")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+fn write_csv<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, samples: &[(f64, SVector<f64, N>)], path: &Path) -> anyhow::Result<()> {
+    let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    writeln!(w, "t,{},w,v_rel", F::NAMES.join(","))?;
+    for (t, z) in samples {
+        write!(w, "{t}")?;
+        for v in z.iter() {
+            write!(w, ",{v}")?;
+        }
+        writeln!(w, ",{},{}", sys.form.rotor_speed(z), sys.form.slip_velocity(z))?;
+    }
+    w.flush().with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+fn trace<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, samples: &[(f64, SVector<f64, N>)], s: &RunSpec) -> SimulationTrace {
+    let f = &sys.form;
+    SimulationTrace {
+        title: format!("{:?} model, omega = {} rad/s", s.model, s.omega),
+        t: samples.iter().map(|(t, _)| *t).collect(),
+        w: samples.iter().map(|(_, z)| f.rotor_speed(z)).collect(),
+        r: samples.iter().map(|(_, z)| f.radius(z)).collect(),
+        phi: samples.iter().map(|(_, z)| f.twist(z)).collect(),
+        clearance: f.params().clearance(),
+    }
+}
+
+/// The machine-readable record of a run (the `--events` file), also the source of the
+/// human summary.
+#[derive(Serialize)]
+struct Summary {
+    model: ModelKind,
+    coordinates: Option<Coordinates>,
+    policy: Policy,
+    omega: f64,
+    t_end: f64,
+    rtol: f64,
+    atol: f64,
+    initial: Named,
+    final_state: Named,
+    final_mode: String,
+    stats: crate::dynamics::Stats,
+    event_counts: BTreeMap<String, usize>,
+    events: Vec<EventRecord>,
+}
+
+#[derive(Serialize)]
+struct EventRecord {
+    t: f64,
+    kind: crate::dynamics::EventKind,
+    boundary: crate::dynamics::Boundary,
+    mode_after: String,
+    state: Named,
+}
+
+/// State components by name, serialised as a YAML map in the form's order.
+struct Named(Vec<(&'static str, f64)>);
+
+impl Serialize for Named {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+fn named<const N: usize>(names: &[&'static str; N], z: &SVector<f64, N>) -> Named {
+    Named(names.iter().copied().zip(z.iter().copied()).collect())
+}
+
+impl Summary {
+    fn new<F: Form<N>, const N: usize>(s: &RunSpec, z0: &SVector<f64, N>, out: &Outcome<N>, events: &[Event<N>]) -> Summary {
+        let mut counts = BTreeMap::new();
+        for e in events {
+            let key = yaml_serde::to_string(&e.kind).unwrap_or_default().trim().to_string();
+            *counts.entry(key).or_insert(0) += 1;
+        }
+        let coordinates = (s.model != ModelKind::StickSlip).then(|| match F::NAMES[0] {
+            "x" => Coordinates::Stationary,
+            _ => Coordinates::Polar,
+        });
+        Summary {
+            model: s.model,
+            coordinates,
+            policy: s.policy,
+            omega: s.omega,
+            t_end: s.t_end,
+            rtol: s.options.rtol,
+            atol: s.options.atol,
+            initial: named(&F::NAMES, z0),
+            final_state: named(&F::NAMES, &out.z),
+            final_mode: out.mode.describe(),
+            stats: out.stats,
+            event_counts: counts,
+            events: events
+                .iter()
+                .map(|e| EventRecord {
+                    t: e.t,
+                    kind: e.kind,
+                    boundary: e.boundary,
+                    mode_after: e.after.describe(),
+                    state: named(&F::NAMES, &e.z),
+                })
+                .collect(),
+        }
+    }
+
+    fn print(&self, out: &mut impl Write) -> std::io::Result<()> {
+        let coords = match self.coordinates {
+            Some(Coordinates::Polar) => " in polar coordinates",
+            Some(Coordinates::Stationary) => " in stationary coordinates",
+            None => "",
+        };
+        let policy = match self.policy {
+            Policy::Exact => "exact Filippov treatment".to_string(),
+            Policy::Switch { eta } => format!("switch model, eta = {eta:e}"),
+        };
+        writeln!(out, "simulated the {:?} model{coords} ({policy}) at omega = {} rad/s, t in [0, {}] s", self.model, self.omega, self.t_end)?;
+        let st = &self.stats;
+        writeln!(out, "  {} steps ({} rejected), {} right-hand-side evaluations, {} events", st.steps, st.rejected, st.rhs_evals, st.events)?;
+        if !self.event_counts.is_empty() {
+            let list: Vec<String> = self.event_counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
+            writeln!(out, "  events: {}", list.join(", "))?;
+        }
+        let state: Vec<String> = self.final_state.0.iter().map(|(k, v)| format!("{k} = {v:.6}")).collect();
+        writeln!(out, "  final state: {}", state.join(", "))?;
+        writeln!(out, "  final mode: {}", self.final_mode)?;
+        if let Some(last) = self.events.last() {
+            writeln!(out, "  last event: {:?} at t = {:.6} s", last.kind, last.t)?;
+        }
+        Ok(())
+    }
+}
