@@ -40,16 +40,6 @@ const STICK_RATE: f64 = 1e-12;
 /// of order 1, and a difference that is a cancellation of order-1 terms is absolute).
 fn agree(what: &str, a: f64, b: f64, scale: f64, tol: f64) -> Result<(), TestCaseError> {
     let bound = tol * scale.max(1.0);
-    {
-        static MAX: std::sync::Mutex<Vec<(String, f64)>> = std::sync::Mutex::new(Vec::new());
-        let key: String = what.replace(' ', "_").chars().take(10).collect();
-        let rel = (a - b).abs() / scale.max(1.0);
-        let mut m = MAX.lock().unwrap();
-        match m.iter_mut().find(|e| e.0 == key) {
-            Some(e) => if rel > e.1 { e.1 = rel; eprintln!("MAX {key} {rel:e}"); },
-            None => { m.push((key.clone(), rel)); eprintln!("MAX {key} {rel:e}"); }
-        }
-    }
     prop_assert!(
         (a - b).abs() <= bound,
         "{what}: {a} vs {b}, difference {:e} > {bound:e}",

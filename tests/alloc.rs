@@ -1,0 +1,48 @@
+//! The integrator's inner loop does not allocate: a run with a no-op observer makes no heap
+//! allocation at all, however many steps and events it takes (counted by a global
+//! allocator wrapper in this test binary).
+
+use nalgebra::SVector;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use stickwhirl::dynamics::*;
+use stickwhirl::model::*;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce() -> Stats) -> (usize, Stats) {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let stats = f();
+    (ALLOCATIONS.load(Ordering::Relaxed) - before, stats)
+}
+
+#[test]
+fn integration_with_events_and_fundamental_matrix_does_not_allocate() {
+    let p = Params::leine2002();
+    let ss = Filippov::exact(StickSlip { params: p, omega: 1.0 });
+    let (n, stats) = allocations_during(|| {
+        integrate(&ss, 0.0, SVector::from([0.0, 0.5]), 200.0, &Options::default(), &mut NoObserver).unwrap().stats
+    });
+    assert!(stats.steps > 1000 && stats.events > 10, "{stats:?}");
+    assert_eq!(n, 0, "{n} allocations in {stats:?}");
+
+    let full = Filippov::exact(FullStationary { params: p, omega: 5.0 });
+    let z0 = SVector::from([0.9, 0.0, 0.0, -2.0, 0.0, 0.0]);
+    let (n, stats) = allocations_during(|| integrate(&full, 0.0, z0, 20.0, &Options::default(), &mut NoObserver).unwrap().stats);
+    assert!(stats.events > 0, "{stats:?}");
+    assert_eq!(n, 0, "{n} allocations in {stats:?}");
+}
