@@ -12,13 +12,28 @@ use stickwhirl::dynamics::*;
 use stickwhirl::model::*;
 
 fn opts() -> Options {
-    Options { rtol: 1e-10, atol: 1e-12, ..Options::default() }
+    Options {
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..Options::default()
+    }
 }
 
 /// A state on the ω = 2 stick-slip cycle at a w = 0 crossing, and the period.
 fn cycle_at_omega_2() -> (SVector<f64, 2>, f64) {
-    let sys = Filippov::exact(StickSlip { params: Params::leine2002(), omega: 2.0 });
-    let settled = integrate(&sys, 0.0, SVector::from([0.0, 0.5]), 300.0, &opts(), &mut NoObserver).unwrap();
+    let sys = Filippov::exact(StickSlip {
+        params: Params::leine2002(),
+        omega: 2.0,
+    });
+    let settled = integrate(
+        &sys,
+        0.0,
+        SVector::from([0.0, 0.5]),
+        300.0,
+        &opts(),
+        &mut NoObserver,
+    )
+    .unwrap();
     let mut rec = Recorder::new(Record::Nothing);
     integrate(&sys, 0.0, settled.z, 20.0, &opts(), &mut rec).unwrap();
     let (a, b) = (&rec.events[0], &rec.events[2]);
@@ -32,18 +47,42 @@ fn bench(c: &mut Criterion) {
     let full = Filippov::exact(FullStationary { params, omega: 2.0 });
     let z_full = SVector::from([0.01, 0.0, 0.0, 0.0, z0[0], z0[1]]);
 
-    let s = integrate(&stick_slip, 0.0, z0, period, &opts(), &mut NoObserver).unwrap().stats;
+    let s = integrate(&stick_slip, 0.0, z0, period, &opts(), &mut NoObserver)
+        .unwrap()
+        .stats;
     eprintln!("stick-slip period T = {period:.6} s: {s:?}");
-    let s = integrate(&full, 0.0, z_full, period, &opts(), &mut NoObserver).unwrap().stats;
+    let s = integrate(&full, 0.0, z_full, period, &opts(), &mut NoObserver)
+        .unwrap()
+        .stats;
     eprintln!("full model over T: {s:?}");
 
     let mut g = c.benchmark_group("integrator");
     g.sample_size(30);
     g.bench_function("stick_slip_period_omega2_phi2x2", |b| {
-        b.iter(|| integrate(&stick_slip, 0.0, black_box(z0), period, &opts(), &mut NoObserver).unwrap())
+        b.iter(|| {
+            integrate(
+                &stick_slip,
+                0.0,
+                black_box(z0),
+                period,
+                &opts(),
+                &mut NoObserver,
+            )
+            .unwrap()
+        })
     });
     g.bench_function("full_model_period_length_phi6x6", |b| {
-        b.iter(|| integrate(&full, 0.0, black_box(z_full), period, &opts(), &mut NoObserver).unwrap())
+        b.iter(|| {
+            integrate(
+                &full,
+                0.0,
+                black_box(z_full),
+                period,
+                &opts(),
+                &mut NoObserver,
+            )
+            .unwrap()
+        })
     });
     g.finish();
 }

@@ -33,16 +33,35 @@ fn allocations_during(f: impl FnOnce() -> Stats) -> (usize, Stats) {
 #[test]
 fn integration_with_events_and_fundamental_matrix_does_not_allocate() {
     let p = Params::leine2002();
-    let ss = Filippov::exact(StickSlip { params: p, omega: 1.0 });
+    let ss = Filippov::exact(StickSlip {
+        params: p,
+        omega: 1.0,
+    });
     let (n, stats) = allocations_during(|| {
-        integrate(&ss, 0.0, SVector::from([0.0, 0.5]), 200.0, &Options::default(), &mut NoObserver).unwrap().stats
+        integrate(
+            &ss,
+            0.0,
+            SVector::from([0.0, 0.5]),
+            200.0,
+            &Options::default(),
+            &mut NoObserver,
+        )
+        .unwrap()
+        .stats
     });
     assert!(stats.steps > 1000 && stats.events > 10, "{stats:?}");
     assert_eq!(n, 0, "{n} allocations in {stats:?}");
 
-    let full = Filippov::exact(FullStationary { params: p, omega: 5.0 });
+    let full = Filippov::exact(FullStationary {
+        params: p,
+        omega: 5.0,
+    });
     let z0 = SVector::from([0.9, 0.0, 0.0, -2.0, 0.0, 0.0]);
-    let (n, stats) = allocations_during(|| integrate(&full, 0.0, z0, 20.0, &Options::default(), &mut NoObserver).unwrap().stats);
+    let (n, stats) = allocations_during(|| {
+        integrate(&full, 0.0, z0, 20.0, &Options::default(), &mut NoObserver)
+            .unwrap()
+            .stats
+    });
     assert!(stats.events > 0, "{stats:?}");
     assert_eq!(n, 0, "{n} allocations in {stats:?}");
 }

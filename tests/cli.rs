@@ -9,7 +9,11 @@ fn stickwhirl(args: &[&str]) -> (bool, String, String) {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("binary runs");
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn tmp(name: &str) -> std::path::PathBuf {
@@ -26,7 +30,10 @@ fn bad_numbers_are_refused_with_the_flag_named() {
     assert!(!ok);
     assert!(err.contains("--omega = NaN is out of range"), "{err}");
     let (ok, _, err) = stickwhirl(&["simulate", "--t-end", "-1", "--csv", csv]);
-    assert!(!ok && err.contains("--t-end = -1 is out of range: it must be a finite number > 0"), "{err}");
+    assert!(
+        !ok && err.contains("--t-end = -1 is out of range: it must be a finite number > 0"),
+        "{err}"
+    );
     let (ok, _, err) = stickwhirl(&["simulate", "--mode", "switch", "--eta", "0", "--csv", csv]);
     assert!(!ok && err.contains("--eta = 0"), "{err}");
     let (ok, _, err) = stickwhirl(&["simulate", "--model", "sideways", "--csv", csv]);
@@ -37,11 +44,41 @@ fn bad_numbers_are_refused_with_the_flag_named() {
 fn bad_initial_states_name_the_components() {
     let csv = tmp("y.csv");
     let csv = csv.to_str().unwrap();
-    let (ok, _, err) = stickwhirl(&["simulate", "--model", "stick-slip", "--initial", "psi=1", "--csv", csv]);
-    assert!(!ok && err.contains("unknown component `psi`; this form's components are phi, phidot"), "{err}");
-    let (ok, _, err) = stickwhirl(&["simulate", "--model", "whirl", "--initial", "1,2", "--csv", csv]);
-    assert!(!ok && err.contains("expected 3 values (r, rdot, Omega)"), "{err}");
-    let (ok, _, err) = stickwhirl(&["simulate", "--model", "stick-slip", "--initial", "phi=abc", "--csv", csv]);
+    let (ok, _, err) = stickwhirl(&[
+        "simulate",
+        "--model",
+        "stick-slip",
+        "--initial",
+        "psi=1",
+        "--csv",
+        csv,
+    ]);
+    assert!(
+        !ok && err.contains("unknown component `psi`; this form's components are phi, phidot"),
+        "{err}"
+    );
+    let (ok, _, err) = stickwhirl(&[
+        "simulate",
+        "--model",
+        "whirl",
+        "--initial",
+        "1,2",
+        "--csv",
+        csv,
+    ]);
+    assert!(
+        !ok && err.contains("expected 3 values (r, rdot, Omega)"),
+        "{err}"
+    );
+    let (ok, _, err) = stickwhirl(&[
+        "simulate",
+        "--model",
+        "stick-slip",
+        "--initial",
+        "phi=abc",
+        "--csv",
+        csv,
+    ]);
     assert!(!ok && err.contains("`abc` is not a number"), "{err}");
 }
 
@@ -49,9 +86,21 @@ fn bad_initial_states_name_the_components() {
 fn polar_coordinates_at_r_zero_fail_with_a_hint() {
     let csv = tmp("z.csv");
     let (ok, _, err) = stickwhirl(&[
-        "simulate", "--model", "full", "--coords", "polar", "--initial", "r=0", "--csv", csv.to_str().unwrap(),
+        "simulate",
+        "--model",
+        "full",
+        "--coords",
+        "polar",
+        "--initial",
+        "r=0",
+        "--csv",
+        csv.to_str().unwrap(),
     ]);
-    assert!(!ok && err.contains("polar coordinates are singular") && err.contains("--coords stationary"), "{err}");
+    assert!(
+        !ok && err.contains("polar coordinates are singular")
+            && err.contains("--coords stationary"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -59,43 +108,89 @@ fn a_bad_session_file_is_reported_with_its_line() {
     let path = tmp("bad-session.yaml");
     std::fs::write(&path, "schema_version: 1\nname: x\nparams:\n  m: 1\n").unwrap();
     let csv = tmp("s.csv");
-    let (ok, _, err) = stickwhirl(&["--session", path.to_str().unwrap(), "simulate", "--csv", csv.to_str().unwrap()]);
-    assert!(!ok && err.contains("bad-session.yaml") && err.contains("missing field"), "{err}");
+    let (ok, _, err) = stickwhirl(&[
+        "--session",
+        path.to_str().unwrap(),
+        "simulate",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("bad-session.yaml") && err.contains("missing field"),
+        "{err}"
+    );
 }
 
 #[test]
 fn simulate_writes_csv_events_and_svg() {
     let (csv, events, svg) = (tmp("run.csv"), tmp("run.yaml"), tmp("run.svg"));
     let (ok, out, err) = stickwhirl(&[
-        "simulate", "--model", "whirl", "--omega", "1.5", "--initial", "r=0.8,rdot=1,Omega=0.5", "--t-end", "3",
-        "--csv", csv.to_str().unwrap(), "--events", events.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--quiet",
+        "simulate",
+        "--model",
+        "whirl",
+        "--omega",
+        "1.5",
+        "--initial",
+        "r=0.8,rdot=1,Omega=0.5",
+        "--t-end",
+        "3",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--events",
+        events.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--quiet",
     ]);
     assert!(ok, "{err}");
-    assert!(out.contains("contact_start") && out.contains("wrote"), "{out}");
+    assert!(
+        out.contains("contact_start") && out.contains("wrote"),
+        "{out}"
+    );
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(text.lines().next().unwrap(), "t,r,rdot,Omega,w,v_rel");
-    let yaml: yaml_serde::Value = yaml_serde::from_str(&std::fs::read_to_string(&events).unwrap()).unwrap();
+    let yaml: yaml_serde::Value =
+        yaml_serde::from_str(&std::fs::read_to_string(&events).unwrap()).unwrap();
     let evs = yaml["events"].as_sequence().unwrap();
     assert_eq!(evs[0]["kind"].as_str(), Some("contact_start"));
     assert_eq!(evs[0]["boundary"].as_str(), Some("r = R_c"));
     assert!((evs[0]["state"]["r"].as_f64().unwrap() - 1.0).abs() < 1e-12);
     assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
 
-    let (ok, _, err) = stickwhirl(&["simulate", "--model", "full", "--t-end", "5", "--csv", csv.to_str().unwrap(), "--quiet"]);
+    let (ok, _, err) = stickwhirl(&[
+        "simulate",
+        "--model",
+        "full",
+        "--t-end",
+        "5",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(ok, "{err}");
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert_eq!(text.lines().next().unwrap(), "t,x,y,xdot,ydot,phi,phidot,w,v_rel");
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "t,x,y,xdot,ydot,phi,phidot,w,v_rel"
+    );
 }
 
 #[test]
 fn help_documents_the_verb() {
     let (ok, out, _) = stickwhirl(&["simulate", "--help"]);
-    assert!(ok && out.contains("--mode <MODE>") && out.contains("--initial <STATE>") && out.contains("--events"));
+    assert!(
+        ok && out.contains("--mode <MODE>")
+            && out.contains("--initial <STATE>")
+            && out.contains("--events")
+    );
 }
 
 #[test]
 fn no_command_runs_the_default_simulation() {
     let (ok, out, err) = stickwhirl(&[]);
     assert!(ok, "{err}");
-    assert!(out.contains("running the default simulation") && out.contains("simulated the Full model"), "{out}");
+    assert!(
+        out.contains("running the default simulation") && out.contains("simulated the Full model"),
+        "{out}"
+    );
 }

@@ -53,9 +53,15 @@ fn params(b2: f64) -> Params {
 }
 
 /// A closure as the Filippov layer makes them: F_bT acts in contact only (out of contact
-/// F_bN = 0, and |F_bT| ≤ μ_b F_bN leaves F_bT = 0).
+/// F_bN = 0, and |F_bT| ≤ μ_b F_bN leaves F_bT = 0). Out of contact with F_bT ≠ 0 the two
+/// forms do differ: the polar form applies F_bT in Ω̇ and in T_b, the stationary form only in
+/// T_b. No closure of the Filippov layer is of that kind, so the case is left out here.
 fn closure(contact: bool, t_f: f64, f_bt: f64) -> Closure<f64> {
-    Closure { contact, t_f, f_bt: if contact { f_bt } else { 0.0 } }
+    Closure {
+        contact,
+        t_f,
+        f_bt: if contact { f_bt } else { 0.0 },
+    }
 }
 
 /// A stationary state (x, y, ẋ, ẏ, φ, φ̇) with r > 0.2.
@@ -115,7 +121,13 @@ fn check_full(s: [f64; 6], omega: f64, b2: f64, cl: Closure<f64>) -> Result<(), 
     // v_rel = Ω r + w R, and its rate with the respective derivatives.
     let vp = polar.slip_velocity(&zp);
     let vs = stat.slip_velocity(&zs);
-    agree("v_rel", vp, vs, (zp[2] * r).abs() + (w * p.r).abs(), ROUNDING)?;
+    agree(
+        "v_rel",
+        vp,
+        vs,
+        (zp[2] * r).abs() + (w * p.r).abs(),
+        ROUNDING,
+    )?;
     let [wdp, vdp] = polar.slip_rates(&zp, &dp);
     let [wds, vds] = stat.slip_rates(&zs, &ds);
     agree("ẇ", wdp, wds, torque_size / p.j, ROUNDING)?;
@@ -150,11 +162,23 @@ fn check_whirl(s: [f64; 6], omega: f64, b2: f64, cl: Closure<f64>) -> Result<(),
     let r = zp[0];
     let vp = polar.slip_velocity(&zp);
     let vs = stat.slip_velocity(&zs);
-    agree("v_rel", vp, vs, (zp[2] * r).abs() + (omega * p.r).abs(), ROUNDING)?;
+    agree(
+        "v_rel",
+        vp,
+        vs,
+        (zp[2] * r).abs() + (omega * p.r).abs(),
+        ROUNDING,
+    )?;
     let [wdp, vdp] = polar.slip_rates(&zp, &dp);
     let [wds, vds] = stat.slip_rates(&zs, &ds);
     prop_assert_eq!((wdp, wds), (0.0, 0.0), "ẇ ≡ 0 in the Whirl Model");
-    agree("v̇_rel", vdp, vds, r * om_size + (zp[2] * zp[1]).abs(), ROUNDING)?;
+    agree(
+        "v̇_rel",
+        vdp,
+        vds,
+        r * om_size + (zp[2] * zp[1]).abs(),
+        ROUNDING,
+    )?;
 
     let back = polar.to_stationary(&zp, s[1].atan2(s[0]));
     let size = s[..4].iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -162,7 +186,10 @@ fn check_whirl(s: [f64; 6], omega: f64, b2: f64, cl: Closure<f64>) -> Result<(),
         agree(&format!("round trip [{i}]"), back[i], s[i], size, ROUNDING)?;
     }
     prop_assert_eq!(&back[4..], &[0.0, 0.0]);
-    prop_assert_eq!(stat.to_stationary(&zs, 0.0), [s[0], s[1], s[2], s[3], 0.0, 0.0]);
+    prop_assert_eq!(
+        stat.to_stationary(&zs, 0.0),
+        [s[0], s[1], s[2], s[3], 0.0, 0.0]
+    );
     Ok(())
 }
 
@@ -170,12 +197,24 @@ fn check_whirl(s: [f64; 6], omega: f64, b2: f64, cl: Closure<f64>) -> Result<(),
 fn sticking_modes() -> Vec<Mode> {
     use Friction::*;
     let slip = [Slipping(Sign::Pos), Slipping(Sign::Neg)];
-    let mut modes = vec![Mode { bit: Some(Sticking), wall: Some(Wall::Free) }];
+    let mut modes = vec![Mode {
+        bit: Some(Sticking),
+        wall: Some(Wall::Free),
+    }];
     for f in slip {
-        modes.push(Mode { bit: Some(Sticking), wall: Some(Wall::Contact(f)) });
-        modes.push(Mode { bit: Some(f), wall: Some(Wall::Contact(Sticking)) });
+        modes.push(Mode {
+            bit: Some(Sticking),
+            wall: Some(Wall::Contact(f)),
+        });
+        modes.push(Mode {
+            bit: Some(f),
+            wall: Some(Wall::Contact(Sticking)),
+        });
     }
-    modes.push(Mode { bit: Some(Sticking), wall: Some(Wall::Contact(Sticking)) });
+    modes.push(Mode {
+        bit: Some(Sticking),
+        wall: Some(Wall::Contact(Sticking)),
+    });
     modes
 }
 

@@ -11,7 +11,10 @@ use stickwhirl::model::*;
 
 fn forms(omega: f64) -> (Filippov<FullPolar, 5>, Filippov<FullStationary, 6>) {
     let params = Params::leine2002();
-    (Filippov::exact(FullPolar { params, omega }), Filippov::exact(FullStationary { params, omega }))
+    (
+        Filippov::exact(FullPolar { params, omega }),
+        Filippov::exact(FullStationary { params, omega }),
+    )
 }
 
 /// A start that slips against the wall, rolls, and sticks at the bit on the way.
@@ -26,9 +29,19 @@ fn polar_and_stationary_trajectories_agree() {
     let (os, es) = run(&stationary, zs, 10.0, &tight());
     eprintln!("polar events {:?}", kinds(&ep));
     assert_eq!(kinds(&ep), kinds(&es));
-    assert!(kinds(&ep).contains(&EventKind::RollStart), "{:?}", kinds(&ep));
-    let dt = ep.iter().zip(&es).map(|(a, b)| (a.t - b.t).abs()).fold(0.0, f64::max);
-    let back = polar.form.from_stationary(&stationary.form.to_stationary(&os.z, 0.0));
+    assert!(
+        kinds(&ep).contains(&EventKind::RollStart),
+        "{:?}",
+        kinds(&ep)
+    );
+    let dt = ep
+        .iter()
+        .zip(&es)
+        .map(|(a, b)| (a.t - b.t).abs())
+        .fold(0.0, f64::max);
+    let back = polar
+        .form
+        .from_stationary(&stationary.form.to_stationary(&os.z, 0.0));
     let dz = (back - op.z).amax() / op.z.amax();
     eprintln!("max event-time difference {dt:e}, relative end-state difference {dz:e}");
     // Both runs carry rtol = 1e-12 local errors over ~1e4 steps: 1e-8 bounds their global
@@ -61,13 +74,24 @@ fn stick_and_pure_rolling_at_once() {
     assert!(mode.stick() && mode.pure_rolling(), "{mode:?}");
     let cl = polar.closure(mode, &z0);
     let rates = polar.form.slip_rates(&z0, &polar.field(mode, &z0));
-    assert!(rates[0].abs() < 1e-14 && rates[1].abs() < 1e-14, "{rates:?}");
+    assert!(
+        rates[0].abs() < 1e-14 && rates[1].abs() < 1e-14,
+        "{rates:?}"
+    );
     assert!(cl.t_f.abs() < 1e-14 && cl.f_bt.abs() < 1e-14, "{cl:?}");
     let (_, events) = run(&polar, z0, 3.0, &tight());
     let first = &events[0];
     assert_eq!(first.kind, EventKind::StickEnd, "{:?}", kinds(&events));
     let t_exit = p.t0 / (p.k_phi * omega);
-    assert!((first.t - t_exit).abs() < 1e-12, "stick ended at {} instead of {t_exit}", first.t);
-    assert!((first.z[4] + omega).abs() < 1e-15 && first.z[2].abs() < 1e-12, "{:?}", first.z);
+    assert!(
+        (first.t - t_exit).abs() < 1e-12,
+        "stick ended at {} instead of {t_exit}",
+        first.t
+    );
+    assert!(
+        (first.z[4] + omega).abs() < 1e-15 && first.z[2].abs() < 1e-12,
+        "{:?}",
+        first.z
+    );
     assert!(first.before.pure_rolling(), "{:?}", first.before);
 }

@@ -23,12 +23,27 @@ fn appendix_c_is_valid_and_derives_the_clearance() {
 fn each_rule_names_its_field() {
     let msg = |r: Result<Params, ParamError>| r.unwrap_err().to_string();
     assert_eq!(msg(with(|v| v.m = 0.0)), "parameter `m` = 0 must be > 0");
-    assert_eq!(msg(with(|v| v.k_b = -1.0)), "parameter `k_b` = -1 must be > 0");
+    assert_eq!(
+        msg(with(|v| v.k_b = -1.0)),
+        "parameter `k_b` = -1 must be > 0"
+    );
     assert_eq!(msg(with(|v| v.j = 0.0)), "parameter `J` = 0 must be > 0");
-    assert_eq!(msg(with(|v| v.mu_b = -0.1)), "parameter `mu_b` = -0.1 must be >= 0");
-    assert_eq!(msg(with(|v| v.d = -0.1)), "parameter `D` = -0.1 must be >= 0");
-    assert_eq!(msg(with(|v| v.delta = f64::NAN)), "parameter `delta` = NaN is not a finite number");
-    assert_eq!(msg(with(|v| v.t0 = f64::INFINITY)), "parameter `T0` = inf is not a finite number");
+    assert_eq!(
+        msg(with(|v| v.mu_b = -0.1)),
+        "parameter `mu_b` = -0.1 must be >= 0"
+    );
+    assert_eq!(
+        msg(with(|v| v.d = -0.1)),
+        "parameter `D` = -0.1 must be >= 0"
+    );
+    assert_eq!(
+        msg(with(|v| v.delta = f64::NAN)),
+        "parameter `delta` = NaN is not a finite number"
+    );
+    assert_eq!(
+        msg(with(|v| v.t0 = f64::INFINITY)),
+        "parameter `T0` = inf is not a finite number"
+    );
     assert_eq!(
         msg(with(|v| v.r_b = 2.0)),
         "parameter `R_b` = 2 must exceed `R` = 2: the clearance R_c = R_b - R must be > 0"
@@ -51,13 +66,19 @@ fn zero_damping_and_friction_are_allowed() {
 
 #[test]
 fn shipped_session_loads_with_appendix_c() {
-    let s = session::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml").as_path()).unwrap();
+    let s = session::load(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("sessions/leine2002.yaml")
+            .as_path(),
+    )
+    .unwrap();
     assert_eq!(s.params, Params::leine2002());
     assert_eq!(s, session::Session::leine2002());
 }
 
 fn shipped_text() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml")).unwrap()
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"))
+        .unwrap()
 }
 
 #[test]
@@ -65,7 +86,10 @@ fn yaml_errors_name_the_field_and_line() {
     let path = Path::new("bad.yaml");
     let bad = shipped_text().replace("  k_b: 50.0", "  k_b: -50.0");
     let e = session::parse(&bad, path).unwrap_err().to_string();
-    assert!(e.contains("bad.yaml") && e.contains("`k_b` = -50 must be > 0"), "{e}");
+    assert!(
+        e.contains("bad.yaml") && e.contains("`k_b` = -50 must be > 0"),
+        "{e}"
+    );
     assert!(e.contains("line"), "{e}");
 
     let bad = shipped_text().replace("  mu_b: 0.5", "  mu_b: lots");
@@ -80,9 +104,13 @@ fn yaml_errors_name_the_field_and_line() {
     let e = session::parse(&bad, path).unwrap_err().to_string();
     assert!(e.contains("schema_version 7 is not supported"), "{e}");
 
-    let e = session::parse("params: [1, 2", path).unwrap_err().to_string();
+    let e = session::parse("params: [1, 2", path)
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("bad.yaml"), "{e}");
 
-    let e = session::parse(&shipped_text().replace("omega: 1.0 ", "omega: .nan "), path).unwrap_err().to_string();
+    let e = session::parse(&shipped_text().replace("omega: 1.0 ", "omega: .nan "), path)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("omega = NaN"), "{e}");
 }

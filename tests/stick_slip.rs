@@ -9,7 +9,10 @@ use stickwhirl::dynamics::*;
 use stickwhirl::model::*;
 
 fn model(omega: f64) -> StickSlip {
-    StickSlip { params: Params::leine2002(), omega }
+    StickSlip {
+        params: Params::leine2002(),
+        omega,
+    }
 }
 
 /// Tracks min w along a run from the dense output (64 points per step: the sampling error
@@ -36,10 +39,21 @@ impl Observer<2> for MinSpeed {
 fn cycle(sys: &Filippov<StickSlip, 2>, opts: &Options) -> (SVector<f64, 2>, f64, f64) {
     let (out, _) = run(sys, SVector::from([0.0, 0.5]), 300.0, opts);
     let (_, events) = run(sys, out.z, 30.0, opts);
-    let ends: Vec<_> = events.iter().filter(|e| e.kind == EventKind::StickEnd).collect();
-    assert!(ends.len() >= 3, "the cycle does not stick: {:?}", kinds(&events));
+    let ends: Vec<_> = events
+        .iter()
+        .filter(|e| e.kind == EventKind::StickEnd)
+        .collect();
+    assert!(
+        ends.len() >= 3,
+        "the cycle does not stick: {:?}",
+        kinds(&events)
+    );
     let (a, b) = (ends[1], ends[2]);
-    let mut tracker = MinSpeed { omega: sys.form.omega, from: 0.0, min: f64::INFINITY };
+    let mut tracker = MinSpeed {
+        omega: sys.form.omega,
+        from: 0.0,
+        min: f64::INFINITY,
+    };
     integrate(sys, 0.0, a.z, b.t - a.t, opts, &mut tracker).unwrap();
     (a.z, b.t - a.t, tracker.min)
 }
@@ -51,8 +65,16 @@ fn cycle_at_omega_1_sticks_and_has_multipliers_one_and_zero() {
     let (z0, period, w_min) = cycle(&sys, &opts);
     let (out, events) = run(&sys, z0, period, &opts);
     let ks = kinds(&events);
-    assert!(ks.contains(&EventKind::StickStart), "no stick phase: {ks:?}");
-    assert!((out.z - z0).amax() < 1e-9, "not closed: {:?} vs {:?}", out.z, z0);
+    assert!(
+        ks.contains(&EventKind::StickStart),
+        "no stick phase: {ks:?}"
+    );
+    assert!(
+        (out.z - z0).amax() < 1e-9,
+        "not closed: {:?} vs {:?}",
+        out.z,
+        z0
+    );
     // Multipliers of a 2×2 monodromy matrix: trace = λ1 + λ2, det = λ1 λ2.
     let (tr, det) = (out.phi.trace(), out.phi.determinant());
     eprintln!("period {period}, min w {w_min}, trace {tr}, det {det:e}");
@@ -77,12 +99,20 @@ fn filippov_rule_at_w_zero_holds_at_every_event() {
             match e.kind {
                 EventKind::StickStart => assert!(torque <= p.t0, "stick with |k phi| = {torque}"),
                 EventKind::Crossing => assert!(torque > p.t0, "crossing with |k phi| = {torque}"),
-                EventKind::StickEnd => assert!((torque - p.t0).abs() < 1e-12, "stick end at {torque}"),
+                EventKind::StickEnd => {
+                    assert!((torque - p.t0).abs() < 1e-12, "stick end at {torque}")
+                }
                 k => panic!("unexpected event {k:?}"),
             }
         }
-        let sticks = events.iter().filter(|e| e.kind == EventKind::StickStart).count();
-        eprintln!("omega = {omega}: {} events, {sticks} stick phases in 40 s", events.len());
+        let sticks = events
+            .iter()
+            .filter(|e| e.kind == EventKind::StickStart)
+            .count();
+        eprintln!(
+            "omega = {omega}: {} events, {sticks} stick phases in 40 s",
+            events.len()
+        );
     }
 }
 
@@ -95,7 +125,11 @@ fn cycle_at_omega_2_crosses_without_sticking() {
     let (out, _) = run(&sys, SVector::from([0.0, 0.5]), 300.0, &tight());
     let (_, events) = run(&sys, out.z, 40.0, &tight());
     assert!(events.len() >= 10);
-    assert!(events.iter().all(|e| e.kind == EventKind::Crossing), "{:?}", kinds(&events));
+    assert!(
+        events.iter().all(|e| e.kind == EventKind::Crossing),
+        "{:?}",
+        kinds(&events)
+    );
 }
 
 /// The switch model's stick band |w| < η holds w at ±η instead of 0, which shifts the

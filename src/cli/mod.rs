@@ -37,7 +37,8 @@ pub enum Command {
 /// built-in paper set-up.
 pub fn session(path: Option<&Path>) -> anyhow::Result<Session> {
     match path {
-        Some(p) => session::load(p).with_context(|| "the session could not be opened; check the file named above"),
+        Some(p) => session::load(p)
+            .with_context(|| "the session could not be opened; check the file named above"),
         None if Path::new(session::DEFAULT_SESSION).exists() => {
             Ok(session::load(Path::new(session::DEFAULT_SESSION))?)
         }

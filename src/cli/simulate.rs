@@ -129,7 +129,12 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
     let omega = a.omega.unwrap_or(session.omega);
     check_number("--omega", omega, |v| v >= 0.0, ">= 0")?;
     check_number("--t-end", a.t_end, |v| v > 0.0, "> 0")?;
-    check_number("--rtol", a.rtol, |v| (1e-15..1.0).contains(&v), "in [1e-15, 1)")?;
+    check_number(
+        "--rtol",
+        a.rtol,
+        |v| (1e-15..1.0).contains(&v),
+        "in [1e-15, 1)",
+    )?;
     check_number("--atol", a.atol, |v| v > 0.0, "> 0")?;
     let policy = match a.mode {
         ModeArg::Exact => Policy::Exact,
@@ -159,7 +164,11 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
         omega,
         t_end: a.t_end,
         initial: a.initial.as_deref(),
-        options: Options { rtol: a.rtol, atol: a.atol, ..Options::default() },
+        options: Options {
+            rtol: a.rtol,
+            atol: a.atol,
+            ..Options::default()
+        },
         record,
         csv: Some(&a.csv),
         events: a.events.as_deref(),
@@ -191,7 +200,9 @@ pub fn default_run(session: &Session) -> anyhow::Result<()> {
         progress: true,
     };
     dispatch(&session.params, &spec)?;
-    say!("\nTry `stickwhirl simulate --help` for the command line; `stickwhirl --help` lists the commands.");
+    say!(
+        "\nTry `stickwhirl simulate --help` for the command line; `stickwhirl --help` lists the commands."
+    );
     Ok(())
 }
 
@@ -210,25 +221,39 @@ fn dispatch(p: &Params, s: &RunSpec) -> anyhow::Result<()> {
     });
     match (s.model, coords) {
         (ModelKind::StickSlip, _) => run_form(StickSlip { params, omega }, s, [0.0, 0.0]),
-        (ModelKind::Whirl, Coordinates::Polar) => run_form(WhirlPolar { params, omega }, s, [0.1, 0.0, 0.0]),
+        (ModelKind::Whirl, Coordinates::Polar) => {
+            run_form(WhirlPolar { params, omega }, s, [0.1, 0.0, 0.0])
+        }
         (ModelKind::Whirl, Coordinates::Stationary) => {
             run_form(WhirlStationary { params, omega }, s, [0.1, 0.0, 0.0, 0.0])
         }
         (ModelKind::Full, Coordinates::Polar) => {
             run_form(FullPolar { params, omega }, s, [0.01, 0.0, 0.0, 0.0, 0.0])
         }
-        (ModelKind::Full, Coordinates::Stationary) => {
-            run_form(FullStationary { params, omega }, s, [0.01, 0.0, 0.0, 0.0, 0.0, 0.0])
-        }
+        (ModelKind::Full, Coordinates::Stationary) => run_form(
+            FullStationary { params, omega },
+            s,
+            [0.01, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ),
     }
 }
 
 /// Parse `--initial` against the component names of a form.
-pub fn parse_initial<const N: usize>(text: &str, names: &[&str; N], default: [f64; N]) -> anyhow::Result<SVector<f64, N>> {
+pub fn parse_initial<const N: usize>(
+    text: &str,
+    names: &[&str; N],
+    default: [f64; N],
+) -> anyhow::Result<SVector<f64, N>> {
     let mut z = default;
-    let parts: Vec<&str> = text.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    let parts: Vec<&str> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
     let number = |s: &str| -> anyhow::Result<f64> {
-        let v: f64 = s.parse().map_err(|_| anyhow::anyhow!("--initial: `{s}` is not a number"))?;
+        let v: f64 = s
+            .parse()
+            .map_err(|_| anyhow::anyhow!("--initial: `{s}` is not a number"))?;
         if !v.is_finite() {
             bail!("--initial: `{s}` is not a finite number");
         }
@@ -238,7 +263,11 @@ pub fn parse_initial<const N: usize>(text: &str, names: &[&str; N], default: [f6
         for part in parts {
             let (name, value) = part.split_once('=').expect("checked");
             let Some(i) = names.iter().position(|n| *n == name.trim()) else {
-                bail!("--initial: unknown component `{}`; this form's components are {}", name.trim(), names.join(", "));
+                bail!(
+                    "--initial: unknown component `{}`; this form's components are {}",
+                    name.trim(),
+                    names.join(", ")
+                );
             };
             z[i] = number(value.trim())?;
         }
@@ -255,14 +284,22 @@ pub fn parse_initial<const N: usize>(text: &str, names: &[&str; N], default: [f6
     Ok(SVector::from(z))
 }
 
-fn run_form<F: Form<N>, const N: usize>(form: F, s: &RunSpec, default: [f64; N]) -> anyhow::Result<()> {
+fn run_form<F: Form<N>, const N: usize>(
+    form: F,
+    s: &RunSpec,
+    default: [f64; N],
+) -> anyhow::Result<()> {
     let z0 = match s.initial {
         Some(text) => parse_initial(text, &F::NAMES, default)?,
         None => SVector::from(default),
     };
-    let sys = Filippov { form, policy: s.policy };
+    let sys = Filippov {
+        form,
+        policy: s.policy,
+    };
     let bar = progress_bar(s.progress);
-    let mut rec = Recorder::new(s.record).with_progress(|t| bar.set_position((t / s.t_end * 1000.0) as u64));
+    let mut rec =
+        Recorder::new(s.record).with_progress(|t| bar.set_position((t / s.t_end * 1000.0) as u64));
     let result = integrate(&sys, 0.0, z0, s.t_end, &s.options, &mut rec);
     bar.finish_and_clear();
     let out = result.map_err(|e| explain(e, s))?;
@@ -298,17 +335,31 @@ fn explain(e: IntegrationError, s: &RunSpec) -> anyhow::Error {
 }
 
 fn progress_bar(show: bool) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(1000), if show { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() });
+    let bar = ProgressBar::with_draw_target(
+        Some(1000),
+        if show {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        },
+    );
     bar.set_style(
-        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent}% ({elapsed} elapsed, {eta} left)")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{spinner} simulating [{bar:40}] {percent}% ({elapsed} elapsed, {eta} left)",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     bar
 }
 
-fn write_csv<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, samples: &[(f64, SVector<f64, N>)], path: &Path) -> anyhow::Result<()> {
-    let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+fn write_csv<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    samples: &[(f64, SVector<f64, N>)],
+    path: &Path,
+) -> anyhow::Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
     let mut w = std::io::BufWriter::new(file);
     writeln!(w, "t,{},w,v_rel", F::NAMES.join(","))?;
     for (t, z) in samples {
@@ -316,13 +367,23 @@ fn write_csv<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, samples: &[(f64, 
         for v in z.iter() {
             write!(w, ",{v}")?;
         }
-        writeln!(w, ",{},{}", sys.form.rotor_speed(z), sys.form.slip_velocity(z))?;
+        writeln!(
+            w,
+            ",{},{}",
+            sys.form.rotor_speed(z),
+            sys.form.slip_velocity(z)
+        )?;
     }
-    w.flush().with_context(|| format!("writing {}", path.display()))?;
+    w.flush()
+        .with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }
 
-fn trace<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, samples: &[(f64, SVector<f64, N>)], s: &RunSpec) -> SimulationTrace {
+fn trace<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    samples: &[(f64, SVector<f64, N>)],
+    s: &RunSpec,
+) -> SimulationTrace {
     let f = &sys.form;
     SimulationTrace {
         title: format!("{:?} model, omega = {} rad/s", s.model, s.omega),
@@ -381,10 +442,18 @@ fn named<const N: usize>(names: &[&'static str; N], z: &SVector<f64, N>) -> Name
 }
 
 impl Summary {
-    fn new<F: Form<N>, const N: usize>(s: &RunSpec, z0: &SVector<f64, N>, out: &Outcome<N>, events: &[Event<N>]) -> Summary {
+    fn new<F: Form<N>, const N: usize>(
+        s: &RunSpec,
+        z0: &SVector<f64, N>,
+        out: &Outcome<N>,
+        events: &[Event<N>],
+    ) -> Summary {
         let mut counts = BTreeMap::new();
         for e in events {
-            let key = yaml_serde::to_string(&e.kind).unwrap_or_default().trim().to_string();
+            let key = yaml_serde::to_string(&e.kind)
+                .unwrap_or_default()
+                .trim()
+                .to_string();
             *counts.entry(key).or_insert(0) += 1;
         }
         let coordinates = (s.model != ModelKind::StickSlip).then(|| match F::NAMES[0] {
@@ -427,14 +496,31 @@ impl Summary {
             Policy::Exact => "exact Filippov treatment".to_string(),
             Policy::Switch { eta } => format!("switch model, eta = {eta:e}"),
         };
-        writeln!(out, "simulated the {:?} model{coords} ({policy}) at omega = {} rad/s, t in [0, {}] s", self.model, self.omega, self.t_end)?;
+        writeln!(
+            out,
+            "simulated the {:?} model{coords} ({policy}) at omega = {} rad/s, t in [0, {}] s",
+            self.model, self.omega, self.t_end
+        )?;
         let st = &self.stats;
-        writeln!(out, "  {} steps ({} rejected), {} right-hand-side evaluations, {} events", st.steps, st.rejected, st.rhs_evals, st.events)?;
+        writeln!(
+            out,
+            "  {} steps ({} rejected), {} right-hand-side evaluations, {} events",
+            st.steps, st.rejected, st.rhs_evals, st.events
+        )?;
         if !self.event_counts.is_empty() {
-            let list: Vec<String> = self.event_counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
+            let list: Vec<String> = self
+                .event_counts
+                .iter()
+                .map(|(k, n)| format!("{n} {k}"))
+                .collect();
             writeln!(out, "  events: {}", list.join(", "))?;
         }
-        let state: Vec<String> = self.final_state.0.iter().map(|(k, v)| format!("{k} = {v:.6}")).collect();
+        let state: Vec<String> = self
+            .final_state
+            .0
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.6}"))
+            .collect();
         writeln!(out, "  final state: {}", state.join(", "))?;
         writeln!(out, "  final mode: {}", self.final_mode)?;
         if let Some(last) = self.events.last() {

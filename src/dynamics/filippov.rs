@@ -51,12 +51,18 @@ pub struct Filippov<F, const N: usize> {
 impl<F: Form<N>, const N: usize> Filippov<F, N> {
     /// The exact treatment.
     pub fn exact(form: F) -> Self {
-        Filippov { form, policy: Policy::Exact }
+        Filippov {
+            form,
+            policy: Policy::Exact,
+        }
     }
 
     /// The switch model with band half-width `eta`.
     pub fn switch(form: F, eta: f64) -> Self {
-        Filippov { form, policy: Policy::Switch { eta } }
+        Filippov {
+            form,
+            policy: Policy::Switch { eta },
+        }
     }
 
     fn eta(&self) -> f64 {
@@ -86,7 +92,11 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
     /// The friction values of a mode at a state, solving the sliding closures.
     pub fn closure<D: Scalar>(&self, mode: Mode, z: &SVector<D, N>) -> Closure<D> {
         let p = self.form.params();
-        let mut cl = Closure { contact: mode.in_contact(), t_f: D::zero(), f_bt: D::zero() };
+        let mut cl = Closure {
+            contact: mode.in_contact(),
+            t_f: D::zero(),
+            f_bt: D::zero(),
+        };
         let mut sticking = [false; 2];
         if let Some(f) = mode.bit {
             match f {
@@ -113,7 +123,12 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
 
     /// Solve for the sticking friction values: (ẇ, v̇_rel) = g0 + W λ is affine in the
     /// friction values, so W is read off two unit perturbations and W λ = −g0 solved.
-    fn solve_sticking<D: Scalar>(&self, z: &SVector<D, N>, cl: &mut Closure<D>, sticking: [bool; 2]) {
+    fn solve_sticking<D: Scalar>(
+        &self,
+        z: &SVector<D, N>,
+        cl: &mut Closure<D>,
+        sticking: [bool; 2],
+    ) {
         let rates = |c: &Closure<D>| self.form.slip_rates(z, &self.form.derivative(z, c));
         let g0 = rates(cl);
         let column = |i: usize| {
@@ -149,9 +164,10 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
         let mut friction = |contact, f: Friction| {
             let kinds: &[SurfaceKind] = match f {
                 Friction::Slipping(_) => &[SurfaceKind::SlipZero],
-                Friction::Sticking => {
-                    &[SurfaceKind::StickLimit(Sign::Pos), SurfaceKind::StickLimit(Sign::Neg)]
-                }
+                Friction::Sticking => &[
+                    SurfaceKind::StickLimit(Sign::Pos),
+                    SurfaceKind::StickLimit(Sign::Neg),
+                ],
                 Friction::Saturated(_) => &[SurfaceKind::BandEdge, SurfaceKind::Unsaturate],
             };
             for &kind in kinds {
@@ -165,7 +181,10 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
             if let Wall::Contact(f) = w {
                 friction(ContactId::Wall, f);
             }
-            out.push(Surface { contact: ContactId::Wall, kind: SurfaceKind::Gap });
+            out.push(Surface {
+                contact: ContactId::Wall,
+                kind: SurfaceKind::Gap,
+            });
         }
         out
     }
@@ -356,7 +375,11 @@ impl Free {
         if self.items.contains(&Some(c)) {
             return;
         }
-        let slot = self.items.iter_mut().find(|s| s.is_none()).expect("two contacts at most");
+        let slot = self
+            .items
+            .iter_mut()
+            .find(|s| s.is_none())
+            .expect("two contacts at most");
         *slot = Some(c);
     }
     fn as_slice(&self) -> &[ContactId] {

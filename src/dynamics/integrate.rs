@@ -36,20 +36,35 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { rtol: 1e-10, atol: 1e-12, h_max: 0.25, variational: true, max_steps: 50_000_000 }
+        Options {
+            rtol: 1e-10,
+            atol: 1e-12,
+            h_max: 0.25,
+            variational: true,
+            max_steps: 50_000_000,
+        }
     }
 }
 
 impl Options {
     fn validate(&self) -> Result<(), IntegrationError> {
-        let bad = |what: &str, v: f64| IntegrationError::BadOptions(format!("{what} = {v} must be a finite number > 0"));
-        for (what, v) in [("rtol", self.rtol), ("atol", self.atol), ("h_max", self.h_max)] {
+        let bad = |what: &str, v: f64| {
+            IntegrationError::BadOptions(format!("{what} = {v} must be a finite number > 0"))
+        };
+        for (what, v) in [
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("h_max", self.h_max),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(what, v));
             }
         }
         if self.rtol < 1e-15 {
-            return Err(IntegrationError::BadOptions(format!("rtol = {} is below what f64 can resolve (1e-15)", self.rtol)));
+            return Err(IntegrationError::BadOptions(format!(
+                "rtol = {} is below what f64 can resolve (1e-15)",
+                self.rtol
+            )));
         }
         Ok(())
     }
@@ -160,8 +175,16 @@ struct Watch {
 }
 
 impl Watch {
-    fn new<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, mode: Mode, z: &SVector<f64, N>) -> Watch {
-        let mut w = Watch { surfaces: [None; 6], start: [0.0; 6], armed: [false; 6] };
+    fn new<F: Form<N>, const N: usize>(
+        sys: &Filippov<F, N>,
+        mode: Mode,
+        z: &SVector<f64, N>,
+    ) -> Watch {
+        let mut w = Watch {
+            surfaces: [None; 6],
+            start: [0.0; 6],
+            armed: [false; 6],
+        };
         for (i, &s) in sys.surfaces(mode).as_slice().iter().enumerate() {
             w.surfaces[i] = Some(s);
             w.start[i] = sys.surface_value(mode, s, z);
@@ -170,7 +193,12 @@ impl Watch {
         w
     }
 
-    fn advance<F: Form<N>, const N: usize>(&mut self, sys: &Filippov<F, N>, mode: Mode, z: &SVector<f64, N>) {
+    fn advance<F: Form<N>, const N: usize>(
+        &mut self,
+        sys: &Filippov<F, N>,
+        mode: Mode,
+        z: &SVector<f64, N>,
+    ) {
         for i in 0..6 {
             if let Some(s) = self.surfaces[i] {
                 self.start[i] = sys.surface_value(mode, s, z);
@@ -191,15 +219,30 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
 ) -> Result<Outcome<N>, IntegrationError> {
     opts.validate()?;
     if !z0.iter().all(|v| v.is_finite()) || !t0.is_finite() || !t_end.is_finite() {
-        return Err(IntegrationError::BadInitial(format!("t0 = {t0}, t_end = {t_end}, z0 = {:?}", z0.as_slice())));
+        return Err(IntegrationError::BadInitial(format!(
+            "t0 = {t0}, t_end = {t_end}, z0 = {:?}",
+            z0.as_slice()
+        )));
     }
     let mut z = z0;
     let mut mode = sys.initial_mode(&z);
     sys.project_initial(mode, &mut z);
-    sys.form.check_domain(&z).map_err(|reason| IntegrationError::Domain { t: t0, reason })?;
+    sys.form
+        .check_domain(&z)
+        .map_err(|reason| IntegrationError::Domain { t: t0, reason })?;
     let mut phi = SMatrix::<f64, N, N>::identity();
     let mut stats = Stats::default();
-    mode = switch_modes(sys, mode, None, t0, &mut z, &mut phi, &mut stats, obs, opts.variational)?;
+    mode = switch_modes(
+        sys,
+        mode,
+        None,
+        t0,
+        &mut z,
+        &mut phi,
+        &mut stats,
+        obs,
+        opts.variational,
+    )?;
     let mut rk = Dp5::<N>::default();
     let mut watch = Watch::new(sys, mode, &z);
     let mut t = t0;
@@ -212,7 +255,10 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             return Err(IntegrationError::Cancelled { t });
         }
         if stats.steps >= opts.max_steps {
-            return Err(IntegrationError::MaxSteps { t, steps: stats.steps });
+            return Err(IntegrationError::MaxSteps {
+                t,
+                steps: stats.steps,
+            });
         }
         let last = t + h >= t_end - 1e-14 * t_end.abs().max(1.0);
         if last {
@@ -220,18 +266,35 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
         }
         rk.prepare(sys, mode, &z, var.then_some(&phi));
         let (z1, phi1) = rk.step(sys, mode, &z, var.then_some(&phi), h);
-        let err = rk.error_norm(h, (&z, &z1), var.then_some((&phi, &phi1)), opts.rtol, opts.atol);
+        let err = rk.error_norm(
+            h,
+            (&z, &z1),
+            var.then_some((&phi, &phi1)),
+            opts.rtol,
+            opts.atol,
+        );
 
-        if !(err <= 1.0) {
+        if err.is_nan() || err > 1.0 {
             stats.rejected += 1;
-            let shrink = if err.is_finite() { (0.9 * err.powf(-0.2)).max(0.2) } else { 0.25 };
+            let shrink = if err.is_finite() {
+                (0.9 * err.powf(-0.2)).max(0.2)
+            } else {
+                0.25
+            };
             h *= shrink;
             last_rejected = true;
             if h < 1e-14 * t.abs().max(1.0) {
                 return Err(if err.is_finite() {
-                    IntegrationError::StepTooSmall { t, h, mode: mode.describe() }
+                    IntegrationError::StepTooSmall {
+                        t,
+                        h,
+                        mode: mode.describe(),
+                    }
                 } else {
-                    IntegrationError::NonFinite { t, mode: mode.describe() }
+                    IntegrationError::NonFinite {
+                        t,
+                        mode: mode.describe(),
+                    }
                 });
             }
             continue;
@@ -239,34 +302,77 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
 
         if let Some((i, theta)) = first_crossing(sys, mode, &watch, &rk, (&z, &z1), h) {
             let surface = watch.surfaces[i].expect("watched surface");
-            let (theta, ze, phie) = refine(sys, mode, surface, &mut rk, (&z, &z1), var.then_some(&phi), h, theta);
+            let (theta, ze, phie) = refine(
+                sys,
+                mode,
+                surface,
+                &mut rk,
+                (&z, &z1),
+                var.then_some(&phi),
+                h,
+                theta,
+            );
             let te = t + theta * h;
             stats.steps += 1;
-            obs.on_step(&StepView { t0: t, t1: te, z0: &z, z1: &ze, mode, stepper: &rk });
+            obs.on_step(&StepView {
+                t0: t,
+                t1: te,
+                z0: &z,
+                z1: &ze,
+                mode,
+                stepper: &rk,
+            });
             t = te;
             z = ze;
             phi = phie;
-            mode = switch_modes(sys, mode, Some(surface), t, &mut z, &mut phi, &mut stats, obs, var)?;
+            mode = switch_modes(
+                sys,
+                mode,
+                Some(surface),
+                t,
+                &mut z,
+                &mut phi,
+                &mut stats,
+                obs,
+                var,
+            )?;
             watch = Watch::new(sys, mode, &z);
             rk.fsal = false;
-            sys.form.check_domain(&z).map_err(|reason| IntegrationError::Domain { t, reason })?;
+            sys.form
+                .check_domain(&z)
+                .map_err(|reason| IntegrationError::Domain { t, reason })?;
             continue;
         }
 
         stats.steps += 1;
-        obs.on_step(&StepView { t0: t, t1: t + h, z0: &z, z1: &z1, mode, stepper: &rk });
+        obs.on_step(&StepView {
+            t0: t,
+            t1: t + h,
+            z0: &z,
+            z1: &z1,
+            mode,
+            stepper: &rk,
+        });
         t = if last { t_end } else { t + h };
         z = z1;
         phi = phi1;
         rk.accept();
         watch.advance(sys, mode, &z);
-        sys.form.check_domain(&z).map_err(|reason| IntegrationError::Domain { t, reason })?;
+        sys.form
+            .check_domain(&z)
+            .map_err(|reason| IntegrationError::Domain { t, reason })?;
         let grow = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
         h = (h * if last_rejected { grow.min(1.0) } else { grow }).min(opts.h_max);
         last_rejected = false;
     }
     stats.rhs_evals += rk.evals;
-    Ok(Outcome { t, z, phi, mode, stats })
+    Ok(Outcome {
+        t,
+        z,
+        phi,
+        mode,
+        stats,
+    })
 }
 
 /// A first step of about 1 % of the scale over which the solution changes (Hairer's
@@ -282,7 +388,11 @@ fn initial_step<F: Form<N>, const N: usize>(
     let sc = |i: usize| opts.atol + opts.rtol * z[i].abs();
     let d0 = (0..N).map(|i| (z[i] / sc(i)).powi(2)).sum::<f64>().sqrt();
     let d1 = (0..N).map(|i| (f[i] / sc(i)).powi(2)).sum::<f64>().sqrt();
-    let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    let h = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
     h.min(opts.h_max).min(span.abs()).max(1e-12)
 }
 
@@ -300,9 +410,15 @@ fn first_crossing<F: Form<N>, const N: usize>(
     const NODES: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
     let mut best: Option<(usize, f64)> = None;
     for i in 0..6 {
-        let (Some(s), true) = (watch.surfaces[i], watch.armed[i]) else { continue };
+        let (Some(s), true) = (watch.surfaces[i], watch.armed[i]) else {
+            continue;
+        };
         let value = |theta: f64| {
-            let z = if theta == 1.0 { *z1 } else { rk.dense(z0, z1, h, theta) };
+            let z = if theta == 1.0 {
+                *z1
+            } else {
+                rk.dense(z0, z1, h, theta)
+            };
             sys.surface_value(mode, s, &z)
         };
         let (mut a, mut va) = (0.0, watch.start[i]);
@@ -342,25 +458,39 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
     const MAX_AT_ONCE: usize = 8;
     let mut pending = first.or_else(|| leaving(sys, mode, z));
     for _ in 0..MAX_AT_ONCE {
-        let Some(surface) = pending else { return Ok(mode) };
+        let Some(surface) = pending else {
+            return Ok(mode);
+        };
         let next = sys.transition(mode, surface, z);
         let f_minus = sys.field(mode, z);
         let normal = surface_gradient(sys, mode, surface, z);
         sys.project(mode, next, z);
         let f_plus = sys.field(next, z);
         stats.rhs_evals += 2;
-        let s = saltation_matrix(&f_minus, &f_plus, &normal).map_err(|source| IntegrationError::Saltation { t, source })?;
+        let s = saltation_matrix(&f_minus, &f_plus, &normal)
+            .map_err(|source| IntegrationError::Saltation { t, source })?;
         if var {
             *phi = s * *phi;
         }
         for kind in event_kinds(&mode, &next) {
             stats.events += 1;
-            obs.on_event(&Event { t, kind, boundary: surface.boundary(), z: *z, before: mode, after: next, saltation: s });
+            obs.on_event(&Event {
+                t,
+                kind,
+                boundary: surface.boundary(),
+                z: *z,
+                before: mode,
+                after: next,
+                saltation: s,
+            });
         }
         mode = next;
         pending = leaving(sys, mode, z);
     }
-    Err(IntegrationError::Zeno { t, count: MAX_AT_ONCE })
+    Err(IntegrationError::Zeno {
+        t,
+        count: MAX_AT_ONCE,
+    })
 }
 
 /// A surface of `mode` that the state is on or past (h ≤ 0) and moving out through
@@ -370,7 +500,11 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
 /// sliding exit the new slip surface is left tangentially (dh/dt = 0 exactly, its sign then
 /// rounding noise), so dh/dt must be clearly negative: below −1e-9 |∇h| |f|, far above
 /// rounding (1e-16 relative) and far below any genuine exit rate.
-fn leaving<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, mode: Mode, z: &SVector<f64, N>) -> Option<Surface> {
+fn leaving<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    mode: Mode,
+    z: &SVector<f64, N>,
+) -> Option<Surface> {
     sys.surfaces(mode).as_slice().iter().copied().find(|&s| {
         if sys.surface_value(mode, s, z) > 0.0 {
             return false;
@@ -387,6 +521,9 @@ pub fn surface_gradient<F: Form<N>, const N: usize>(
     s: Surface,
     z: &SVector<f64, N>,
 ) -> SVector<f64, N> {
-    let (_, g) = jacobian(|zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([sys.surface_value(mode, s, &zd)]), z);
+    let (_, g) = jacobian(
+        |zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([sys.surface_value(mode, s, &zd)]),
+        z,
+    );
     g.transpose()
 }

@@ -16,7 +16,11 @@ use nalgebra::{SMatrix, SVector};
 
 /// A root of `f` in [a, b] given f(a) > 0 ≥ f(b), by the Illinois variant of regula falsi.
 /// Returns a point at or just past the root (where f ≤ 0 if the iteration ended there).
-pub fn bracket_root(f: &impl Fn(f64) -> f64, (mut a, mut fa): (f64, f64), (mut b, mut fb): (f64, f64)) -> f64 {
+pub fn bracket_root(
+    f: &impl Fn(f64) -> f64,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+) -> f64 {
     let mut side = 0i8;
     for _ in 0..80 {
         if fb == 0.0 || b - a <= 1e-14 * b.abs().max(1e-3) {
@@ -76,5 +80,5 @@ pub fn refine<F: Form<N>, const N: usize>(
             break;
         }
     }
-    (theta, z, phi.into())
+    (theta, z, phi)
 }

@@ -17,6 +17,8 @@ pub mod rk;
 pub mod saltation;
 
 pub use filippov::{Filippov, Policy};
-pub use integrate::{Event, IntegrationError, NoObserver, Observer, Options, Outcome, Stats, StepView, integrate};
+pub use integrate::{
+    Event, IntegrationError, NoObserver, Observer, Options, Outcome, Stats, StepView, integrate,
+};
 pub use mode::{Boundary, ContactId, EventKind, Friction, Mode, Wall};
 pub use record::{Record, Recorder};

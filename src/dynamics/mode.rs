@@ -152,8 +152,14 @@ pub struct Surfaces {
 
 impl Surfaces {
     pub(crate) fn new() -> Self {
-        let s = Surface { contact: ContactId::Bit, kind: SurfaceKind::Gap };
-        Surfaces { items: [s; 6], len: 0 }
+        let s = Surface {
+            contact: ContactId::Bit,
+            kind: SurfaceKind::Gap,
+        };
+        Surfaces {
+            items: [s; 6],
+            len: 0,
+        }
     }
     pub(crate) fn push(&mut self, s: Surface) {
         self.items[self.len] = s;
@@ -214,7 +220,12 @@ pub enum EventKind {
 pub fn event_kinds(old: &Mode, new: &Mode) -> impl Iterator<Item = EventKind> {
     use EventKind::*;
     use Friction::*;
-    fn friction_change(a: Friction, b: Friction, start: EventKind, end: EventKind) -> Option<EventKind> {
+    fn friction_change(
+        a: Friction,
+        b: Friction,
+        start: EventKind,
+        end: EventKind,
+    ) -> Option<EventKind> {
         match (a, b) {
             (Slipping(s), Slipping(t)) if s != t => Some(Crossing),
             (x, Sticking) if x != Sticking => Some(start),

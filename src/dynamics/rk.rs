@@ -18,9 +18,30 @@ const A: [[f64; 6]; 7] = [
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
 ];
 /// b − b̂: the difference of the 5th- and 4th-order weights (the error estimate).
 const E: [f64; 7] = [
@@ -65,7 +86,12 @@ pub struct Dp5<const N: usize> {
 
 impl<const N: usize> Default for Dp5<N> {
     fn default() -> Self {
-        Dp5 { kz: [SVector::zeros(); 7], kp: [SMatrix::zeros(); 7], fsal: false, evals: 0 }
+        Dp5 {
+            kz: [SVector::zeros(); 7],
+            kp: [SMatrix::zeros(); 7],
+            fsal: false,
+            evals: 0,
+        }
     }
 }
 
@@ -126,18 +152,18 @@ impl<const N: usize> Dp5<N> {
         debug_assert!(self.fsal, "prepare() before step()");
         let mut zi = *z;
         let mut pi = SMatrix::<f64, N, N>::zeros();
-        for i in 1..7 {
+        for (i, row) in A.iter().enumerate().skip(1) {
             zi = *z;
-            for j in 0..i {
-                if A[i][j] != 0.0 {
-                    zi += self.kz[j] * (h * A[i][j]);
+            for (k, &a) in self.kz.iter().zip(&row[..i]) {
+                if a != 0.0 {
+                    zi += k * (h * a);
                 }
             }
             let stage_phi = phi.map(|phi| {
                 pi = *phi;
-                for j in 0..i {
-                    if A[i][j] != 0.0 {
-                        pi += self.kp[j] * (h * A[i][j]);
+                for (k, &a) in self.kp.iter().zip(&row[..i]) {
+                    if a != 0.0 {
+                        pi += k * (h * a);
                     }
                 }
                 pi
@@ -189,7 +215,13 @@ impl<const N: usize> Dp5<N> {
     }
 
     /// Dense output of the state at θ ∈ [0, 1] of the last step (z0 → z1, size h).
-    pub fn dense(&self, z0: &SVector<f64, N>, z1: &SVector<f64, N>, h: f64, theta: f64) -> SVector<f64, N> {
+    pub fn dense(
+        &self,
+        z0: &SVector<f64, N>,
+        z1: &SVector<f64, N>,
+        h: f64,
+        theta: f64,
+    ) -> SVector<f64, N> {
         let k = &self.kz;
         let r2 = z1 - z0;
         let r3 = k[0] * h - r2;

@@ -33,7 +33,10 @@ pub fn saltation_matrix<const N: usize>(
         return Ok(SMatrix::identity());
     }
     if normal_speed == 0.0 || !normal_speed.is_finite() {
-        return Err(SaltationError::Grazing { normal_speed, jump: jump_norm });
+        return Err(SaltationError::Grazing {
+            normal_speed,
+            jump: jump_norm,
+        });
     }
     Ok(SMatrix::identity() + jump * normal.transpose() / normal_speed)
 }

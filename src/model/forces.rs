@@ -79,13 +79,7 @@ pub fn contact_torque<D: Scalar>(p: &Params, f_bt: D) -> D {
 
 /// Lateral accelerations (r̈, Ω̇) of the polar form (9.1), with rotor speed w, normal force
 /// F_bN and tangential force F_bT given.
-pub fn lateral_polar<D: Scalar>(
-    p: &Params,
-    [r, rd, om]: [D; 3],
-    w: D,
-    f_bn: D,
-    f_bt: D,
-) -> (D, D) {
+pub fn lateral_polar<D: Scalar>(p: &Params, [r, rd, om]: [D; 3], w: D, f_bn: D, f_bt: D) -> (D, D) {
     let r2 = r * r;
     let damp = psi2(p, r2) + p.c + p.d;
     let stiff = psi1(p, r2) + p.k - w * w * (p.m_f / 4.0) + w * om * p.m_f;
@@ -128,7 +122,12 @@ pub fn lateral_stationary<D: Scalar>(
 }
 
 /// Fluid force (F_fx, F_fy) of (5.1) with ω replaced by the rotor speed w (6.7).
-pub fn fluid_force_xy<D: Scalar>(p: &Params, [x, y, xd, yd]: [D; 4], [xdd, ydd]: [D; 2], w: D) -> (D, D) {
+pub fn fluid_force_xy<D: Scalar>(
+    p: &Params,
+    [x, y, xd, yd]: [D; 4],
+    [xdd, ydd]: [D; 2],
+    w: D,
+) -> (D, D) {
     let r2 = x * x + y * y;
     let damp = psi2(p, r2) + p.d;
     let stiff = w * w * (p.m_f / 4.0) - psi1(p, r2);

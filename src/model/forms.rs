@@ -16,8 +16,8 @@
 //! values; `dynamics` does the rest. The polar forms are singular at r = 0 (α undefined):
 //! use a stationary form wherever r = 0 is visited (the pure stick-slip branch P1).
 
-use super::forces::{self, Scalar};
 use super::Params;
+use super::forces::{self, Scalar};
 use nalgebra::SVector;
 
 /// The friction values and contact flag with which a form evaluates its vector field.
@@ -95,6 +95,8 @@ pub trait Form<const N: usize>: Sync {
     }
     /// A state of this form from stationary-form values (x, y, ẋ, ẏ, φ, φ̇); components the
     /// form lacks are dropped. Used to start every form from the same physical state.
+    /// (A method, not a constructor: a form's coordinates are its own business.)
+    #[allow(clippy::wrong_self_convention)]
     fn from_stationary(&self, s: &[f64; 6]) -> SVector<f64, N>;
     /// The stationary-form values (x, y, ẋ, ẏ, φ, φ̇) of a state, with α = `alpha` for
     /// polar forms (their state does not carry α).
@@ -102,7 +104,17 @@ pub trait Form<const N: usize>: Sync {
 }
 
 fn normal_force<D: Scalar>(p: &Params, r: D, contact: bool) -> D {
-    if contact { forces::normal_force(p, r) } else { D::zero() }
+    if contact {
+        forces::normal_force(p, r)
+    } else {
+        D::zero()
+    }
+}
+
+/// F_bT as applied: there is no wall force of either kind out of contact, whatever the
+/// closure holds (so that both forms treat a stray value alike).
+fn tangential_force<D: Scalar>(cl: &Closure<D>) -> D {
+    if cl.contact { cl.f_bt } else { D::zero() }
 }
 
 macro_rules! form_common {
@@ -125,12 +137,18 @@ pub struct StickSlip {
 
 impl Form<2> for StickSlip {
     const NAMES: [&'static str; 2] = ["phi", "phidot"];
-    const CONTACTS: Contacts = Contacts { bit: true, wall: false };
+    const CONTACTS: Contacts = Contacts {
+        bit: true,
+        wall: false,
+    };
     form_common!();
 
     fn derivative<D: Scalar>(&self, z: &SVector<D, 2>, cl: &Closure<D>) -> SVector<D, 2> {
         let zero = D::zero();
-        SVector::from([z[1], forces::torsion(&self.params, z[0], cl.t_f, zero, zero)])
+        SVector::from([
+            z[1],
+            forces::torsion(&self.params, z[0], cl.t_f, zero, zero),
+        ])
     }
     fn rotor_speed<D: Scalar>(&self, z: &SVector<D, 2>) -> D {
         z[1] + self.omega
@@ -161,9 +179,9 @@ impl Form<2> for StickSlip {
 
 /// Polar lateral part shared by the Whirl and full polar forms: (ṙ, r̈, Ω̇) and T_b + T_d.
 fn polar_lateral<D: Scalar>(p: &Params, lat: [D; 3], w: D, cl: &Closure<D>) -> ([D; 3], D) {
-    let f_bn = normal_force(p, lat[0], cl.contact);
-    let (r_dd, om_d) = forces::lateral_polar(p, lat, w, f_bn, cl.f_bt);
-    let torque = forces::contact_torque(p, cl.f_bt) + forces::fluid_torque_polar(p, lat, om_d, w);
+    let (f_bn, f_bt) = (normal_force(p, lat[0], cl.contact), tangential_force(cl));
+    let (r_dd, om_d) = forces::lateral_polar(p, lat, w, f_bn, f_bt);
+    let torque = forces::contact_torque(p, f_bt) + forces::fluid_torque_polar(p, lat, om_d, w);
     ([lat[1], r_dd, om_d], torque)
 }
 
@@ -201,7 +219,10 @@ pub struct WhirlPolar {
 
 impl Form<3> for WhirlPolar {
     const NAMES: [&'static str; 3] = ["r", "rdot", "Omega"];
-    const CONTACTS: Contacts = Contacts { bit: false, wall: true };
+    const CONTACTS: Contacts = Contacts {
+        bit: false,
+        wall: true,
+    };
     form_common!();
 
     fn derivative<D: Scalar>(&self, z: &SVector<D, 3>, cl: &Closure<D>) -> SVector<D, 3> {
@@ -242,7 +263,10 @@ pub struct FullPolar {
 
 impl Form<5> for FullPolar {
     const NAMES: [&'static str; 5] = ["r", "rdot", "Omega", "phi", "phidot"];
-    const CONTACTS: Contacts = Contacts { bit: true, wall: true };
+    const CONTACTS: Contacts = Contacts {
+        bit: true,
+        wall: true,
+    };
     form_common!();
 
     fn derivative<D: Scalar>(&self, z: &SVector<D, 5>, cl: &Closure<D>) -> SVector<D, 5> {
@@ -296,7 +320,8 @@ fn stationary_lateral<D: Scalar>(p: &Params, lat: [D; 4], w: D, cl: &Closure<D>)
     };
     let (xdd, ydd) = forces::lateral_stationary(p, lat, w, f_b);
     let f_f = forces::fluid_force_xy(p, lat, [xdd, ydd], w);
-    let torque = forces::contact_torque(p, cl.f_bt) + forces::fluid_torque_xy(x, y, f_f);
+    let torque =
+        forces::contact_torque(p, tangential_force(cl)) + forces::fluid_torque_xy(x, y, f_f);
     ([xd, yd, xdd, ydd], torque)
 }
 
@@ -306,7 +331,12 @@ fn stationary_slip_velocity<D: Scalar>(p: &Params, [x, y, xd, yd]: [D; 4], w: D)
 }
 
 /// v̇_rel = (x ÿ − y ẍ)/r − (x ẏ − y ẋ) ṙ / r² + ẇ R, ṙ = (x ẋ + y ẏ)/r.
-fn stationary_slip_rate<D: Scalar>(p: &Params, [x, y, xd, yd]: [D; 4], [xdd, ydd]: [D; 2], w_d: D) -> D {
+fn stationary_slip_rate<D: Scalar>(
+    p: &Params,
+    [x, y, xd, yd]: [D; 4],
+    [xdd, ydd]: [D; 2],
+    w_d: D,
+) -> D {
     let r2 = x * x + y * y;
     let r = r2.sqrt();
     let rd = (x * xd + y * yd) / r;
@@ -322,7 +352,10 @@ pub struct WhirlStationary {
 
 impl Form<4> for WhirlStationary {
     const NAMES: [&'static str; 4] = ["x", "y", "xdot", "ydot"];
-    const CONTACTS: Contacts = Contacts { bit: false, wall: true };
+    const CONTACTS: Contacts = Contacts {
+        bit: false,
+        wall: true,
+    };
     form_common!();
 
     fn derivative<D: Scalar>(&self, z: &SVector<D, 4>, cl: &Closure<D>) -> SVector<D, 4> {
@@ -340,7 +373,10 @@ impl Form<4> for WhirlStationary {
     }
     fn slip_rates<D: Scalar>(&self, z: &SVector<D, 4>, zd: &SVector<D, 4>) -> [D; 2] {
         let lat = [z[0], z[1], z[2], z[3]];
-        [D::zero(), stationary_slip_rate(&self.params, lat, [zd[2], zd[3]], D::zero())]
+        [
+            D::zero(),
+            stationary_slip_rate(&self.params, lat, [zd[2], zd[3]], D::zero()),
+        ]
     }
     fn from_stationary(&self, s: &[f64; 6]) -> SVector<f64, 4> {
         SVector::from([s[0], s[1], s[2], s[3]])
@@ -359,7 +395,10 @@ pub struct FullStationary {
 
 impl Form<6> for FullStationary {
     const NAMES: [&'static str; 6] = ["x", "y", "xdot", "ydot", "phi", "phidot"];
-    const CONTACTS: Contacts = Contacts { bit: true, wall: true };
+    const CONTACTS: Contacts = Contacts {
+        bit: true,
+        wall: true,
+    };
     form_common!();
 
     fn derivative<D: Scalar>(&self, z: &SVector<D, 6>, cl: &Closure<D>) -> SVector<D, 6> {
@@ -380,7 +419,10 @@ impl Form<6> for FullStationary {
     }
     fn slip_rates<D: Scalar>(&self, z: &SVector<D, 6>, zd: &SVector<D, 6>) -> [D; 2] {
         let lat = [z[0], z[1], z[2], z[3]];
-        [zd[5], stationary_slip_rate(&self.params, lat, [zd[2], zd[3]], zd[5])]
+        [
+            zd[5],
+            stationary_slip_rate(&self.params, lat, [zd[2], zd[3]], zd[5]),
+        ]
     }
     fn project_stick(&self, z: &mut SVector<f64, 6>) {
         z[5] = -self.omega;

@@ -112,7 +112,9 @@ pub enum ParamError {
         "parameter `R_b` = {r_b} must exceed `R` = {r}: the clearance R_c = R_b - R must be > 0"
     )]
     NoClearance { r: f64, r_b: f64 },
-    #[error("there is no parameter `{field}`; the parameters are m, c, k, m_f, D, R, R_b, k_b, c_b, mu_b, B1, B2, J, k_phi, T0, delta")]
+    #[error(
+        "there is no parameter `{field}`; the parameters are m, c, k, m_f, D, R, R_b, k_b, c_b, mu_b, B1, B2, J, k_phi, T0, delta"
+    )]
     Unknown { field: String },
 }
 

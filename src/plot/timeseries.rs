@@ -18,7 +18,11 @@ pub struct SimulationTrace {
 }
 
 fn range(v: &[f64]) -> std::ops::Range<f64> {
-    let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         return 0.0..1.0;
     }
@@ -28,7 +32,10 @@ fn range(v: &[f64]) -> std::ops::Range<f64> {
 
 /// Write the figure to `path` as SVG.
 pub fn simulation_svg(trace: &SimulationTrace, path: &Path) -> Result<(), PlotError> {
-    draw(trace, path).map_err(|e| PlotError { path: path.to_owned(), message: e.to_string() })
+    draw(trace, path).map_err(|e| PlotError {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
 }
 
 fn draw(tr: &SimulationTrace, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
@@ -44,8 +51,14 @@ fn draw(tr: &SimulationTrace, path: &Path) -> Result<(), Box<dyn std::error::Err
         .x_label_area_size(35)
         .y_label_area_size(55)
         .build_cartesian_2d(tr_range.clone(), range(&tr.w))?;
-    c.configure_mesh().x_desc("t [s]").y_desc("w = dϕ/dt [rad/s]").draw()?;
-    c.draw_series(LineSeries::new(tr.t.iter().copied().zip(tr.w.iter().copied()), &BLUE))?;
+    c.configure_mesh()
+        .x_desc("t [s]")
+        .y_desc("w = dϕ/dt [rad/s]")
+        .draw()?;
+    c.draw_series(LineSeries::new(
+        tr.t.iter().copied().zip(tr.w.iter().copied()),
+        &BLUE,
+    ))?;
 
     let mut r_vals = tr.r.clone();
     r_vals.push(0.0);
@@ -56,14 +69,20 @@ fn draw(tr: &SimulationTrace, path: &Path) -> Result<(), Box<dyn std::error::Err
         .y_label_area_size(55)
         .build_cartesian_2d(tr_range.clone(), range(&r_vals))?;
     c.configure_mesh().x_desc("t [s]").y_desc("r [m]").draw()?;
-    c.draw_series(LineSeries::new(tr.t.iter().copied().zip(tr.r.iter().copied()), &RED))?
-        .label("r")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    c.draw_series(LineSeries::new(
+        tr.t.iter().copied().zip(tr.r.iter().copied()),
+        &RED,
+    ))?
+    .label("r")
+    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
     let wall = [(tr_range.start, tr.clearance), (tr_range.end, tr.clearance)];
     c.draw_series(LineSeries::new(wall, BLACK.mix(0.5)))?
         .label("R_c (wall)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.5)));
-    c.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.8)).draw()?;
+    c.configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .draw()?;
 
     let mut c = ChartBuilder::on(&right)
         .margin(10)
@@ -71,8 +90,14 @@ fn draw(tr: &SimulationTrace, path: &Path) -> Result<(), Box<dyn std::error::Err
         .x_label_area_size(35)
         .y_label_area_size(55)
         .build_cartesian_2d(range(&tr.phi), range(&tr.w))?;
-    c.configure_mesh().x_desc("twist φ [rad]").y_desc("dϕ/dt [rad/s]").draw()?;
-    c.draw_series(LineSeries::new(tr.phi.iter().copied().zip(tr.w.iter().copied()), &BLUE))?;
+    c.configure_mesh()
+        .x_desc("twist φ [rad]")
+        .y_desc("dϕ/dt [rad/s]")
+        .draw()?;
+    c.draw_series(LineSeries::new(
+        tr.phi.iter().copied().zip(tr.w.iter().copied()),
+        &BLUE,
+    ))?;
     root.present()?;
     Ok(())
 }

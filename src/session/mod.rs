@@ -46,10 +46,19 @@ impl Session {
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
     #[error("cannot read session file {path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
-    Invalid { path: PathBuf, line: Option<usize>, message: String },
-    #[error("{path}: schema_version {found} is not supported (this build reads version {SCHEMA_VERSION})")]
+    Invalid {
+        path: PathBuf,
+        line: Option<usize>,
+        message: String,
+    },
+    #[error(
+        "{path}: schema_version {found} is not supported (this build reads version {SCHEMA_VERSION})"
+    )]
     Version { path: PathBuf, found: u32 },
 }
 
@@ -70,9 +79,18 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
     match version.schema_version {
         Some(SCHEMA_VERSION) => {}
-        Some(found) => return Err(SessionError::Version { path: path.to_owned(), found }),
+        Some(found) => {
+            return Err(SessionError::Version {
+                path: path.to_owned(),
+                found,
+            });
+        }
         None => {
-            return Err(SessionError::Invalid { path: path.to_owned(), line: None, message: "missing field `schema_version`".into() });
+            return Err(SessionError::Invalid {
+                path: path.to_owned(),
+                line: None,
+                message: "missing field `schema_version`".into(),
+            });
         }
     }
     let session: Session = yaml_serde::from_str(text).map_err(invalid)?;
@@ -88,6 +106,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
 
 /// Read a session file.
 pub fn load(path: &Path) -> Result<Session, SessionError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SessionError::Io { path: path.to_owned(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SessionError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
     parse(&text, path)
 }

@@ -8,7 +8,11 @@ use stickwhirl::model::*;
 /// Tight tolerances for finite-difference checks of Φ: the flow map's numerical noise
 /// (about the tolerance) divided by the difference step must stay far below 1e-6.
 pub fn tight() -> Options {
-    Options { rtol: 1e-12, atol: 1e-14, ..Options::default() }
+    Options {
+        rtol: 1e-12,
+        atol: 1e-14,
+        ..Options::default()
+    }
 }
 
 /// Run and keep the events.
@@ -48,15 +52,26 @@ pub fn flow_jacobian_fd<F: Form<N>, const N: usize>(
         zm[c] -= eps;
         let (op, ep) = run(sys, zp, t_end, opts);
         let (om, em) = run(sys, zm, t_end, opts);
-        assert_eq!(kinds(&ep), reference, "event sequence changed under +perturbation of z[{c}]");
-        assert_eq!(kinds(&em), reference, "event sequence changed under -perturbation of z[{c}]");
+        assert_eq!(
+            kinds(&ep),
+            reference,
+            "event sequence changed under +perturbation of z[{c}]"
+        );
+        assert_eq!(
+            kinds(&em),
+            reference,
+            "event sequence changed under -perturbation of z[{c}]"
+        );
         j.set_column(c, &((op.z - om.z) / (2.0 * eps)));
     }
     j
 }
 
 /// max |A − B| / max(1, max |B|).
-pub fn rel_diff<const N: usize, const M: usize>(a: &SMatrix<f64, N, M>, b: &SMatrix<f64, N, M>) -> f64 {
+pub fn rel_diff<const N: usize, const M: usize>(
+    a: &SMatrix<f64, N, M>,
+    b: &SMatrix<f64, N, M>,
+) -> f64 {
     (a - b).amax() / b.amax().max(1.0)
 }
 
@@ -73,11 +88,17 @@ pub fn check_fundamental<F: Form<N>, const N: usize>(
     let ks = kinds(&events);
     let mut it = ks.iter();
     for e in expect {
-        assert!(it.any(|k| k == e), "expected {e:?} in the event sequence {ks:?}");
+        assert!(
+            it.any(|k| k == e),
+            "expected {e:?} in the event sequence {ks:?}"
+        );
     }
     let fd = flow_jacobian_fd(sys, z0, t_end, &opts, 1e-5);
     let d = rel_diff(&out.phi, &fd);
-    eprintln!("events {ks:?}\nPhi = {}\nFD = {}\nrelative difference {d:e}", out.phi, fd);
+    eprintln!(
+        "events {ks:?}\nPhi = {}\nFD = {}\nrelative difference {d:e}",
+        out.phi, fd
+    );
     d
 }
 
