@@ -162,3 +162,26 @@ fn switch_model_converges_at_first_order_in_eta() {
         assert!((order_w - 1.0).abs() < 0.1, "min w order {order_w}");
     }
 }
+
+/// No chattering: where the cycle reaches w = 0 from below with the spring torque inside
+/// [−T_0, T_0], it sticks for one unbroken phase (stick start, then stick end a finite
+/// time later), never a zig-zag of crossings; one period has exactly three events.
+#[test]
+fn stick_phases_are_unbroken() {
+    let sys = Filippov::exact(model(1.0));
+    let (z0, period, _) = cycle(&sys, &tight());
+    let (_, events) = run(&sys, z0, 5.5 * period, &tight());
+    let ks = kinds(&events);
+    for pair in events.windows(2) {
+        if pair[0].kind == EventKind::StickStart {
+            assert_eq!(pair[1].kind, EventKind::StickEnd, "{ks:?}");
+            assert!(
+                pair[1].t - pair[0].t > 0.1,
+                "stick phase of {}",
+                pair[1].t - pair[0].t
+            );
+        }
+    }
+    // Starting at a stick end: the start itself, then 3 per period.
+    assert_eq!(events.len(), 1 + 3 * 5, "{ks:?}");
+}
