@@ -10,6 +10,7 @@
 //! * [`cli`]: the command line.
 
 pub mod cli;
+pub mod continuation;
 pub mod dynamics;
 pub mod model;
 pub mod plot;

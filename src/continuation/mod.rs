@@ -1,0 +1,14 @@
+//! Continuation of solution branches and detection of their bifurcations — the project's
+//! own, since no crate handles the boundary points of a Filippov system.
+//!
+//! A [`Problem`] is data (residual, Jacobian, spectrum, region of its smooth piece); one
+//! loop, [`continue_branch`], runs them all. Equilibria of a mode are one problem
+//! ([`equilibrium`]).
+
+pub mod equilibrium;
+pub mod palc;
+pub mod problem;
+pub mod spectrum;
+
+pub use palc::{Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason, continue_branch};
+pub use problem::{Problem, Spectrum, SpectrumKind};

@@ -1,0 +1,378 @@
+//! Pseudo-arclength continuation: the project's own, one loop for every [`Problem`].
+//!
+//! The loop reads top to bottom: predict along the tangent; correct by Newton's method on
+//! the bordered system [F; tᵀ(x − x_pred)] = 0; compute the tangent, spectrum and region
+//! at the new point; compare with the previous point (detection is a comparison of two
+//! values); locate what changed by bisection on the step length, re-running the same
+//! corrector from the previous point; record; adapt the step. A branch always ends with a
+//! [`StopReason`].
+
+use super::problem::{Problem, Spectrum};
+use super::spectrum::SpectrumError;
+use nalgebra::{DMatrix, DVector};
+
+/// Settings of one branch, validated at construction.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Settings {
+    /// Initial arclength step.
+    pub ds: f64,
+    pub ds_min: f64,
+    pub ds_max: f64,
+    pub max_steps: usize,
+    /// Parameter window: the branch stops on leaving it.
+    pub lambda_min: f64,
+    pub lambda_max: f64,
+    /// Newton tolerance on |F| and on the update.
+    pub newton_tol: f64,
+    pub newton_max_iter: usize,
+    /// Bisection tolerance on the parameter when locating a detected change.
+    pub locate_tol: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            ds: 0.01,
+            ds_min: 1e-8,
+            ds_max: 0.05,
+            max_steps: 2000,
+            lambda_min: 0.0,
+            lambda_max: 10.0,
+            newton_tol: 1e-11,
+            newton_max_iter: 12,
+            locate_tol: 1e-10,
+        }
+    }
+}
+
+impl Settings {
+    /// Check the invariants ds_min ≤ ds ≤ ds_max, a non-empty window, positive tolerances.
+    pub fn validate(&self) -> Result<(), String> {
+        let ok = self.ds_min > 0.0
+            && self.ds_min <= self.ds.abs()
+            && self.ds.abs() <= self.ds_max
+            && self.lambda_min < self.lambda_max
+            && self.newton_tol > 0.0
+            && self.locate_tol > 0.0
+            && self.newton_max_iter > 0;
+        if ok { Ok(()) } else { Err(format!("invalid continuation settings: {self:?}")) }
+    }
+}
+
+/// One solution on a branch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    pub u: DVector<f64>,
+    pub lambda: f64,
+    pub spectrum: Spectrum,
+    pub region: Vec<f64>,
+    /// Unit tangent (u, λ) at the point, oriented along the branch.
+    pub tangent: DVector<f64>,
+}
+
+/// What a comparison of two consecutive points found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Change {
+    /// The parameter component of the tangent changed sign.
+    Fold,
+    /// det of the bordered Jacobian changed sign without a fold.
+    BranchPoint,
+    /// A complex pair crossed the imaginary axis.
+    Hopf,
+    /// A real eigenvalue crossed zero (seen in the spectrum without a fold or branch test).
+    RealCrossing,
+    /// Region value `i` reached zero: the solution leaves this smooth piece.
+    Boundary(usize),
+}
+
+/// Whether a located point met the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Location {
+    Converged,
+    Guess,
+}
+
+/// A located change: the point on the branch where it happens.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Detection {
+    pub change: Change,
+    pub point: Point,
+    pub location: Location,
+    /// Index of the last recorded point before the change.
+    pub after_index: usize,
+}
+
+/// Why a branch ended.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "reason")]
+pub enum StopReason {
+    MaxSteps,
+    LeftWindow { lambda: f64 },
+    DsMin { lambda: f64 },
+    CorrectorFailed { lambda: f64, message: String },
+    SpectrumFailed { lambda: f64, message: String },
+    /// The solution reached the boundary of the smooth piece (region value `index`).
+    Boundary { index: usize, lambda: f64 },
+    Cancelled,
+}
+
+/// A computed branch.
+#[derive(Clone, Debug)]
+pub struct Branch {
+    pub points: Vec<Point>,
+    pub detections: Vec<Detection>,
+    pub stop: StopReason,
+}
+
+/// Passive observer of a branch run; may ask to stop.
+pub trait Observer {
+    fn on_point(&mut self, _p: &Point) {}
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// No-op observer.
+pub struct Quiet;
+impl Observer for Quiet {}
+
+fn join(u: &DVector<f64>, lambda: f64) -> DVector<f64> {
+    let mut x = DVector::zeros(u.len() + 1);
+    x.rows_mut(0, u.len()).copy_from(u);
+    x[u.len()] = lambda;
+    x
+}
+
+fn split(x: &DVector<f64>) -> (DVector<f64>, f64) {
+    let n = x.len() - 1;
+    (x.rows(0, n).into_owned(), x[n])
+}
+
+/// The bordered matrix [J; tᵀ].
+fn bordered(j: &DMatrix<f64>, t: &DVector<f64>) -> DMatrix<f64> {
+    let n = j.nrows();
+    let mut b = DMatrix::zeros(n + 1, n + 1);
+    b.rows_mut(0, n).copy_from(j);
+    b.row_mut(n).copy_from(&t.transpose());
+    b
+}
+
+/// Unit tangent: solves [J; t_refᵀ] t = e_{n+1}, oriented along `t_ref`.
+pub fn tangent<P: Problem>(p: &P, x: &DVector<f64>, t_ref: &DVector<f64>) -> Option<DVector<f64>> {
+    let (u, l) = split(x);
+    let b = bordered(&p.jacobian(&u, l), t_ref);
+    let mut rhs = DVector::zeros(x.len());
+    rhs[x.len() - 1] = 1.0;
+    let t = b.lu().solve(&rhs)?;
+    let t = t.normalize();
+    Some(if t.dot(t_ref) < 0.0 { -t } else { t })
+}
+
+/// Newton on [F(x); tᵀ(x − x_pred)] = 0. Returns the point and the iteration count.
+fn correct<P: Problem>(p: &P, x_pred: &DVector<f64>, t: &DVector<f64>, s: &Settings) -> Result<(DVector<f64>, usize), String> {
+    let mut x = x_pred.clone();
+    for it in 1..=s.newton_max_iter {
+        let (u, l) = split(&x);
+        let f = p.residual(&u, l);
+        if !f.iter().all(|v| v.is_finite()) {
+            return Err(format!("non-finite residual at lambda = {l}"));
+        }
+        let mut rhs = join(&f, t.dot(&(&x - x_pred)));
+        rhs.neg_mut();
+        let b = bordered(&p.jacobian(&u, l), t);
+        let dx = b.lu().solve(&rhs).ok_or_else(|| format!("singular bordered Jacobian at lambda = {l}"))?;
+        x += &dx;
+        if dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 1e3 * s.newton_tol {
+            return Ok((x, it));
+        }
+    }
+    let (u, l) = split(&x);
+    Err(format!("Newton did not converge in {} iterations at lambda = {l} (|F| = {:e})", s.newton_max_iter, p.residual(&u, l).amax()))
+}
+
+fn make_point<P: Problem>(p: &P, x: DVector<f64>, t: DVector<f64>) -> Result<Point, SpectrumError> {
+    let (u, lambda) = split(&x);
+    let spectrum = p.spectrum(&u, lambda)?;
+    let region = p.region(&u, lambda);
+    Ok(Point { u, lambda, spectrum, region, tangent: t })
+}
+
+/// The sign of det [J; tᵀ] (branch-point test).
+fn bordered_det_sign<P: Problem>(p: &P, pt: &Point) -> f64 {
+    bordered(&p.jacobian(&pt.u, pt.lambda), &pt.tangent).determinant().signum()
+}
+
+/// The real part of the complex eigenvalue pair nearest the imaginary axis (Hopf test);
+/// +∞ when there is no complex pair.
+fn hopf_test(pt: &Point) -> f64 {
+    pt.spectrum
+        .values
+        .iter()
+        .filter(|l| l.im > 1e-8 * l.norm().max(1.0))
+        .map(|l| l.re)
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(f64::INFINITY)
+}
+
+/// The continuous test functions of a point: (fold, branch point, Hopf, real crossing).
+fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 4] {
+    let real_min = pt
+        .spectrum
+        .values
+        .iter()
+        .filter(|l| l.im.abs() <= 1e-8 * l.norm().max(1.0))
+        .map(|l| l.re)
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(f64::INFINITY);
+    [pt.tangent[pt.tangent.len() - 1], bordered_det_sign(p, pt), hopf_test(pt), real_min]
+}
+
+/// Continue a branch from a converged (or nearly converged) start `(u0, λ0)` in the
+/// direction `t0` (a vector in (u, λ) space; only its orientation matters).
+pub fn continue_branch<P: Problem, O: Observer>(
+    p: &P,
+    u0: &DVector<f64>,
+    lambda0: f64,
+    t0: &DVector<f64>,
+    s: &Settings,
+    obs: &mut O,
+) -> Branch {
+    let mut points = Vec::new();
+    let mut detections = Vec::new();
+    let stop = run(p, u0, lambda0, t0, s, obs, &mut points, &mut detections);
+    Branch { points, detections, stop }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run<P: Problem, O: Observer>(
+    p: &P,
+    u0: &DVector<f64>,
+    lambda0: f64,
+    t0: &DVector<f64>,
+    s: &Settings,
+    obs: &mut O,
+    points: &mut Vec<Point>,
+    detections: &mut Vec<Detection>,
+) -> StopReason {
+    if let Err(message) = s.validate() {
+        return StopReason::CorrectorFailed { lambda: lambda0, message };
+    }
+    // First point: correct the start on the hyperplane through it normal to t0.
+    let t0 = t0.normalize();
+    let x0 = join(u0, lambda0);
+    let first = correct(p, &x0, &t0, s).and_then(|(x, _)| {
+        let t = tangent(p, &x, &t0).ok_or("no tangent at the start")?;
+        make_point(p, x, t).map_err(|e| e.to_string())
+    });
+    let mut prev = match first {
+        Ok(pt) => pt,
+        Err(message) => return StopReason::CorrectorFailed { lambda: lambda0, message },
+    };
+    obs.on_point(&prev);
+    points.push(prev.clone());
+    let mut ds = s.ds.abs();
+    for _ in 0..s.max_steps {
+        if obs.cancelled() {
+            return StopReason::Cancelled;
+        }
+        // Predict and correct, halving the step on failure.
+        let x_prev = join(&prev.u, prev.lambda);
+        let (x, iters) = loop {
+            let x_pred = &x_prev + &prev.tangent * ds;
+            match correct(p, &x_pred, &prev.tangent, s) {
+                Ok(ok) => break ok,
+                Err(message) => {
+                    ds *= 0.5;
+                    if ds < s.ds_min {
+                        return StopReason::CorrectorFailed { lambda: prev.lambda, message };
+                    }
+                }
+            }
+        };
+        let Some(t) = tangent(p, &x, &prev.tangent) else {
+            return StopReason::CorrectorFailed { lambda: x[x.len() - 1], message: "no tangent".into() };
+        };
+        let next = match make_point(p, x, t) {
+            Ok(pt) => pt,
+            Err(e) => return StopReason::SpectrumFailed { lambda: prev.lambda, message: e.to_string() },
+        };
+        // Detect: a region value reaching zero ends the branch at the located boundary.
+        if let Some(i) = next.region.iter().position(|&h| h <= 0.0) {
+            let (pt, location) = locate(p, &prev, ds, s, |q: &Point| q.region[i]);
+            let lambda = pt.lambda;
+            detections.push(Detection { change: Change::Boundary(i), point: pt.clone(), location, after_index: points.len() - 1 });
+            obs.on_point(&pt);
+            points.push(pt);
+            return StopReason::Boundary { index: i, lambda };
+        }
+        let (a, b) = (tests(p, &prev), tests(p, &next));
+        let fold = a[0] * b[0] < 0.0;
+        let changes = [
+            (fold, Change::Fold, 0),
+            (!fold && a[1] * b[1] < 0.0, Change::BranchPoint, 1),
+            (a[2].is_finite() && b[2].is_finite() && a[2] * b[2] < 0.0, Change::Hopf, 2),
+            (!fold && a[1] * b[1] >= 0.0 && a[3].is_finite() && b[3].is_finite() && a[3] * b[3] < 0.0, Change::RealCrossing, 3),
+        ];
+        for (hit, change, k) in changes {
+            if hit {
+                let (pt, location) = locate(p, &prev, ds, s, |q: &Point| tests(p, q)[k]);
+                detections.push(Detection { change, point: pt, location, after_index: points.len() - 1 });
+            }
+        }
+        obs.on_point(&next);
+        points.push(next.clone());
+        if next.lambda < s.lambda_min || next.lambda > s.lambda_max {
+            return StopReason::LeftWindow { lambda: next.lambda };
+        }
+        prev = next;
+        ds = if iters <= 3 { (ds * 1.5).min(s.ds_max) } else if iters > 6 { (ds * 0.7).max(s.ds_min) } else { ds };
+    }
+    StopReason::MaxSteps
+}
+
+/// Locate the zero of a test function between `prev` (σ = 0) and the step of length `ds`
+/// taken from it, by bisection (Illinois) on σ: each trial re-runs the corrector from the
+/// predictor prev + σ t. Converged when the bracket is below `locate_tol` in arclength
+/// (so below it in λ too).
+fn locate<P: Problem>(p: &P, prev: &Point, ds: f64, s: &Settings, test: impl Fn(&Point) -> f64) -> (Point, Location) {
+    let x_prev = join(&prev.u, prev.lambda);
+    let at = |sigma: f64| -> Option<Point> {
+        let (x, _) = correct(p, &(&x_prev + &prev.tangent * sigma), &prev.tangent, s).ok()?;
+        let t = tangent(p, &x, &prev.tangent)?;
+        make_point(p, x, t).ok()
+    };
+    let (mut a, mut fa) = (0.0, test(prev));
+    let Some(mut pb) = at(ds) else { return (prev.clone(), Location::Guess) };
+    let (mut b, mut fb) = (ds, test(&pb));
+    let mut side = 0i8;
+    for _ in 0..100 {
+        if (b - a).abs() <= s.locate_tol {
+            return (pb, Location::Converged);
+        }
+        let mut c = if fa.is_finite() && fb.is_finite() && fa != fb { (a * fb - b * fa) / (fb - fa) } else { 0.5 * (a + b) };
+        if !(c > a.min(b) && c < a.max(b)) {
+            c = 0.5 * (a + b);
+        }
+        let Some(pc) = at(c) else { return (pb, Location::Guess) };
+        let fc = test(&pc);
+        if fc == 0.0 {
+            return (pc, Location::Converged);
+        }
+        if (fc > 0.0) == (fa > 0.0) {
+            (a, fa) = (c, fc);
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        } else {
+            (b, fb, pb) = (c, fc, pc);
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    (pb, Location::Guess)
+}

@@ -1,0 +1,48 @@
+//! A continuation problem is data: a residual F(u, λ) = 0 over unknowns u and one parameter
+//! λ, its Jacobian, the stability spectrum of a solution, and the *region* of the smooth
+//! piece the problem is posed on (values that stay > 0 while the solution is in it; one
+//! reaching 0 marks a boundary point of the non-smooth system).
+
+use super::spectrum::SpectrumError;
+use nalgebra::{Complex, DMatrix, DVector};
+
+/// What the spectrum of a solution is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpectrumKind {
+    /// Eigenvalues of an equilibrium: stable when all have negative real part.
+    Eigenvalues,
+    /// Floquet multipliers of a periodic solution: stable inside the unit circle.
+    Multipliers,
+}
+
+/// The stability spectrum of one solution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spectrum {
+    pub kind: SpectrumKind,
+    pub values: Vec<Complex<f64>>,
+    /// Number of unstable eigenvalues/multipliers.
+    pub unstable: usize,
+}
+
+impl Spectrum {
+    pub fn stable(&self) -> bool {
+        self.unstable == 0
+    }
+}
+
+/// A continuation problem.
+pub trait Problem {
+    /// Number of unknowns u (the parameter not counted).
+    fn dim(&self) -> usize;
+    /// F(u, λ).
+    fn residual(&self, u: &DVector<f64>, lambda: f64) -> DVector<f64>;
+    /// [∂F/∂u | ∂F/∂λ], n × (n + 1).
+    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64>;
+    /// The stability spectrum of a solution.
+    fn spectrum(&self, u: &DVector<f64>, lambda: f64) -> Result<Spectrum, SpectrumError>;
+    /// Region values: all > 0 while the solution lies in this problem's smooth piece.
+    fn region(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
+        Vec::new()
+    }
+}
