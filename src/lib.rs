@@ -11,6 +11,7 @@
 
 pub mod cli;
 pub mod continuation;
+pub mod diagram;
 pub mod dynamics;
 pub mod model;
 pub mod plot;

@@ -1,0 +1,200 @@
+//! The paper's bifurcation diagrams as recipes: where each branch starts, which point it
+//! switches from, its label in the paper (e2, P4b, …). A [`Figure`] is data — branches with
+//! stability per point, bifurcations with their spectra on both sides and the set-valued
+//! jump between them — that the YAML writer, the SVG writer and the TUI all draw.
+
+pub mod fig6;
+pub mod jump;
+pub mod piecewise;
+
+use crate::continuation::{Branch, Point, SpectrumKind, StopReason};
+use nalgebra::Complex;
+use serde::Serialize;
+
+/// A figure: branches and bifurcation points.
+#[derive(Clone, Debug, Serialize)]
+pub struct Figure {
+    pub figure: u32,
+    pub title: String,
+    /// Axis names with units.
+    pub x_label: String,
+    pub y_label: String,
+    pub branches: Vec<BranchData>,
+    pub bifurcations: Vec<Bifurcation>,
+}
+
+/// Equilibrium or periodic solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolutionKind {
+    Equilibrium,
+    Periodic,
+}
+
+/// One labelled branch.
+#[derive(Clone, Debug, Serialize)]
+pub struct BranchData {
+    pub label: String,
+    pub kind: SolutionKind,
+    /// The smooth piece (mode) the branch lives in, e.g. `wall slip+`.
+    pub mode: String,
+    pub stop: StopReason,
+    pub points: Vec<PointData>,
+}
+
+/// One solution of a branch, in the figure's terms.
+#[derive(Clone, Debug, Serialize)]
+pub struct PointData {
+    pub omega: f64,
+    /// Radial displacement (equilibria) — for periodic solutions see `r_max`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub r_max: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// Minimum rotor speed ϕ̇ over the solution.
+    pub w_min: f64,
+    pub stable: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eigenvalues: Option<Vec<[f64; 2]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub multipliers: Option<Vec<[f64; 2]>>,
+    /// The state, by component name.
+    pub state: Vec<(String, f64)>,
+}
+
+/// The kind of a bifurcation, by the paper's names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BifurcationType {
+    Pitchfork,
+    Hopf,
+    Fold,
+    Flip,
+    NeimarkSacker,
+    DiscontinuousFold,
+    DiscontinuousFlip,
+    DiscontinuousHopf,
+    DiscontinuousNeimarkSacker,
+    /// A boundary point where no eigenvalue crosses: the event structure changes only.
+    Boundary,
+}
+
+impl BifurcationType {
+    pub fn is_discontinuous(self) -> bool {
+        matches!(
+            self,
+            BifurcationType::DiscontinuousFold
+                | BifurcationType::DiscontinuousFlip
+                | BifurcationType::DiscontinuousHopf
+                | BifurcationType::DiscontinuousNeimarkSacker
+                | BifurcationType::Boundary
+        )
+    }
+}
+
+/// One bifurcation (or boundary) point.
+#[derive(Clone, Debug, Serialize)]
+pub struct Bifurcation {
+    pub label: String,
+    #[serde(rename = "type")]
+    pub kind: BifurcationType,
+    pub discontinuous: bool,
+    pub omega: f64,
+    /// Value on the figure's vertical axis (for drawing the marker).
+    pub y: f64,
+    /// The branch (or `from → to` branches) it lies on.
+    pub branch: String,
+    /// Whether the location met its tolerance.
+    pub converged: bool,
+    /// Spectrum before / after (discontinuous ones), `[re, im]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub before: Option<Vec<[f64; 2]>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub after: Option<Vec<[f64; 2]>>,
+    /// The set-valued jump: eigenvalues of (1 − q) J₋ + q J₊ along q ∈ [0, 1].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jump_path: Option<jump::JumpPath>,
+    /// Extra numbers: Hopf frequency, first Lyapunov coefficient, rotation number, …
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub details: Vec<(String, f64)>,
+}
+
+/// `[re, im]` pairs.
+pub fn pairs(v: &[Complex<f64>]) -> Vec<[f64; 2]> {
+    v.iter().map(|c| [c.re, c.im]).collect()
+}
+
+/// Convert a continuation point of an equilibrium branch.
+pub fn equilibrium_point(p: &Point, names: &[&str], r: f64, w_min: f64) -> PointData {
+    let spec = pairs(&p.spectrum.values);
+    let (eigenvalues, multipliers) = match p.spectrum.kind {
+        SpectrumKind::Eigenvalues => (Some(spec), None),
+        SpectrumKind::Multipliers => (None, Some(spec)),
+    };
+    PointData {
+        omega: p.lambda,
+        r: Some(r),
+        r_max: None,
+        period: None,
+        w_min,
+        stable: p.spectrum.stable(),
+        eigenvalues,
+        multipliers,
+        state: names.iter().zip(p.u.iter()).map(|(n, v)| (n.to_string(), *v)).collect(),
+    }
+}
+
+/// Split a branch into labelled pieces of equal stability (e.g. e1 → e1a, e1b): a new
+/// letter starts wherever the stability changes.
+pub fn split_by_stability(label: &str, mode: &str, b: &Branch, points: Vec<PointData>) -> Vec<BranchData> {
+    let mut out: Vec<BranchData> = Vec::new();
+    let letters = "abcdefghijklmnopqrstuvwxyz";
+    for p in points {
+        match out.last_mut() {
+            Some(last) if last.points.last().is_some_and(|q| q.stable == p.stable) => last.points.push(p),
+            _ => {
+                if let Some(last) = out.last_mut() {
+                    // Share the switching point so the pieces join in the drawing.
+                    let joint = last.points.last().cloned();
+                    let k = out.len();
+                    let mut next = BranchData {
+                        label: format!("{label}{}", &letters[k.min(25)..k.min(25) + 1]),
+                        kind: SolutionKind::Equilibrium,
+                        mode: mode.into(),
+                        stop: b.stop.clone(),
+                        points: joint.into_iter().collect(),
+                    };
+                    next.points.push(p);
+                    out.push(next);
+                } else {
+                    out.push(BranchData {
+                        label: format!("{label}a"),
+                        kind: SolutionKind::Equilibrium,
+                        mode: mode.into(),
+                        stop: b.stop.clone(),
+                        points: vec![p],
+                    });
+                }
+            }
+        }
+    }
+    if out.len() == 1 {
+        out[0].label = label.into();
+    }
+    out
+}
+
+/// The points of a branch with its located smooth bifurcation points inserted in order, so
+/// that a change of stability is drawn at the located point, not at the next step.
+pub fn with_detections(b: &Branch) -> Vec<Point> {
+    let mut out = Vec::with_capacity(b.points.len() + b.detections.len());
+    for (i, p) in b.points.iter().enumerate() {
+        out.push(p.clone());
+        for d in b.detections.iter().filter(|d| d.after_index == i && !matches!(d.change, crate::continuation::Change::Boundary(_))) {
+            out.push(d.point.clone());
+        }
+    }
+    out
+}
