@@ -3,6 +3,7 @@
 //! Every command that computes writes a machine-readable file (CSV/YAML) when asked and
 //! prints a human summary on stdout; progress goes to stderr, only when it is a terminal.
 
+mod diagram;
 mod simulate;
 
 use crate::session::{self, Session};
@@ -10,6 +11,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
+pub use diagram::{DiagramArgs, diagram};
 pub use simulate::{SimulateArgs, simulate};
 
 /// stickwhirl — bifurcation analysis of the Stick-slip Whirl Model of drillstring dynamics
@@ -31,6 +33,8 @@ pub struct Cli {
 pub enum Command {
     /// Integrate the model in time, exactly through its discontinuities.
     Simulate(SimulateArgs),
+    /// Compute one of the paper's bifurcation diagrams.
+    Diagram(DiagramArgs),
 }
 
 /// The session a command works on: the given file, else the shipped default, else the
@@ -51,6 +55,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     let session = session(cli.session.as_deref())?;
     match cli.command {
         Some(Command::Simulate(args)) => simulate(&session, &args),
+        Some(Command::Diagram(args)) => diagram(&session, &args),
         None => simulate::default_run(&session),
     }
 }

@@ -50,29 +50,42 @@ fn margin(kind: SpectrumKind, l: &Complex<f64>) -> f64 {
     }
 }
 
-/// Sample the path at `n + 1` points and locate every change of the unstable count.
+/// Sample the path at `n + 1` points and locate every change of the unstable count: within a
+/// sample interval the first change is found by bisection (to 1e-12 in q), then the search
+/// goes on from there, so crossings close together are all reported.
+///
+/// At a junction into a sliding mode, J₊ is the sliding field's Jacobian, whose direction
+/// across the sliding surface is neutral (the field keeps the relative velocity constant):
+/// an eigenvalue that ends there reaches the origin at q = 1. (In the boundary-layer view of
+/// Leine's linear approximation method it goes on to −∞.)
 pub fn jump_path(j_minus: &DMatrix<f64>, j_plus: &DMatrix<f64>, kind: SpectrumKind, n: usize) -> Result<JumpPath, SpectrumError> {
     let at = |q: f64| eigenvalues(&(j_minus * (1.0 - q) + j_plus * q));
+    let count = |q: f64| at(q).map(|ev| unstable(kind, &ev));
     let mut samples = Vec::with_capacity(n + 1);
     let mut crossings = Vec::new();
     let mut prev: Option<(f64, usize)> = None;
     for i in 0..=n {
         let q = i as f64 / n as f64;
         let ev = at(q)?;
-        let count = unstable(kind, &ev);
-        if let Some((qa, ca)) = prev
-            && ca != count
-        {
-            let (mut lo, mut hi) = (qa, q);
-            while hi - lo > 1e-12 {
-                let mid = 0.5 * (lo + hi);
-                if unstable(kind, &at(mid)?) == ca { lo = mid } else { hi = mid }
+        let c_end = unstable(kind, &ev);
+        if let Some((mut qa, mut ca)) = prev {
+            while ca != c_end {
+                let (mut lo, mut hi) = (qa, q);
+                while hi - lo > 1e-12 {
+                    let mid = 0.5 * (lo + hi);
+                    if count(mid)? == ca { lo = mid } else { hi = mid }
+                }
+                let ev_c = at(hi)?;
+                let c_hi = unstable(kind, &ev_c);
+                let v = ev_c.iter().min_by(|a, b| margin(kind, a).total_cmp(&margin(kind, b))).copied().unwrap_or_default();
+                crossings.push(JumpCrossing { q: hi, value: [v.re, v.im], change: c_hi as i32 - ca as i32 });
+                (qa, ca) = (hi, c_hi);
+                if hi >= q {
+                    break;
+                }
             }
-            let ev_c = at(hi)?;
-            let v = ev_c.iter().min_by(|a, b| margin(kind, a).total_cmp(&margin(kind, b))).copied().unwrap_or_default();
-            crossings.push(JumpCrossing { q: hi, value: [v.re, v.im], change: count as i32 - ca as i32 });
         }
-        prev = Some((q, count));
+        prev = Some((q, c_end));
         samples.push(JumpSample { q, values: super::pairs(&ev) });
     }
     Ok(JumpPath { kind, samples, crossings })
@@ -82,7 +95,15 @@ impl JumpPath {
     /// The discontinuous bifurcation this path shows: which value crosses the boundary
     /// (real through 0 / +1, −1, or a complex pair), or none (a boundary point only).
     pub fn classify(&self) -> BifurcationType {
-        let Some(c) = self.crossings.first() else { return BifurcationType::Boundary };
+        let kinds: Vec<BifurcationType> = self.crossings.iter().map(|c| self.crossing_type(c)).collect();
+        match kinds.first() {
+            None => BifurcationType::Boundary,
+            Some(&k) if kinds.iter().all(|&x| x == k) => k,
+            Some(_) => BifurcationType::DiscontinuousCombined,
+        }
+    }
+
+    fn crossing_type(&self, c: &JumpCrossing) -> BifurcationType {
         let complex = c.value[1].abs() > 1e-8;
         match (self.kind, complex) {
             (SpectrumKind::Eigenvalues, false) => BifurcationType::DiscontinuousFold,

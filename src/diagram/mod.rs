@@ -3,7 +3,9 @@
 //! stability per point, bifurcations with their spectra on both sides and the set-valued
 //! jump between them — that the YAML writer, the SVG writer and the TUI all draw.
 
+pub mod equilibria;
 pub mod fig6;
+pub mod fig8;
 pub mod jump;
 pub mod piecewise;
 
@@ -61,7 +63,28 @@ pub struct PointData {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub multipliers: Option<Vec<[f64; 2]>>,
     /// The state, by component name.
-    pub state: Vec<(String, f64)>,
+    pub state: NamedValues,
+}
+
+/// Values by name, serialised as a YAML map in their order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NamedValues(pub Vec<(String, f64)>);
+
+impl NamedValues {
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl Serialize for NamedValues {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
 }
 
 /// The kind of a bifurcation, by the paper's names.
@@ -77,6 +100,9 @@ pub enum BifurcationType {
     DiscontinuousFlip,
     DiscontinuousHopf,
     DiscontinuousNeimarkSacker,
+    /// Several values cross along the jump path, of different kinds (e.g. the paper's
+    /// "combined saddle-node and two Hopf bifurcations" at the E2b–E3 junction).
+    DiscontinuousCombined,
     /// A boundary point where no eigenvalue crosses: the event structure changes only.
     Boundary,
 }
@@ -89,6 +115,7 @@ impl BifurcationType {
                 | BifurcationType::DiscontinuousFlip
                 | BifurcationType::DiscontinuousHopf
                 | BifurcationType::DiscontinuousNeimarkSacker
+                | BifurcationType::DiscontinuousCombined
                 | BifurcationType::Boundary
         )
     }
@@ -117,8 +144,8 @@ pub struct Bifurcation {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jump_path: Option<jump::JumpPath>,
     /// Extra numbers: Hopf frequency, first Lyapunov coefficient, rotation number, …
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub details: Vec<(String, f64)>,
+    #[serde(skip_serializing_if = "NamedValues::is_empty")]
+    pub details: NamedValues,
 }
 
 /// `[re, im]` pairs.
@@ -142,7 +169,7 @@ pub fn equilibrium_point(p: &Point, names: &[&str], r: f64, w_min: f64) -> Point
         stable: p.spectrum.stable(),
         eigenvalues,
         multipliers,
-        state: names.iter().zip(p.u.iter()).map(|(n, v)| (n.to_string(), *v)).collect(),
+        state: NamedValues(names.iter().zip(p.u.iter()).map(|(n, v)| (n.to_string(), *v)).collect()),
     }
 }
 

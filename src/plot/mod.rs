@@ -1,8 +1,10 @@
 //! SVG figures with plotters (its SVG backend only: text is written as SVG text, so no
 //! font files are needed on a headless workstation).
 
+mod diagram;
 mod timeseries;
 
+pub use diagram::{figure_svg, y_of};
 pub use timeseries::{SimulationTrace, simulation_svg};
 
 /// Why a figure could not be written.
