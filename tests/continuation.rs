@@ -39,35 +39,76 @@ impl Problem for Textbook {
         let j = self.jacobian(u, l).columns(0, self.n).into_owned();
         let values = eigenvalues(&j)?;
         let unstable = unstable_count(&values, 1e-10);
-        Ok(Spectrum { kind: SpectrumKind::Eigenvalues, values, unstable })
+        Ok(Spectrum {
+            kind: SpectrumKind::Eigenvalues,
+            values,
+            unstable,
+        })
     }
 }
 
 fn settings() -> Settings {
-    Settings { ds: 0.01, ds_max: 0.05, lambda_min: -1.0, lambda_max: 1.0, ..Settings::default() }
+    Settings {
+        ds: 0.01,
+        ds_max: 0.05,
+        lambda_min: -1.0,
+        lambda_max: 1.0,
+        ..Settings::default()
+    }
 }
 
 fn found(b: &Branch, c: Change) -> &Detection {
-    b.detections.iter().find(|d| d.change == c).unwrap_or_else(|| panic!("no {c:?} in {:?}", b.detections))
+    b.detections
+        .iter()
+        .find(|d| d.change == c)
+        .unwrap_or_else(|| panic!("no {c:?} in {:?}", b.detections))
 }
 
 #[test]
 fn fold_of_lambda_equals_x_squared() {
-    let p = Textbook { f: |u, l| DVector::from_element(1, l - u[0] * u[0]), n: 1 };
+    let p = Textbook {
+        f: |u, l| DVector::from_element(1, l - u[0] * u[0]),
+        n: 1,
+    };
     let start = DVector::from_element(1, -0.5);
-    let b = continue_branch(&p, &start, 0.25, &DVector::from_vec(vec![1.0, -1.0]), &settings(), &mut Quiet);
+    let b = continue_branch(
+        &p,
+        &start,
+        0.25,
+        &DVector::from_vec(vec![1.0, -1.0]),
+        &settings(),
+        &mut Quiet,
+    );
     let d = found(&b, Change::Fold);
     assert_eq!(d.location, Location::Converged);
-    assert!(d.point.lambda.abs() < 1e-9 && d.point.u[0].abs() < 1e-4, "{:?}", d.point);
+    assert!(
+        d.point.lambda.abs() < 1e-9 && d.point.u[0].abs() < 1e-4,
+        "{:?}",
+        d.point
+    );
     // Stability exchange: x < 0 unstable (eigenvalue −2x > 0), x > 0 stable.
     assert!(!b.points[0].spectrum.stable() && b.points.last().unwrap().spectrum.stable());
-    assert!(matches!(b.stop, StopReason::LeftWindow { .. }), "{:?}", b.stop);
+    assert!(
+        matches!(b.stop, StopReason::LeftWindow { .. }),
+        "{:?}",
+        b.stop
+    );
 }
 
 #[test]
 fn pitchfork_of_lambda_x_minus_x_cubed() {
-    let p = Textbook { f: |u, l| DVector::from_element(1, l * u[0] - u[0].powi(3)), n: 1 };
-    let b = continue_branch(&p, &DVector::from_element(1, 0.0), -0.5, &DVector::from_vec(vec![0.0, 1.0]), &settings(), &mut Quiet);
+    let p = Textbook {
+        f: |u, l| DVector::from_element(1, l * u[0] - u[0].powi(3)),
+        n: 1,
+    };
+    let b = continue_branch(
+        &p,
+        &DVector::from_element(1, 0.0),
+        -0.5,
+        &DVector::from_vec(vec![0.0, 1.0]),
+        &settings(),
+        &mut Quiet,
+    );
     let d = found(&b, Change::BranchPoint);
     assert!(d.point.lambda.abs() < 1e-9, "{:?}", d.point.lambda);
 }
@@ -77,15 +118,31 @@ fn hopf_of_the_normal_form() {
     let p = Textbook {
         f: |u, l| {
             let r2 = u[0] * u[0] + u[1] * u[1];
-            DVector::from_vec(vec![l * u[0] - u[1] - u[0] * r2, u[0] + l * u[1] - u[1] * r2])
+            DVector::from_vec(vec![
+                l * u[0] - u[1] - u[0] * r2,
+                u[0] + l * u[1] - u[1] * r2,
+            ])
         },
         n: 2,
     };
-    let b = continue_branch(&p, &DVector::zeros(2), -0.5, &DVector::from_vec(vec![0.0, 0.0, 1.0]), &settings(), &mut Quiet);
+    let b = continue_branch(
+        &p,
+        &DVector::zeros(2),
+        -0.5,
+        &DVector::from_vec(vec![0.0, 0.0, 1.0]),
+        &settings(),
+        &mut Quiet,
+    );
     let d = found(&b, Change::Hopf);
     assert_eq!(d.location, Location::Converged);
     assert!(d.point.lambda.abs() < 1e-9, "Hopf at {}", d.point.lambda);
-    let omega = d.point.spectrum.values.iter().map(|l| l.im.abs()).fold(0.0, f64::max);
+    let omega = d
+        .point
+        .spectrum
+        .values
+        .iter()
+        .map(|l| l.im.abs())
+        .fold(0.0, f64::max);
     assert!((omega - 1.0).abs() < 1e-9, "frequency {omega}");
     assert!(b.points[0].spectrum.stable() && !b.points.last().unwrap().spectrum.stable());
 }

@@ -4,8 +4,9 @@
 use crate::diagram::Figure;
 use crate::diagram::equilibria::EquilibriumSettings;
 use crate::diagram::fig6::figure6;
+use crate::diagram::fig7::{PeriodicSettings, figure7};
 use crate::diagram::fig8::figure8;
-use crate::plot::{figure_svg, y_of};
+use crate::plot::figure_svg;
 use crate::session::Session;
 use anyhow::{Context, bail};
 use clap::Args;
@@ -37,13 +38,29 @@ pub struct DiagramArgs {
 /// Compute the figure a user asked for.
 pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
     if !(a.omega_max.is_finite() && a.omega_max > 0.0) {
-        bail!("--omega-max = {} is out of range: it must be a finite number > 0", a.omega_max);
+        bail!(
+            "--omega-max = {} is out of range: it must be a finite number > 0",
+            a.omega_max
+        );
     }
-    let s = EquilibriumSettings { omega_max: a.omega_max, ..EquilibriumSettings::default() };
+    let s = EquilibriumSettings {
+        omega_max: a.omega_max,
+        ..EquilibriumSettings::default()
+    };
     match a.figure {
         6 => Ok(figure6(&session.params, &s)?),
+        7 => Ok(figure7(
+            &session.params,
+            &PeriodicSettings {
+                omega_max: a.omega_max,
+                ..PeriodicSettings::default()
+            },
+        )?),
         8 => Ok(figure8(&session.params, &s)?),
-        7 | 9..=12 => bail!("figure {} is not computed yet (the periodic branches are work in progress); available: 6, 8", a.figure),
+        9..=12 => bail!(
+            "figure {} is not computed yet (the periodic branches are work in progress); available: 6, 7, 8",
+            a.figure
+        ),
         n => bail!("the paper has no bifurcation diagram {n}; its diagrams are figures 6 to 12"),
     }
 }
@@ -55,7 +72,8 @@ pub fn diagram(session: &Session, a: &DiagramArgs) -> anyhow::Result<()> {
     let _ = print(&fig, &mut out);
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&fig).context("serialising the figure")?;
-        crate::session::write_atomically(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+        crate::session::write_atomically(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
@@ -67,11 +85,21 @@ pub fn diagram(session: &Session, a: &DiagramArgs) -> anyhow::Result<()> {
 
 fn print(fig: &Figure, out: &mut impl Write) -> std::io::Result<()> {
     writeln!(out, "Fig. {} — {}", fig.figure, fig.title)?;
-    writeln!(out, "{:<6} {:<16} {:>6} {:>22} {:>22} {:>9}", "branch", "mode", "points", "omega [rad/s]", "y", "stability")?;
+    writeln!(
+        out,
+        "{:<6} {:<16} {:>6} {:>22} {:>22} {:>9}",
+        "branch", "mode", "points", "omega [rad/s]", "y", "stability"
+    )?;
     for b in &fig.branches {
-        let (Some(a), Some(z)) = (b.points.first(), b.points.last()) else { continue };
+        let (Some(a), Some(z)) = (b.points.first(), b.points.last()) else {
+            continue;
+        };
         // The first point of a later piece is the shared switching point: not counted.
-        let body = if b.points.len() > 1 { &b.points[1..] } else { &b.points[..] };
+        let body = if b.points.len() > 1 {
+            &b.points[1..]
+        } else {
+            &b.points[..]
+        };
         let stable = body.iter().filter(|p| p.stable).count();
         let stability = if stable == body.len() {
             "stable"
@@ -88,15 +116,22 @@ fn print(fig: &Figure, out: &mut impl Write) -> std::io::Result<()> {
             b.points.len(),
             a.omega,
             z.omega,
-            y_of(a),
-            y_of(z),
+            fig.y_axis.of(a),
+            fig.y_axis.of(z),
             stability
         )?;
     }
     writeln!(out, "bifurcations:")?;
     for x in &fig.bifurcations {
         let kind = yaml_serde::to_string(&x.kind).unwrap_or_default();
-        write!(out, "  {:<4} {:<20} omega = {:.10}  on {}", x.label, kind.trim(), x.omega, x.branch)?;
+        write!(
+            out,
+            "  {:<4} {:<20} omega = {:.10}  on {}",
+            x.label,
+            kind.trim(),
+            x.omega,
+            x.branch
+        )?;
         if let Some(c) = x.jump_path.as_ref().and_then(|p| p.crossings.first()) {
             write!(out, "  (jump: eigenvalue crosses at q = {:.6})", c.q)?;
         }

@@ -42,10 +42,19 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Equilibrium<F, N,
                 (c, g.iamax())
             })
             .collect();
-        Equilibrium { make, mode, constraints, _form: std::marker::PhantomData }
+        Equilibrium {
+            make,
+            mode,
+            constraints,
+            _form: std::marker::PhantomData,
+        }
     }
 
-    fn residual_generic<D: Scalar>(&self, sys: &Filippov<F, N>, z: &SVector<D, N>) -> SVector<D, N> {
+    fn residual_generic<D: Scalar>(
+        &self,
+        sys: &Filippov<F, N>,
+        z: &SVector<D, N>,
+    ) -> SVector<D, N> {
         let mut f = sys.field(self.mode, z);
         for &(c, k) in &self.constraints {
             f[k] += sys.relative_velocity(c, z);
@@ -61,12 +70,23 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Equilibrium<F, N,
     /// The sliding constraint gradients at z.
     pub fn constraint_gradients(&self, z: &SVector<f64, N>, omega: f64) -> Vec<SVector<f64, N>> {
         let sys = (self.make)(omega);
-        self.constraints.iter().map(|&(c, _)| gradient(|z| sys.relative_velocity(c, z), z)).collect()
+        self.constraints
+            .iter()
+            .map(|&(c, _)| gradient(|z| sys.relative_velocity(c, z), z))
+            .collect()
     }
 }
 
-fn gradient<const N: usize>(h: impl Fn(&SVector<DualSVec64<N>, N>) -> DualSVec64<N>, z: &SVector<f64, N>) -> SVector<f64, N> {
-    jacobian(|zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([h(&zd)]), z).1.transpose()
+fn gradient<const N: usize>(
+    h: impl Fn(&SVector<DualSVec64<N>, N>) -> DualSVec64<N>,
+    z: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    jacobian(
+        |zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([h(&zd)]),
+        z,
+    )
+    .1
+    .transpose()
 }
 
 fn to_s<const N: usize>(u: &DVector<f64>) -> SVector<f64, N> {
@@ -94,7 +114,12 @@ pub fn tangent_basis<const N: usize>(gs: &[SVector<f64, N>]) -> DMatrix<f64> {
             basis.push(v.normalize());
         }
     }
-    DMatrix::from_columns(&basis.iter().map(|b| DVector::from_column_slice(b.as_slice())).collect::<Vec<_>>())
+    DMatrix::from_columns(
+        &basis
+            .iter()
+            .map(|b| DVector::from_column_slice(b.as_slice()))
+            .collect::<Vec<_>>(),
+    )
 }
 
 impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equilibrium<F, N, M> {
@@ -110,7 +135,10 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equil
     fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64> {
         let z = to_s::<N>(u);
         let sys = (self.make)(lambda);
-        let (_, ju) = jacobian(|zd: SVector<DualSVec64<N>, N>| self.residual_generic(&sys, &zd), &z);
+        let (_, ju) = jacobian(
+            |zd: SVector<DualSVec64<N>, N>| self.residual_generic(&sys, &zd),
+            &z,
+        );
         // ∂F/∂ω by central differences: the forms hold ω as a plain number. Step 1e-6
         // (relative): error O(h²) ≈ 1e-12, well below what the corrector needs.
         let h = 1e-6 * lambda.abs().max(1.0);
@@ -118,7 +146,10 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equil
         let fm = self.residual_generic(&(self.make)(lambda - h), &z);
         let mut j = DMatrix::zeros(N, N + 1);
         j.view_mut((0, 0), (N, N)).copy_from(&ju);
-        j.set_column(N, &DVector::from_column_slice(((fp - fm) / (2.0 * h)).as_slice()));
+        j.set_column(
+            N,
+            &DVector::from_column_slice(((fp - fm) / (2.0 * h)).as_slice()),
+        );
         j
     }
 
@@ -132,12 +163,28 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equil
             eigenvalues(&(b.transpose() * j * &b))?
         };
         let unstable = unstable_count(&values, 1e-10);
-        Ok(Spectrum { kind: SpectrumKind::Eigenvalues, values, unstable })
+        Ok(Spectrum {
+            kind: SpectrumKind::Eigenvalues,
+            values,
+            unstable,
+        })
+    }
+
+    fn stability_matrix(&self, u: &DVector<f64>, lambda: f64) -> Option<DMatrix<f64>> {
+        Some(DMatrix::from_column_slice(
+            N,
+            N,
+            self.field_jacobian(&to_s::<N>(u), lambda).as_slice(),
+        ))
     }
 
     fn region(&self, u: &DVector<f64>, lambda: f64) -> Vec<f64> {
         let z = to_s::<N>(u);
         let sys = (self.make)(lambda);
-        sys.surfaces(self.mode).as_slice().iter().map(|&s| sys.surface_value(self.mode, s, &z)).collect()
+        sys.surfaces(self.mode)
+            .as_slice()
+            .iter()
+            .map(|&s| sys.surface_value(self.mode, s, &z))
+            .collect()
     }
 }

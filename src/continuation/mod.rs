@@ -7,8 +7,12 @@
 
 pub mod equilibrium;
 pub mod palc;
+pub mod periodic;
 pub mod problem;
 pub mod spectrum;
 
-pub use palc::{Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason, continue_branch};
+pub use palc::{
+    Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason,
+    continue_branch,
+};
 pub use problem::{Problem, Spectrum, SpectrumKind};

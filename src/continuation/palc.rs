@@ -7,7 +7,7 @@
 //! corrector from the previous point; record; adapt the step. A branch always ends with a
 //! [`StopReason`].
 
-use super::problem::{Problem, Spectrum};
+use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::SpectrumError;
 use nalgebra::{DMatrix, DVector};
 
@@ -55,7 +55,11 @@ impl Settings {
             && self.newton_tol > 0.0
             && self.locate_tol > 0.0
             && self.newton_max_iter > 0;
-        if ok { Ok(()) } else { Err(format!("invalid continuation settings: {self:?}")) }
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("invalid continuation settings: {self:?}"))
+        }
     }
 }
 
@@ -66,6 +70,8 @@ pub struct Point {
     pub lambda: f64,
     pub spectrum: Spectrum,
     pub region: Vec<f64>,
+    /// The discrete event signature (empty for problems without one).
+    pub signature: Vec<u32>,
     /// Unit tangent (u, λ) at the point, oriented along the branch.
     pub tangent: DVector<f64>,
 }
@@ -80,6 +86,13 @@ pub enum Change {
     BranchPoint,
     /// A complex pair crossed the imaginary axis.
     Hopf,
+    /// A complex pair of multipliers crossed the unit circle.
+    NeimarkSacker,
+    /// A real multiplier crossed −1.
+    PeriodDoubling,
+    /// The discrete event signature changed (e.g. a stick phase appears): a boundary point
+    /// that the branch passes through.
+    Signature,
     /// A real eigenvalue crossed zero (seen in the spectrum without a fold or branch test).
     RealCrossing,
     /// Region value `i` reached zero: the solution leaves this smooth piece.
@@ -102,6 +115,8 @@ pub struct Detection {
     pub location: Location,
     /// Index of the last recorded point before the change.
     pub after_index: usize,
+    /// For a signature change: the located point on the old side (the bracket's other end).
+    pub before: Option<Point>,
 }
 
 /// Why a branch ended.
@@ -109,12 +124,25 @@ pub struct Detection {
 #[serde(rename_all = "snake_case", tag = "reason")]
 pub enum StopReason {
     MaxSteps,
-    LeftWindow { lambda: f64 },
-    DsMin { lambda: f64 },
-    CorrectorFailed { lambda: f64, message: String },
-    SpectrumFailed { lambda: f64, message: String },
+    LeftWindow {
+        lambda: f64,
+    },
+    DsMin {
+        lambda: f64,
+    },
+    CorrectorFailed {
+        lambda: f64,
+        message: String,
+    },
+    SpectrumFailed {
+        lambda: f64,
+        message: String,
+    },
     /// The solution reached the boundary of the smooth piece (region value `index`).
-    Boundary { index: usize, lambda: f64 },
+    Boundary {
+        index: usize,
+        lambda: f64,
+    },
     Cancelled,
 }
 
@@ -171,7 +199,12 @@ pub fn tangent<P: Problem>(p: &P, x: &DVector<f64>, t_ref: &DVector<f64>) -> Opt
 }
 
 /// Newton on [F(x); tᵀ(x − x_pred)] = 0. Returns the point and the iteration count.
-fn correct<P: Problem>(p: &P, x_pred: &DVector<f64>, t: &DVector<f64>, s: &Settings) -> Result<(DVector<f64>, usize), String> {
+fn correct<P: Problem>(
+    p: &P,
+    x_pred: &DVector<f64>,
+    t: &DVector<f64>,
+    s: &Settings,
+) -> Result<(DVector<f64>, usize), String> {
     let mut x = x_pred.clone();
     for it in 1..=s.newton_max_iter {
         let (u, l) = split(&x);
@@ -182,51 +215,91 @@ fn correct<P: Problem>(p: &P, x_pred: &DVector<f64>, t: &DVector<f64>, s: &Setti
         let mut rhs = join(&f, t.dot(&(&x - x_pred)));
         rhs.neg_mut();
         let b = bordered(&p.jacobian(&u, l), t);
-        let dx = b.lu().solve(&rhs).ok_or_else(|| format!("singular bordered Jacobian at lambda = {l}"))?;
+        let dx = b
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| format!("singular bordered Jacobian at lambda = {l}"))?;
         x += &dx;
-        if dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 1e3 * s.newton_tol {
+        if dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 10.0 * s.newton_tol {
             return Ok((x, it));
         }
     }
     let (u, l) = split(&x);
-    Err(format!("Newton did not converge in {} iterations at lambda = {l} (|F| = {:e})", s.newton_max_iter, p.residual(&u, l).amax()))
+    Err(format!(
+        "Newton did not converge in {} iterations at lambda = {l} (|F| = {:e})",
+        s.newton_max_iter,
+        p.residual(&u, l).amax()
+    ))
 }
 
 fn make_point<P: Problem>(p: &P, x: DVector<f64>, t: DVector<f64>) -> Result<Point, SpectrumError> {
     let (u, lambda) = split(&x);
     let spectrum = p.spectrum(&u, lambda)?;
     let region = p.region(&u, lambda);
-    Ok(Point { u, lambda, spectrum, region, tangent: t })
+    let signature = p.signature(&u, lambda);
+    Ok(Point {
+        u,
+        lambda,
+        spectrum,
+        region,
+        signature,
+        tangent: t,
+    })
 }
 
 /// The sign of det [J; tᵀ] (branch-point test).
 fn bordered_det_sign<P: Problem>(p: &P, pt: &Point) -> f64 {
-    bordered(&p.jacobian(&pt.u, pt.lambda), &pt.tangent).determinant().signum()
+    bordered(&p.jacobian(&pt.u, pt.lambda), &pt.tangent)
+        .determinant()
+        .signum()
 }
 
-/// The real part of the complex eigenvalue pair nearest the imaginary axis (Hopf test);
-/// +∞ when there is no complex pair.
-fn hopf_test(pt: &Point) -> f64 {
-    pt.spectrum
-        .values
+/// Values of one kind nearest a target, as the signed distance used as a test function.
+fn nearest(
+    values: &[nalgebra::Complex<f64>],
+    complex: bool,
+    dist: impl Fn(&nalgebra::Complex<f64>) -> f64,
+) -> f64 {
+    values
         .iter()
-        .filter(|l| l.im > 1e-8 * l.norm().max(1.0))
-        .map(|l| l.re)
+        .filter(|l| (l.im.abs() > 1e-8 * l.norm().max(1.0)) == complex)
+        .filter(|l| !complex || l.im > 0.0)
+        .map(dist)
         .min_by(|a, b| a.abs().total_cmp(&b.abs()))
         .unwrap_or(f64::INFINITY)
 }
 
-/// The continuous test functions of a point: (fold, branch point, Hopf, real crossing).
-fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 4] {
-    let real_min = pt
-        .spectrum
-        .values
-        .iter()
-        .filter(|l| l.im.abs() <= 1e-8 * l.norm().max(1.0))
-        .map(|l| l.re)
-        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
-        .unwrap_or(f64::INFINITY);
-    [pt.tangent[pt.tangent.len() - 1], bordered_det_sign(p, pt), hopf_test(pt), real_min]
+/// The continuous test functions of a point:
+/// 0 fold (dλ/ds), 1 branch point (sign of the bordered determinant),
+/// 2 Hopf (Re of the complex pair nearest the imaginary axis) or Neimark–Sacker (|μ| − 1
+/// of the complex pair nearest the unit circle), 3 a real eigenvalue through 0
+/// (equilibria only: a periodic orbit always has its trivial multiplier at 1),
+/// 4 period doubling (μ + 1 of the real multiplier nearest −1; periodic orbits only).
+fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
+    let v = &pt.spectrum.values;
+    let (oscillatory, real, flip) = match pt.spectrum.kind {
+        SpectrumKind::Eigenvalues => (
+            nearest(v, true, |l| l.re),
+            nearest(v, false, |l| l.re),
+            f64::INFINITY,
+        ),
+        SpectrumKind::Multipliers => (
+            nearest(v, true, |l| l.norm() - 1.0),
+            f64::INFINITY,
+            v.iter()
+                .filter(|l| l.im.abs() <= 1e-8 && l.re < 0.0)
+                .map(|l| l.re + 1.0)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+                .unwrap_or(f64::INFINITY),
+        ),
+    };
+    [
+        pt.tangent[pt.tangent.len() - 1],
+        bordered_det_sign(p, pt),
+        oscillatory,
+        real,
+        flip,
+    ]
 }
 
 /// Continue a branch from a converged (or nearly converged) start `(u0, λ0)` in the
@@ -242,7 +315,11 @@ pub fn continue_branch<P: Problem, O: Observer>(
     let mut points = Vec::new();
     let mut detections = Vec::new();
     let stop = run(p, u0, lambda0, t0, s, obs, &mut points, &mut detections);
-    Branch { points, detections, stop }
+    Branch {
+        points,
+        detections,
+        stop,
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -257,7 +334,10 @@ fn run<P: Problem, O: Observer>(
     detections: &mut Vec<Detection>,
 ) -> StopReason {
     if let Err(message) = s.validate() {
-        return StopReason::CorrectorFailed { lambda: lambda0, message };
+        return StopReason::CorrectorFailed {
+            lambda: lambda0,
+            message,
+        };
     }
     // First point: correct the start on the hyperplane through it normal to t0.
     let t0 = t0.normalize();
@@ -268,7 +348,12 @@ fn run<P: Problem, O: Observer>(
     });
     let mut prev = match first {
         Ok(pt) => pt,
-        Err(message) => return StopReason::CorrectorFailed { lambda: lambda0, message },
+        Err(message) => {
+            return StopReason::CorrectorFailed {
+                lambda: lambda0,
+                message,
+            };
+        }
     };
     obs.on_point(&prev);
     points.push(prev.clone());
@@ -286,48 +371,98 @@ fn run<P: Problem, O: Observer>(
                 Err(message) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
-                        return StopReason::CorrectorFailed { lambda: prev.lambda, message };
+                        return StopReason::CorrectorFailed {
+                            lambda: prev.lambda,
+                            message,
+                        };
                     }
                 }
             }
         };
         let Some(t) = tangent(p, &x, &prev.tangent) else {
-            return StopReason::CorrectorFailed { lambda: x[x.len() - 1], message: "no tangent".into() };
+            return StopReason::CorrectorFailed {
+                lambda: x[x.len() - 1],
+                message: "no tangent".into(),
+            };
         };
         let next = match make_point(p, x, t) {
             Ok(pt) => pt,
-            Err(e) => return StopReason::SpectrumFailed { lambda: prev.lambda, message: e.to_string() },
+            Err(e) => {
+                return StopReason::SpectrumFailed {
+                    lambda: prev.lambda,
+                    message: e.to_string(),
+                };
+            }
         };
         // Detect: a region value reaching zero ends the branch at the located boundary.
         if let Some(i) = next.region.iter().position(|&h| h <= 0.0) {
             let (pt, location) = locate(p, &prev, ds, s, |q: &Point| q.region[i]);
             let lambda = pt.lambda;
-            detections.push(Detection { change: Change::Boundary(i), point: pt.clone(), location, after_index: points.len() - 1 });
+            detections.push(Detection {
+                change: Change::Boundary(i),
+                point: pt.clone(),
+                location,
+                after_index: points.len() - 1,
+                before: None,
+            });
             obs.on_point(&pt);
             points.push(pt);
             return StopReason::Boundary { index: i, lambda };
         }
         let (a, b) = (tests(p, &prev), tests(p, &next));
-        let fold = a[0] * b[0] < 0.0;
+        let crossed = |k: usize| a[k].is_finite() && b[k].is_finite() && a[k] * b[k] < 0.0;
+        let fold = crossed(0);
+        let oscillatory = match next.spectrum.kind {
+            SpectrumKind::Eigenvalues => Change::Hopf,
+            SpectrumKind::Multipliers => Change::NeimarkSacker,
+        };
         let changes = [
             (fold, Change::Fold, 0),
-            (!fold && a[1] * b[1] < 0.0, Change::BranchPoint, 1),
-            (a[2].is_finite() && b[2].is_finite() && a[2] * b[2] < 0.0, Change::Hopf, 2),
-            (!fold && a[1] * b[1] >= 0.0 && a[3].is_finite() && b[3].is_finite() && a[3] * b[3] < 0.0, Change::RealCrossing, 3),
+            (!fold && crossed(1), Change::BranchPoint, 1),
+            (crossed(2), oscillatory, 2),
+            (!fold && !crossed(1) && crossed(3), Change::RealCrossing, 3),
+            (crossed(4), Change::PeriodDoubling, 4),
         ];
         for (hit, change, k) in changes {
             if hit {
                 let (pt, location) = locate(p, &prev, ds, s, |q: &Point| tests(p, q)[k]);
-                detections.push(Detection { change, point: pt, location, after_index: points.len() - 1 });
+                detections.push(Detection {
+                    change,
+                    point: pt,
+                    location,
+                    after_index: points.len() - 1,
+                    before: None,
+                });
             }
+        }
+        if prev.signature != next.signature {
+            let old = prev.signature.clone();
+            let (pt, location, before) = locate_with_before(p, &prev, ds, s, true, |q: &Point| {
+                if q.signature == old { 1.0 } else { -1.0 }
+            });
+            detections.push(Detection {
+                change: Change::Signature,
+                point: pt,
+                location,
+                after_index: points.len() - 1,
+                before,
+            });
         }
         obs.on_point(&next);
         points.push(next.clone());
         if next.lambda < s.lambda_min || next.lambda > s.lambda_max {
-            return StopReason::LeftWindow { lambda: next.lambda };
+            return StopReason::LeftWindow {
+                lambda: next.lambda,
+            };
         }
         prev = next;
-        ds = if iters <= 3 { (ds * 1.5).min(s.ds_max) } else if iters > 6 { (ds * 0.7).max(s.ds_min) } else { ds };
+        ds = if iters <= 3 {
+            (ds * 1.5).min(s.ds_max)
+        } else if iters > 6 {
+            (ds * 0.7).max(s.ds_min)
+        } else {
+            ds
+        };
     }
     StopReason::MaxSteps
 }
@@ -336,7 +471,27 @@ fn run<P: Problem, O: Observer>(
 /// taken from it, by bisection (Illinois) on σ: each trial re-runs the corrector from the
 /// predictor prev + σ t. Converged when the bracket is below `locate_tol` in arclength
 /// (so below it in λ too).
-fn locate<P: Problem>(p: &P, prev: &Point, ds: f64, s: &Settings, test: impl Fn(&Point) -> f64) -> (Point, Location) {
+fn locate<P: Problem>(
+    p: &P,
+    prev: &Point,
+    ds: f64,
+    s: &Settings,
+    test: impl Fn(&Point) -> f64,
+) -> (Point, Location) {
+    let (pt, location, _) = locate_with_before(p, prev, ds, s, false, test);
+    (pt, location)
+}
+
+/// [`locate`], also returning the bracket's end on the side of `prev`. A `discrete` test
+/// (a predicate as ±1) is bisected: regula falsi has nothing to interpolate there.
+fn locate_with_before<P: Problem>(
+    p: &P,
+    prev: &Point,
+    ds: f64,
+    s: &Settings,
+    discrete: bool,
+    test: impl Fn(&Point) -> f64,
+) -> (Point, Location, Option<Point>) {
     let x_prev = join(&prev.u, prev.lambda);
     let at = |sigma: f64| -> Option<Point> {
         let (x, _) = correct(p, &(&x_prev + &prev.tangent * sigma), &prev.tangent, s).ok()?;
@@ -344,24 +499,33 @@ fn locate<P: Problem>(p: &P, prev: &Point, ds: f64, s: &Settings, test: impl Fn(
         make_point(p, x, t).ok()
     };
     let (mut a, mut fa) = (0.0, test(prev));
-    let Some(mut pb) = at(ds) else { return (prev.clone(), Location::Guess) };
+    let mut pa = prev.clone();
+    let Some(mut pb) = at(ds) else {
+        return (prev.clone(), Location::Guess, None);
+    };
     let (mut b, mut fb) = (ds, test(&pb));
     let mut side = 0i8;
     for _ in 0..100 {
         if (b - a).abs() <= s.locate_tol {
-            return (pb, Location::Converged);
+            return (pb, Location::Converged, Some(pa));
         }
-        let mut c = if fa.is_finite() && fb.is_finite() && fa != fb { (a * fb - b * fa) / (fb - fa) } else { 0.5 * (a + b) };
+        let mut c = if !discrete && fa.is_finite() && fb.is_finite() && fa != fb {
+            (a * fb - b * fa) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
         if !(c > a.min(b) && c < a.max(b)) {
             c = 0.5 * (a + b);
         }
-        let Some(pc) = at(c) else { return (pb, Location::Guess) };
+        let Some(pc) = at(c) else {
+            return (pb, Location::Guess, Some(pa));
+        };
         let fc = test(&pc);
         if fc == 0.0 {
-            return (pc, Location::Converged);
+            return (pc, Location::Converged, Some(pa));
         }
         if (fc > 0.0) == (fa > 0.0) {
-            (a, fa) = (c, fc);
+            (a, fa, pa) = (c, fc, pc);
             if side == 1 {
                 fb *= 0.5;
             }
@@ -374,5 +538,5 @@ fn locate<P: Problem>(p: &P, prev: &Point, ds: f64, s: &Settings, test: impl Fn(
             side = -1;
         }
     }
-    (pb, Location::Guess)
+    (pb, Location::Guess, Some(pa))
 }

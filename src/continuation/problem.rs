@@ -45,4 +45,14 @@ pub trait Problem {
     fn region(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
         Vec::new()
     }
+    /// The discrete event signature of a solution (a periodic orbit's sequence of events);
+    /// a change marks a boundary point that the branch passes through.
+    fn signature(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<u32> {
+        Vec::new()
+    }
+    /// The matrix whose spectrum is the stability spectrum: the Jacobian of an equilibrium,
+    /// the monodromy matrix of a periodic orbit. Used for the jump path between two sides.
+    fn stability_matrix(&self, _u: &DVector<f64>, _lambda: f64) -> Option<DMatrix<f64>> {
+        None
+    }
 }

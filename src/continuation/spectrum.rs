@@ -27,18 +27,27 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, SpectrumError>
         return Err(SpectrumError::NonFinite);
     }
     let cap = 100 * n.max(10);
-    let schur = a.clone().try_schur(f64::EPSILON, cap).ok_or(SpectrumError::NotConverged(cap))?;
+    let schur = a
+        .clone()
+        .try_schur(f64::EPSILON, cap)
+        .ok_or(SpectrumError::NotConverged(cap))?;
     let mut ev: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
     let scale = a.amax().max(1.0);
     let trace: Complex<f64> = ev.iter().sum();
     let diff = (trace - Complex::new(a.trace(), 0.0)).norm();
     if diff > 1e-9 * scale * n as f64 {
-        return Err(SpectrumError::Inconsistent { what: "trace", diff });
+        return Err(SpectrumError::Inconsistent {
+            what: "trace",
+            diff,
+        });
     }
     let det: Complex<f64> = ev.iter().product();
     let diff = (det - Complex::new(a.determinant(), 0.0)).norm();
     if diff > 1e-8 * scale.powi(n as i32) * n as f64 {
-        return Err(SpectrumError::Inconsistent { what: "determinant", diff });
+        return Err(SpectrumError::Inconsistent {
+            what: "determinant",
+            diff,
+        });
     }
     ev.sort_by(|x, y| y.re.total_cmp(&x.re).then(y.im.total_cmp(&x.im)));
     Ok(ev)

@@ -11,12 +11,14 @@
 use super::jump::jump_path;
 use super::piecewise::{Piece, follow};
 use super::{
-    Bifurcation, BifurcationType, BranchData, Figure, NamedValues, equilibrium_point, pairs, split_by_stability,
-    with_detections,
+    Bifurcation, BifurcationType, BranchData, Figure, NamedValues, equilibrium_point, pairs,
+    split_by_stability, with_detections,
 };
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::spectrum::eigenvalues;
-use crate::continuation::{Change, Detection, Location, Quiet, Settings, SpectrumKind, continue_branch};
+use crate::continuation::{
+    Change, Detection, Location, Quiet, Settings, SpectrumKind, continue_branch,
+};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DVector, SVector};
@@ -36,7 +38,13 @@ impl Default for EquilibriumSettings {
         EquilibriumSettings {
             omega_max: 6.0,
             start_radius: 1e-3,
-            continuation: Settings { ds: 0.02, ds_max: 0.05, lambda_min: 0.0, lambda_max: 6.0, ..Settings::default() },
+            continuation: Settings {
+                ds: 0.02,
+                ds_max: 0.05,
+                lambda_min: 0.0,
+                lambda_max: 6.0,
+                ..Settings::default()
+            },
         }
     }
 }
@@ -74,7 +82,10 @@ where
     MS: Fn(f64) -> Filippov<FS, NS> + Copy,
     MP: Fn(f64) -> Filippov<FP, NP> + Copy,
 {
-    let fail = |message: String| DiagramError::Failed { figure: recipe.figure, message };
+    let fail = |message: String| DiagramError::Failed {
+        figure: recipe.figure,
+        message,
+    };
     let mut cont = s.continuation;
     cont.lambda_max = s.omega_max;
     let p = recipe.prefix;
@@ -83,12 +94,28 @@ where
     let mut t0 = DVector::zeros(NS + 1);
     t0[NS] = 1.0;
     let b1 = continue_branch(&e1, &DVector::zeros(NS), 0.05, &t0, &cont, &mut Quiet);
-    let c = lateral_hopf(&e1, &b1.detections).ok_or_else(|| fail(format!("no bifurcation c on {p}1")))?;
+    let c = lateral_hopf(&e1, &b1.detections)
+        .ok_or_else(|| fail(format!("no bifurcation c on {p}1")))?;
     let omega_c = c.point.lambda;
     // The pair on the imaginary axis at c: its frequency is the whirl speed at r → 0.
-    let whirl_speed = c.point.spectrum.values.iter().min_by(|a, b| a.re.abs().total_cmp(&b.re.abs())).map(|l| l.im.abs()).unwrap_or(0.0);
-    let trivial_points = with_detections(&b1).iter().map(|q| equilibrium_point(q, &FS::NAMES, 0.0, q.lambda)).collect();
-    let mut branches = split_by_stability(&format!("{p}1"), &trivial_mode.describe(), &b1, trivial_points);
+    let whirl_speed = c
+        .point
+        .spectrum
+        .values
+        .iter()
+        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+        .map(|l| l.im.abs())
+        .unwrap_or(0.0);
+    let trivial_points = with_detections(&b1)
+        .iter()
+        .map(|q| equilibrium_point(q, &FS::NAMES, 0.0, q.lambda))
+        .collect();
+    let mut branches = split_by_stability(
+        &format!("{p}1"),
+        &trivial_mode.describe(),
+        &b1,
+        trivial_points,
+    );
     let mut bifurcations = vec![Bifurcation {
         label: "c".into(),
         kind: BifurcationType::Pitchfork,
@@ -113,13 +140,22 @@ where
     let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
     let junction_labels = ["f", "d", "g", "h"];
     for (k, piece) in pieces.iter().enumerate() {
-        add_piece(&mut branches, &mut bifurcations, piece, &labels[k], junction_labels.get(k).copied(), &labels[k + 1]).map_err(fail)?;
+        add_piece(
+            &mut branches,
+            &mut bifurcations,
+            piece,
+            &labels[k],
+            junction_labels.get(k).copied(),
+            &labels[k + 1],
+        )
+        .map_err(fail)?;
     }
     Ok(Figure {
         figure: recipe.figure,
         title: recipe.title.into(),
         x_label: "rotary speed ω [rad/s]".into(),
         y_label: "radial displacement r [m]".into(),
+        y_axis: super::YAxis::Radius,
         branches,
         bifurcations,
     })
@@ -136,7 +172,8 @@ fn lateral_hopf<'a, F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: us
         let z = SVector::<f64, N>::from_iterator(d.point.u.iter().copied());
         let j = problem.field_jacobian(&z, d.point.lambda);
         let block = nalgebra::DMatrix::from_fn(4, 4, |r, c| j[(r, c)]);
-        eigenvalues(&block).is_ok_and(|ev| ev.iter().any(|l| l.re.abs() < 1e-6 && l.im.abs() > 1e-8))
+        eigenvalues(&block)
+            .is_ok_and(|ev| ev.iter().any(|l| l.re.abs() < 1e-6 && l.im.abs() > 1e-8))
     })
 }
 
@@ -145,10 +182,19 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         Change::Fold => BifurcationType::Fold,
         Change::Hopf => BifurcationType::Hopf,
         Change::BranchPoint => BifurcationType::Pitchfork,
-        Change::RealCrossing | Change::Boundary(_) => return,
+        Change::NeimarkSacker => BifurcationType::NeimarkSacker,
+        Change::PeriodDoubling => BifurcationType::Flip,
+        Change::RealCrossing | Change::Boundary(_) | Change::Signature => return,
     };
     let n = bifurcations.iter().filter(|b| b.kind == kind).count() + 1;
-    let frequency = d.point.spectrum.values.iter().min_by(|a, b| a.re.abs().total_cmp(&b.re.abs())).map(|l| l.im.abs()).unwrap_or(0.0);
+    let frequency = d
+        .point
+        .spectrum
+        .values
+        .iter()
+        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+        .map(|l| l.im.abs())
+        .unwrap_or(0.0);
     let details = match kind {
         BifurcationType::Hopf => NamedValues(vec![("frequency".into(), frequency)]),
         _ => NamedValues::default(),
@@ -156,6 +202,8 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
     let short = match kind {
         BifurcationType::Hopf => "H",
         BifurcationType::Fold => "F",
+        BifurcationType::NeimarkSacker => "NS",
+        BifurcationType::Flip => "PD",
         _ => "BP",
     };
     bifurcations.push(Bifurcation {
@@ -183,13 +231,22 @@ fn add_piece<const N: usize>(
 ) -> Result<(), String> {
     let names: Vec<String> = (0..N).map(|i| format!("u{i}")).collect();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    let points = with_detections(&piece.branch).iter().map(|q| equilibrium_point(q, &names, q.u[0], q.lambda)).collect();
-    branches.extend(split_by_stability(label, &piece.mode.describe(), &piece.branch, points));
+    let points = with_detections(&piece.branch)
+        .iter()
+        .map(|q| equilibrium_point(q, &names, q.u[0], q.lambda))
+        .collect();
+    branches.extend(split_by_stability(
+        label,
+        &piece.mode.describe(),
+        &piece.branch,
+        points,
+    ));
     for d in &piece.branch.detections {
         push_smooth(bifurcations, d, label, d.point.u[0]);
     }
     if let (Some(j), Some(jl)) = (&piece.junction, junction_label) {
-        let path = jump_path(&j.j_minus, &j.j_plus, SpectrumKind::Eigenvalues, 100).map_err(|e| e.to_string())?;
+        let path = jump_path(&j.j_minus, &j.j_plus, SpectrumKind::Eigenvalues, 100)
+            .map_err(|e| e.to_string())?;
         bifurcations.push(Bifurcation {
             label: jl.into(),
             kind: path.classify(),

@@ -10,9 +10,16 @@ use nalgebra::SVector;
 /// Compute Fig. 6.
 pub fn figure6(params: &Params, s: &EquilibriumSettings) -> Result<Figure, DiagramError> {
     let p = *params;
-    let free = Mode { bit: None, wall: Some(Wall::Free) };
+    let free = Mode {
+        bit: None,
+        wall: Some(Wall::Free),
+    };
     equilibria(
-        &Recipe { figure: 6, title: "Whirl Model, equilibrium branches", prefix: "e" },
+        &Recipe {
+            figure: 6,
+            title: "Whirl Model, equilibrium branches",
+            prefix: "e",
+        },
         move |omega| Filippov::exact(WhirlStationary { params: p, omega }),
         free,
         move |omega| Filippov::exact(WhirlPolar { params: p, omega }),

@@ -11,9 +11,16 @@ use nalgebra::SVector;
 /// Compute Fig. 8.
 pub fn figure8(params: &Params, s: &EquilibriumSettings) -> Result<Figure, DiagramError> {
     let p = *params;
-    let mode = Mode { bit: Some(Friction::Slipping(Sign::Pos)), wall: Some(Wall::Free) };
+    let mode = Mode {
+        bit: Some(Friction::Slipping(Sign::Pos)),
+        wall: Some(Wall::Free),
+    };
     equilibria(
-        &Recipe { figure: 8, title: "Stick-slip Whirl Model, equilibrium branches", prefix: "E" },
+        &Recipe {
+            figure: 8,
+            title: "Stick-slip Whirl Model, equilibrium branches",
+            prefix: "E",
+        },
         move |omega| Filippov::exact(FullStationary { params: p, omega }),
         mode,
         move |omega| Filippov::exact(FullPolar { params: p, omega }),

@@ -5,7 +5,9 @@
 
 use super::BifurcationType;
 use crate::continuation::SpectrumKind;
-use crate::continuation::spectrum::{SpectrumError, eigenvalues, outside_unit_circle, unstable_count};
+use crate::continuation::spectrum::{
+    SpectrumError, eigenvalues, outside_unit_circle, unstable_count,
+};
 use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
@@ -58,7 +60,12 @@ fn margin(kind: SpectrumKind, l: &Complex<f64>) -> f64 {
 /// across the sliding surface is neutral (the field keeps the relative velocity constant):
 /// an eigenvalue that ends there reaches the origin at q = 1. (In the boundary-layer view of
 /// Leine's linear approximation method it goes on to −∞.)
-pub fn jump_path(j_minus: &DMatrix<f64>, j_plus: &DMatrix<f64>, kind: SpectrumKind, n: usize) -> Result<JumpPath, SpectrumError> {
+pub fn jump_path(
+    j_minus: &DMatrix<f64>,
+    j_plus: &DMatrix<f64>,
+    kind: SpectrumKind,
+    n: usize,
+) -> Result<JumpPath, SpectrumError> {
     let at = |q: f64| eigenvalues(&(j_minus * (1.0 - q) + j_plus * q));
     let count = |q: f64| at(q).map(|ev| unstable(kind, &ev));
     let mut samples = Vec::with_capacity(n + 1);
@@ -73,12 +80,24 @@ pub fn jump_path(j_minus: &DMatrix<f64>, j_plus: &DMatrix<f64>, kind: SpectrumKi
                 let (mut lo, mut hi) = (qa, q);
                 while hi - lo > 1e-12 {
                     let mid = 0.5 * (lo + hi);
-                    if count(mid)? == ca { lo = mid } else { hi = mid }
+                    if count(mid)? == ca {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
                 }
                 let ev_c = at(hi)?;
                 let c_hi = unstable(kind, &ev_c);
-                let v = ev_c.iter().min_by(|a, b| margin(kind, a).total_cmp(&margin(kind, b))).copied().unwrap_or_default();
-                crossings.push(JumpCrossing { q: hi, value: [v.re, v.im], change: c_hi as i32 - ca as i32 });
+                let v = ev_c
+                    .iter()
+                    .min_by(|a, b| margin(kind, a).total_cmp(&margin(kind, b)))
+                    .copied()
+                    .unwrap_or_default();
+                crossings.push(JumpCrossing {
+                    q: hi,
+                    value: [v.re, v.im],
+                    change: c_hi as i32 - ca as i32,
+                });
                 (qa, ca) = (hi, c_hi);
                 if hi >= q {
                     break;
@@ -86,16 +105,27 @@ pub fn jump_path(j_minus: &DMatrix<f64>, j_plus: &DMatrix<f64>, kind: SpectrumKi
             }
         }
         prev = Some((q, c_end));
-        samples.push(JumpSample { q, values: super::pairs(&ev) });
+        samples.push(JumpSample {
+            q,
+            values: super::pairs(&ev),
+        });
     }
-    Ok(JumpPath { kind, samples, crossings })
+    Ok(JumpPath {
+        kind,
+        samples,
+        crossings,
+    })
 }
 
 impl JumpPath {
     /// The discontinuous bifurcation this path shows: which value crosses the boundary
     /// (real through 0 / +1, −1, or a complex pair), or none (a boundary point only).
     pub fn classify(&self) -> BifurcationType {
-        let kinds: Vec<BifurcationType> = self.crossings.iter().map(|c| self.crossing_type(c)).collect();
+        let kinds: Vec<BifurcationType> = self
+            .crossings
+            .iter()
+            .map(|c| self.crossing_type(c))
+            .collect();
         match kinds.first() {
             None => BifurcationType::Boundary,
             Some(&k) if kinds.iter().all(|&x| x == k) => k,
@@ -109,7 +139,9 @@ impl JumpPath {
             (SpectrumKind::Eigenvalues, false) => BifurcationType::DiscontinuousFold,
             (SpectrumKind::Eigenvalues, true) => BifurcationType::DiscontinuousHopf,
             (SpectrumKind::Multipliers, true) => BifurcationType::DiscontinuousNeimarkSacker,
-            (SpectrumKind::Multipliers, false) if c.value[0] < 0.0 => BifurcationType::DiscontinuousFlip,
+            (SpectrumKind::Multipliers, false) if c.value[0] < 0.0 => {
+                BifurcationType::DiscontinuousFlip
+            }
             (SpectrumKind::Multipliers, false) => BifurcationType::DiscontinuousFold,
         }
     }

@@ -5,6 +5,7 @@
 
 pub mod equilibria;
 pub mod fig6;
+pub mod fig7;
 pub mod fig8;
 pub mod jump;
 pub mod piecewise;
@@ -21,8 +22,30 @@ pub struct Figure {
     /// Axis names with units.
     pub x_label: String,
     pub y_label: String,
+    /// Which measure of a point the vertical axis shows.
+    pub y_axis: YAxis,
     pub branches: Vec<BranchData>,
     pub bifurcations: Vec<Bifurcation>,
+}
+
+/// The measure on a figure's vertical axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum YAxis {
+    /// r for equilibria, r_max for periodic solutions.
+    Radius,
+    /// min ϕ̇ over the solution (Fig. 7b).
+    WMin,
+}
+
+impl YAxis {
+    /// The value of a point on this axis.
+    pub fn of(self, p: &PointData) -> f64 {
+        match self {
+            YAxis::Radius => p.r.or(p.r_max).unwrap_or(0.0),
+            YAxis::WMin => p.w_min,
+        }
+    }
 }
 
 /// Equilibrium or periodic solution.
@@ -169,18 +192,31 @@ pub fn equilibrium_point(p: &Point, names: &[&str], r: f64, w_min: f64) -> Point
         stable: p.spectrum.stable(),
         eigenvalues,
         multipliers,
-        state: NamedValues(names.iter().zip(p.u.iter()).map(|(n, v)| (n.to_string(), *v)).collect()),
+        state: NamedValues(
+            names
+                .iter()
+                .zip(p.u.iter())
+                .map(|(n, v)| (n.to_string(), *v))
+                .collect(),
+        ),
     }
 }
 
 /// Split a branch into labelled pieces of equal stability (e.g. e1 → e1a, e1b): a new
 /// letter starts wherever the stability changes.
-pub fn split_by_stability(label: &str, mode: &str, b: &Branch, points: Vec<PointData>) -> Vec<BranchData> {
+pub fn split_by_stability(
+    label: &str,
+    mode: &str,
+    b: &Branch,
+    points: Vec<PointData>,
+) -> Vec<BranchData> {
     let mut out: Vec<BranchData> = Vec::new();
     let letters = "abcdefghijklmnopqrstuvwxyz";
     for p in points {
         match out.last_mut() {
-            Some(last) if last.points.last().is_some_and(|q| q.stable == p.stable) => last.points.push(p),
+            Some(last) if last.points.last().is_some_and(|q| q.stable == p.stable) => {
+                last.points.push(p)
+            }
             _ => {
                 if let Some(last) = out.last_mut() {
                     // Share the switching point so the pieces join in the drawing.
@@ -219,7 +255,9 @@ pub fn with_detections(b: &Branch) -> Vec<Point> {
     let mut out = Vec::with_capacity(b.points.len() + b.detections.len());
     for (i, p) in b.points.iter().enumerate() {
         out.push(p.clone());
-        for d in b.detections.iter().filter(|d| d.after_index == i && !matches!(d.change, crate::continuation::Change::Boundary(_))) {
+        for d in b.detections.iter().filter(|d| {
+            d.after_index == i && !matches!(d.change, crate::continuation::Change::Boundary(_))
+        }) {
             out.push(d.point.clone());
         }
     }

@@ -5,7 +5,9 @@
 
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::palc::tangent;
-use crate::continuation::{Branch, Problem, Quiet, Settings, Spectrum, StopReason, continue_branch};
+use crate::continuation::{
+    Branch, Problem, Quiet, Settings, Spectrum, StopReason, continue_branch,
+};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DMatrix, DVector, SVector};
@@ -60,7 +62,11 @@ pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
         let u = DVector::from_column_slice(z.as_slice());
         let branch = continue_branch(&problem, &u, omega, &t, settings, &mut Quiet);
         let StopReason::Boundary { index, .. } = branch.stop else {
-            pieces.push(Piece { mode, branch, junction: None });
+            pieces.push(Piece {
+                mode,
+                branch,
+                junction: None,
+            });
             break;
         };
         let end = branch.points.last().expect("a boundary point").clone();
@@ -71,7 +77,11 @@ pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
         let next = Equilibrium::new(make, next_mode, &zb, end.lambda);
         let x = join(&zb, end.lambda);
         let Some(mut tn) = tangent(&next, &x, &end.tangent) else {
-            pieces.push(Piece { mode, branch, junction: None });
+            pieces.push(Piece {
+                mode,
+                branch,
+                junction: None,
+            });
             break;
         };
         // Go into the new piece: its region values that are ≈ 0 here must grow along tn.
@@ -80,27 +90,49 @@ pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
             let (up, lp) = (xp.rows(0, N).into_owned(), xp[N]);
             let now = next.region(&DVector::from_column_slice(zb.as_slice()), end.lambda);
             let later = next.region(&up, lp);
-            now.iter().zip(&later).filter(|(a, _)| a.abs() < 1e-6).all(|(a, b)| b > a)
+            now.iter()
+                .zip(&later)
+                .filter(|(a, _)| a.abs() < 1e-6)
+                .all(|(a, b)| b > a)
         };
         if !grows(&tn) {
             tn = -tn;
         }
-        let (Ok(before), Ok(after)) = (problem.spectrum(&end.u, end.lambda), next.spectrum(&end.u, end.lambda)) else {
-            pieces.push(Piece { mode, branch, junction: None });
+        let (Ok(before), Ok(after)) = (
+            problem.spectrum(&end.u, end.lambda),
+            next.spectrum(&end.u, end.lambda),
+        ) else {
+            pieces.push(Piece {
+                mode,
+                branch,
+                junction: None,
+            });
             break;
         };
         let junction = Junction {
             z: zb,
             omega: end.lambda,
             next_mode,
-            j_minus: DMatrix::from_column_slice(N, N, problem.field_jacobian(&zb, end.lambda).as_slice()),
-            j_plus: DMatrix::from_column_slice(N, N, next.field_jacobian(&zb, end.lambda).as_slice()),
+            j_minus: DMatrix::from_column_slice(
+                N,
+                N,
+                problem.field_jacobian(&zb, end.lambda).as_slice(),
+            ),
+            j_plus: DMatrix::from_column_slice(
+                N,
+                N,
+                next.field_jacobian(&zb, end.lambda).as_slice(),
+            ),
             before,
             after,
             omega_rate_before: end.tangent[N],
             omega_rate_after: tn[N],
         };
-        pieces.push(Piece { mode, branch, junction: Some(junction) });
+        pieces.push(Piece {
+            mode,
+            branch,
+            junction: Some(junction),
+        });
         (z, omega, t, mode) = (zb, end.lambda, tn, next_mode);
     }
     pieces

@@ -3,7 +3,7 @@
 //! bifurcation points marked and labelled as in the paper.
 
 use super::PlotError;
-use crate::diagram::{BranchData, Figure, PointData};
+use crate::diagram::{BranchData, Figure, YAxis};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -18,16 +18,11 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(127, 127, 127),
 ];
 
-/// The vertical coordinate of a point: r (equilibria) or r_max (periodic).
-pub fn y_of(p: &PointData) -> f64 {
-    p.r.or(p.r_max).unwrap_or(0.0)
-}
-
 /// Pieces of equal stability of a branch, as polylines.
-fn runs(b: &BranchData) -> Vec<(bool, Vec<(f64, f64)>)> {
+fn runs(b: &BranchData, y: YAxis) -> Vec<(bool, Vec<(f64, f64)>)> {
     let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
     for p in &b.points {
-        let xy = (p.omega, y_of(p));
+        let xy = (p.omega, y.of(p));
         match out.last_mut() {
             Some((s, pts)) if *s == p.stable => pts.push(xy),
             Some((_, pts)) => {
@@ -42,27 +37,50 @@ fn runs(b: &BranchData) -> Vec<(bool, Vec<(f64, f64)>)> {
 
 /// Write the figure as SVG.
 pub fn figure_svg(fig: &Figure, path: &Path) -> Result<(), PlotError> {
-    draw(fig, path).map_err(|e| PlotError { path: path.to_owned(), message: e.to_string() })
+    draw(fig, path).map_err(|e| PlotError {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
 }
 
 fn draw(fig: &Figure, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
-    let all: Vec<(f64, f64)> = fig.branches.iter().flat_map(|b| b.points.iter().map(|p| (p.omega, y_of(p)))).collect();
-    let (x0, x1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    let (y0, y1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let y_of = |p| fig.y_axis.of(p);
+    let all: Vec<(f64, f64)> = fig
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter().map(|p| (p.omega, y_of(p))))
+        .collect();
+    let (x0, x1) = all
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+    let (y0, y1) = all
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.1), b.max(p.1))
+        });
     let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-6);
     let (px, py) = (pad(x0, x1), pad(y0, y1));
     let root = SVGBackend::new(path, (900, 620)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("Fig. {} — {}", fig.figure, fig.title), ("sans-serif", 20))
+        .caption(
+            format!("Fig. {} — {}", fig.figure, fig.title),
+            ("sans-serif", 20),
+        )
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
         .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))?;
-    chart.configure_mesh().x_desc(fig.x_label.as_str()).y_desc(fig.y_label.as_str()).draw()?;
+    chart
+        .configure_mesh()
+        .x_desc(fig.x_label.as_str())
+        .y_desc(fig.y_label.as_str())
+        .draw()?;
     for (k, b) in fig.branches.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
-        for (stable, pts) in runs(b) {
+        for (stable, pts) in runs(b, fig.y_axis) {
             if stable {
                 chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?;
             } else {
@@ -70,13 +88,25 @@ fn draw(fig: &Figure, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         if let Some(mid) = b.points.get(b.points.len() / 2) {
-            chart.draw_series(std::iter::once(Text::new(b.label.clone(), (mid.omega, y_of(mid)), ("sans-serif", 14).into_font().color(&color))))?;
+            chart.draw_series(std::iter::once(Text::new(
+                b.label.clone(),
+                (mid.omega, y_of(mid)),
+                ("sans-serif", 14).into_font().color(&color),
+            )))?;
         }
     }
     for bif in &fig.bifurcations {
-        let style = if bif.discontinuous { BLACK.filled() } else { BLACK.stroke_width(2) };
+        let style = if bif.discontinuous {
+            BLACK.filled()
+        } else {
+            BLACK.stroke_width(2)
+        };
         chart.draw_series(std::iter::once(Circle::new((bif.omega, bif.y), 4, style)))?;
-        chart.draw_series(std::iter::once(Text::new(format!(" {}", bif.label), (bif.omega, bif.y), ("sans-serif", 14))))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!(" {}", bif.label),
+            (bif.omega, bif.y),
+            ("sans-serif", 14),
+        )))?;
     }
     root.present()?;
     Ok(())

@@ -4,7 +4,7 @@
 mod diagram;
 mod timeseries;
 
-pub use diagram::{figure_svg, y_of};
+pub use diagram::figure_svg;
 pub use timeseries::{SimulationTrace, simulation_svg};
 
 /// Why a figure could not be written.

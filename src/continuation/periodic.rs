@@ -1,0 +1,200 @@
+//! Periodic solutions by single shooting through the event-driven Filippov integrator.
+//!
+//! Unknowns u = (z0, T); residual F = (φ_T(z0) − z0, z0[k] − c): the orbit closes, and it
+//! starts on the fixed section z[k] = c (the phase condition). The Jacobian is
+//! [[Φ(T) − I, f(φ_T(z0)), ∂φ_T/∂ω], [e_kᵀ, 0, 0]], with the monodromy matrix Φ(T)
+//! carried through every event by saltation matrices — which is why the multipliers of an
+//! orbit with a stick phase include an exact 0, and why a Newton step across events is
+//! exact to first order. The ω column comes from central differences of the flow with a
+//! step of 1e-4 (truncation ≈ 1e-8, integration noise ≈ rtol/1e-4 ≈ 1e-7), enough for the
+//! corrector and the tangent.
+//!
+//! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
+//! and signature all ask for the same shot.
+
+use super::problem::{Problem, Spectrum, SpectrumKind};
+use super::spectrum::{SpectrumError, eigenvalues, outside_unit_circle};
+use crate::dynamics::{Event, Filippov, IntegrationError, Observer, Options, StepView, integrate};
+use crate::model::Form;
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use std::cell::RefCell;
+
+/// Measures of one orbit, for the diagrams.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measures {
+    pub period: f64,
+    pub w_min: f64,
+    pub r_max: f64,
+}
+
+#[derive(Clone, Debug)]
+struct Shot<const N: usize> {
+    key: (Vec<f64>, f64),
+    end: SVector<f64, N>,
+    phi: SMatrix<f64, N, N>,
+    f_end: SVector<f64, N>,
+    signature: Vec<u32>,
+    measures: Measures,
+}
+
+/// Periodic orbits of the system `make(ω)` through the section z[k] = c.
+pub struct Periodic<F, const N: usize, M> {
+    pub make: M,
+    pub section: (usize, f64),
+    pub opts: Options,
+    cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
+    _form: std::marker::PhantomData<F>,
+}
+
+/// Tracks the event kinds, min w and max r along a shot (8 dense-output points a step).
+struct Track<'a, F, const N: usize> {
+    form: &'a F,
+    kinds: Vec<u32>,
+    w_min: f64,
+    r_max: f64,
+}
+
+impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
+    fn on_step(&mut self, s: &StepView<'_, N>) {
+        for k in 0..=8 {
+            let z = s.at(s.t0 + (s.t1 - s.t0) * k as f64 / 8.0);
+            self.w_min = self.w_min.min(self.form.rotor_speed(&z));
+            self.r_max = self.r_max.max(self.form.radius(&z));
+        }
+    }
+    fn on_event(&mut self, e: &Event<N>) {
+        self.kinds.push(e.kind as u32 + 1);
+    }
+}
+
+impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M> {
+    pub fn new(make: M, section: (usize, f64), opts: Options) -> Self {
+        Periodic {
+            make,
+            section,
+            opts,
+            cache: RefCell::new(None),
+            _form: std::marker::PhantomData,
+        }
+    }
+
+    fn run(
+        &self,
+        z0: &SVector<f64, N>,
+        period: f64,
+        omega: f64,
+    ) -> Result<Shot<N>, IntegrationError> {
+        let sys = (self.make)(omega);
+        let mut track = Track {
+            form: &sys.form,
+            kinds: Vec::new(),
+            w_min: f64::INFINITY,
+            r_max: 0.0,
+        };
+        if period.is_nan() || period <= 0.0 {
+            return Err(IntegrationError::BadOptions(format!(
+                "period {period} must be > 0"
+            )));
+        }
+        let out = integrate(&sys, 0.0, *z0, period, &self.opts, &mut track)?;
+        let f_end = sys.field(out.mode, &out.z);
+        Ok(Shot {
+            key: (z0.iter().copied().chain([period]).collect(), omega),
+            end: out.z,
+            phi: out.phi,
+            f_end,
+            signature: track.kinds,
+            measures: Measures {
+                period,
+                w_min: track.w_min,
+                r_max: track.r_max,
+            },
+        })
+    }
+
+    fn shot(&self, u: &DVector<f64>, omega: f64) -> Result<Shot<N>, IntegrationError> {
+        if let Some(c) = self.cache.borrow().as_ref()
+            && c.as_ref()
+                .is_ok_and(|s| s.key.0.as_slice() == u.as_slice() && s.key.1 == omega)
+        {
+            return c.clone();
+        }
+        let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
+        let shot = self.run(&z0, u[N], omega);
+        *self.cache.borrow_mut() = Some(shot.clone());
+        shot
+    }
+
+    /// Period, min w and max r of the orbit through u.
+    pub fn measures(&self, u: &DVector<f64>, omega: f64) -> Option<Measures> {
+        self.shot(u, omega).ok().map(|s| s.measures)
+    }
+
+    /// The monodromy matrix Φ(T) of the orbit through u.
+    pub fn monodromy(&self, u: &DVector<f64>, omega: f64) -> Option<SMatrix<f64, N, N>> {
+        self.shot(u, omega).ok().map(|s| s.phi)
+    }
+}
+
+impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Periodic<F, N, M> {
+    fn dim(&self) -> usize {
+        N + 1
+    }
+
+    fn residual(&self, u: &DVector<f64>, omega: f64) -> DVector<f64> {
+        let (k, c) = self.section;
+        match self.shot(u, omega) {
+            Ok(s) => {
+                DVector::from_iterator(N + 1, (0..N).map(|i| s.end[i] - u[i]).chain([u[k] - c]))
+            }
+            Err(_) => DVector::from_element(N + 1, f64::NAN),
+        }
+    }
+
+    fn jacobian(&self, u: &DVector<f64>, omega: f64) -> DMatrix<f64> {
+        let mut j = DMatrix::zeros(N + 1, N + 2);
+        let Ok(s) = self.shot(u, omega) else {
+            return DMatrix::from_element(N + 1, N + 2, f64::NAN);
+        };
+        let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
+        let h = 1e-4 * omega.abs().max(1.0);
+        let (plus, minus) = (
+            self.run(&z0, u[N], omega + h),
+            self.run(&z0, u[N], omega - h),
+        );
+        for r in 0..N {
+            for c in 0..N {
+                j[(r, c)] = s.phi[(r, c)] - if r == c { 1.0 } else { 0.0 };
+            }
+            j[(r, N)] = s.f_end[r];
+            j[(r, N + 1)] = match (&plus, &minus) {
+                (Ok(p), Ok(m)) => (p.end[r] - m.end[r]) / (2.0 * h),
+                _ => f64::NAN,
+            };
+        }
+        j[(N, self.section.0)] = 1.0;
+        j
+    }
+
+    fn spectrum(&self, u: &DVector<f64>, omega: f64) -> Result<Spectrum, SpectrumError> {
+        let s = self.shot(u, omega).map_err(|_| SpectrumError::NonFinite)?;
+        let values = eigenvalues(&DMatrix::from_column_slice(N, N, s.phi.as_slice()))?;
+        // The trivial multiplier sits at 1 to the integration accuracy (~1e-9): 1e-6 keeps
+        // it from counting as unstable.
+        let unstable = outside_unit_circle(&values, 1e-6);
+        Ok(Spectrum {
+            kind: SpectrumKind::Multipliers,
+            values,
+            unstable,
+        })
+    }
+
+    fn signature(&self, u: &DVector<f64>, omega: f64) -> Vec<u32> {
+        self.shot(u, omega).map(|s| s.signature).unwrap_or_default()
+    }
+
+    fn stability_matrix(&self, u: &DVector<f64>, omega: f64) -> Option<DMatrix<f64>> {
+        self.monodromy(u, omega)
+            .map(|phi| DMatrix::from_column_slice(N, N, phi.as_slice()))
+    }
+}

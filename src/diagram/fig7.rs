@@ -1,0 +1,273 @@
+//! Fig. 7 of the paper: the Stick-slip Model (8.1). (b) the periodic branch p1 and the
+//! unstable equilibrium branch, with min ϕ̇ on the vertical axis (ω on the equilibrium).
+//!
+//! Recipe: the equilibrium φ = T_f(ω)/k_φ is continued in the forward-slip mode. The
+//! stick-slip cycle is found at ω0 by simulation (it attracts), put on the section φ̇ = 0
+//! (w = ω, crossed with w increasing), and continued by shooting both ways in ω. Where its
+//! event signature changes (a stick phase appears or disappears) the boundary point is
+//! located and its multipliers on both sides and their jump path are recorded.
+
+use super::equilibria::DiagramError;
+use super::jump::jump_path;
+use super::{
+    Bifurcation, BifurcationType, Figure, NamedValues, PointData, SolutionKind, YAxis,
+    equilibrium_point, pairs, split_by_stability,
+};
+use crate::continuation::equilibrium::Equilibrium;
+use crate::continuation::periodic::Periodic;
+use crate::continuation::{
+    Branch, Change, Location, Point, Problem, Quiet, Settings, SpectrumKind, continue_branch,
+};
+use crate::dynamics::{Filippov, Friction, Mode, Options, Record, Recorder, integrate};
+use crate::model::{Form, Params, Sign, StickSlip};
+use nalgebra::{DVector, SVector};
+
+/// Settings of the periodic-branch figures.
+#[derive(Clone, Copy, Debug)]
+pub struct PeriodicSettings {
+    pub omega_max: f64,
+    pub omega_min: f64,
+    /// Where the cycle is found by simulation.
+    pub omega_start: f64,
+    pub integration: Options,
+    pub continuation: Settings,
+}
+
+impl Default for PeriodicSettings {
+    fn default() -> Self {
+        PeriodicSettings {
+            omega_max: 6.0,
+            omega_min: 0.1,
+            omega_start: 1.0,
+            integration: Options {
+                rtol: 1e-11,
+                atol: 1e-13,
+                ..Options::default()
+            },
+            continuation: Settings {
+                ds: 0.05,
+                ds_min: 1e-7,
+                ds_max: 0.1,
+                max_steps: 400,
+                lambda_min: 0.1,
+                lambda_max: 6.0,
+                newton_tol: 1e-10,
+                newton_max_iter: 10,
+                locate_tol: 1e-9,
+            },
+        }
+    }
+}
+
+/// Settle onto an attracting cycle from `z_init` and return a point on the section
+/// z[k] = c (crossed upwards) and the period (time between two such crossings).
+pub fn settle_on_section<F: Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    z_init: SVector<f64, N>,
+    transient: f64,
+    (k, c): (usize, f64),
+    opts: &Options,
+) -> Option<(SVector<f64, N>, f64)> {
+    let settled = integrate(
+        sys,
+        0.0,
+        z_init,
+        transient,
+        opts,
+        &mut crate::dynamics::NoObserver,
+    )
+    .ok()?;
+    let mut rec = Recorder::new(Record::Every(1e-3));
+    integrate(sys, 0.0, settled.z, 40.0, opts, &mut rec).ok()?;
+    let crossings: Vec<(f64, SVector<f64, N>)> = rec
+        .samples
+        .windows(2)
+        .filter(|w| w[0].1[k] < c && w[1].1[k] >= c)
+        .map(|w| {
+            let s = (c - w[0].1[k]) / (w[1].1[k] - w[0].1[k]);
+            (
+                w[0].0 + s * (w[1].0 - w[0].0),
+                w[0].1 + (w[1].1 - w[0].1) * s,
+            )
+        })
+        .collect();
+    let (a, b) = (crossings.get(1)?, crossings.get(2)?);
+    Some((a.1, b.0 - a.0))
+}
+
+fn periodic_point<P: Fn(&DVector<f64>, f64) -> Option<crate::continuation::periodic::Measures>>(
+    q: &Point,
+    names: &[&str],
+    measures: P,
+) -> PointData {
+    let m = measures(&q.u, q.lambda);
+    PointData {
+        omega: q.lambda,
+        r: None,
+        r_max: m.map(|m| m.r_max),
+        period: m.map(|m| m.period),
+        w_min: m.map(|m| m.w_min).unwrap_or(f64::NAN),
+        stable: q.spectrum.stable(),
+        eigenvalues: None,
+        multipliers: Some(pairs(&q.spectrum.values)),
+        state: NamedValues(
+            names
+                .iter()
+                .zip(q.u.iter())
+                .map(|(n, v)| (n.to_string(), *v))
+                .chain([("T".to_string(), q.u[q.u.len() - 1])])
+                .collect(),
+        ),
+    }
+}
+
+/// The detections of a periodic branch as bifurcations of the figure.
+pub fn periodic_bifurcations<P: Problem>(
+    problem: &P,
+    b: &Branch,
+    label: &str,
+    y: impl Fn(&Point) -> f64,
+    out: &mut Vec<Bifurcation>,
+) {
+    for d in &b.detections {
+        let (kind, before, after, path) = match d.change {
+            Change::Fold => (BifurcationType::Fold, None, None, None),
+            Change::PeriodDoubling => (BifurcationType::Flip, None, None, None),
+            Change::NeimarkSacker => (BifurcationType::NeimarkSacker, None, None, None),
+            Change::Signature => {
+                let Some(pb) = &d.before else { continue };
+                let (Some(m0), Some(m1)) = (
+                    problem.stability_matrix(&pb.u, pb.lambda),
+                    problem.stability_matrix(&d.point.u, d.point.lambda),
+                ) else {
+                    continue;
+                };
+                let path = jump_path(&m0, &m1, SpectrumKind::Multipliers, 100).ok();
+                let kind = path
+                    .as_ref()
+                    .map(|p| p.classify())
+                    .unwrap_or(BifurcationType::Boundary);
+                (
+                    kind,
+                    Some(pairs(&pb.spectrum.values)),
+                    Some(pairs(&d.point.spectrum.values)),
+                    path,
+                )
+            }
+            _ => continue,
+        };
+        let n = out.iter().filter(|x| x.branch == label).count() + 1;
+        out.push(Bifurcation {
+            label: format!("{label}.{n}"),
+            kind,
+            discontinuous: kind.is_discontinuous(),
+            omega: d.point.lambda,
+            y: y(&d.point),
+            branch: label.into(),
+            converged: d.location == Location::Converged,
+            before,
+            after,
+            jump_path: path,
+            details: NamedValues::default(),
+        });
+    }
+}
+
+/// Continue a periodic problem both ways from a start and join the two halves.
+pub fn both_ways<P: Problem>(
+    problem: &P,
+    u0: &DVector<f64>,
+    omega0: f64,
+    s: &Settings,
+) -> (Branch, Branch) {
+    let n = u0.len();
+    let mut t = DVector::zeros(n + 1);
+    t[n] = 1.0;
+    let up = continue_branch(problem, u0, omega0, &t, s, &mut Quiet);
+    let down = continue_branch(problem, u0, omega0, &(-t), s, &mut Quiet);
+    (down, up)
+}
+
+/// Compute Fig. 7.
+pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramError> {
+    let fail = |message: String| DiagramError::Failed { figure: 7, message };
+    let p = *params;
+    let make = move |omega| Filippov::exact(StickSlip { params: p, omega });
+    let slip = Mode {
+        bit: Some(Friction::Slipping(Sign::Pos)),
+        wall: None,
+    };
+    let mut cont = s.continuation;
+    (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
+
+    let eq = Equilibrium::new(make, slip, &SVector::zeros(), s.omega_min);
+    let mut t = DVector::zeros(3);
+    t[2] = 1.0;
+    let eq_settings = Settings {
+        ds: 0.05,
+        ds_max: 0.1,
+        ..cont
+    };
+    let b_eq = continue_branch(
+        &eq,
+        &DVector::zeros(2),
+        s.omega_min,
+        &t,
+        &eq_settings,
+        &mut Quiet,
+    );
+    let eq_points = b_eq
+        .points
+        .iter()
+        .map(|q| equilibrium_point(q, &StickSlip::NAMES, 0.0, q.lambda))
+        .collect();
+    let mut branches = split_by_stability("equilibrium", &slip.describe(), &b_eq, eq_points);
+
+    let sys = make(s.omega_start);
+    let (z0, period) = settle_on_section(
+        &sys,
+        SVector::from([0.0, 0.5]),
+        300.0,
+        (1, 0.0),
+        &s.integration,
+    )
+    .ok_or_else(|| {
+        fail(format!(
+            "no stick-slip cycle found by simulation at omega = {}",
+            s.omega_start
+        ))
+    })?;
+    let problem = Periodic::new(make, (1, 0.0), s.integration);
+    let u0 = DVector::from_iterator(3, z0.iter().copied().chain([period]));
+    let (down, up) = both_ways(&problem, &u0, s.omega_start, &cont);
+    let mut bifurcations = Vec::new();
+    let w_min = |q: &Point| {
+        problem
+            .measures(&q.u, q.lambda)
+            .map(|m| m.w_min)
+            .unwrap_or(f64::NAN)
+    };
+    periodic_bifurcations(&problem, &down, "p1", w_min, &mut bifurcations);
+    periodic_bifurcations(&problem, &up, "p1", w_min, &mut bifurcations);
+    let points: Vec<PointData> = down
+        .points
+        .iter()
+        .rev()
+        .chain(up.points.iter().skip(1))
+        .map(|q| periodic_point(q, &StickSlip::NAMES, |u, l| problem.measures(u, l)))
+        .collect();
+    let mut p1 = split_by_stability("p1", "periodic: stick-slip cycle", &up, points);
+    for b in &mut p1 {
+        b.kind = SolutionKind::Periodic;
+    }
+    branches.extend(p1);
+    Ok(Figure {
+        figure: 7,
+        title: "Stick-slip Model, periodic branch p1 and equilibrium branch".into(),
+        x_label: "rotary speed ω [rad/s]".into(),
+        y_label: "min dϕ/dt [rad/s]".into(),
+        y_axis: YAxis::WMin,
+        branches,
+        bifurcations,
+    })
+}

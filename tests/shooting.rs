@@ -1,0 +1,200 @@
+//! Periodic orbits by shooting, on a problem with a closed-form answer and on the
+//! stick-slip cycle.
+//!
+//! The Hopf normal form ẋ = λx − y − x r², ẏ = x + λy − y r² has, for λ > 0, the cycle
+//! r = √λ with period 2π and multipliers {1, e^{−4πλ}} (the radial rate −2λ over one
+//! period). It is written as a `Form` without contacts, so it runs through the same
+//! Filippov integrator and shooting problem as the model.
+
+use nalgebra::{DVector, SVector};
+use stickwhirl::continuation::periodic::Periodic;
+use stickwhirl::continuation::{Problem, Quiet, Settings, continue_branch};
+use stickwhirl::diagram::fig7::{PeriodicSettings, figure7, settle_on_section};
+use stickwhirl::dynamics::*;
+use stickwhirl::model::*;
+
+#[derive(Clone, Copy)]
+struct HopfNormalForm {
+    params: Params,
+    lambda: f64,
+}
+
+impl Form<2> for HopfNormalForm {
+    const NAMES: [&'static str; 2] = ["x", "y"];
+    const CONTACTS: Contacts = Contacts {
+        bit: false,
+        wall: false,
+    };
+    fn params(&self) -> &Params {
+        &self.params
+    }
+    fn omega(&self) -> f64 {
+        self.lambda
+    }
+    fn derivative<D: Scalar>(&self, z: &SVector<D, 2>, _: &Closure<D>) -> SVector<D, 2> {
+        let r2 = z[0] * z[0] + z[1] * z[1];
+        SVector::from([
+            z[0] * self.lambda - z[1] - z[0] * r2,
+            z[0] + z[1] * self.lambda - z[1] * r2,
+        ])
+    }
+    fn rotor_speed<D: Scalar>(&self, _: &SVector<D, 2>) -> D {
+        D::one()
+    }
+    fn radius<D: Scalar>(&self, z: &SVector<D, 2>) -> D {
+        (z[0] * z[0] + z[1] * z[1]).sqrt()
+    }
+    fn slip_velocity<D: Scalar>(&self, _: &SVector<D, 2>) -> D {
+        D::zero()
+    }
+    fn slip_rates<D: Scalar>(&self, _: &SVector<D, 2>, _: &SVector<D, 2>) -> [D; 2] {
+        [D::zero(), D::zero()]
+    }
+    fn from_stationary(&self, s: &[f64; 6]) -> SVector<f64, 2> {
+        SVector::from([s[0], s[1]])
+    }
+    fn to_stationary(&self, z: &SVector<f64, 2>, _: f64) -> [f64; 6] {
+        [z[0], z[1], 0.0, 0.0, 0.0, 0.0]
+    }
+}
+
+fn opts() -> Options {
+    Options {
+        rtol: 1e-12,
+        atol: 1e-14,
+        ..Options::default()
+    }
+}
+
+#[test]
+fn hopf_normal_form_cycles_by_shooting() {
+    let params = Params::leine2002();
+    let make = move |lambda| Filippov::exact(HopfNormalForm { params, lambda });
+    // Section y = 0 (crossed upwards at x > 0); start off the exact cycle.
+    let problem = Periodic::new(make, (1, 0.0), opts());
+    let u0 = DVector::from_vec(vec![0.5, 0.0, 6.0]);
+    let mut t = DVector::zeros(4);
+    t[3] = 1.0;
+    let s = Settings {
+        ds: 0.02,
+        ds_max: 0.05,
+        lambda_min: 0.05,
+        lambda_max: 0.6,
+        newton_tol: 1e-10,
+        ..Settings::default()
+    };
+    let b = continue_branch(&problem, &u0, 0.25, &t, &s, &mut Quiet);
+    assert!(b.points.len() > 10, "{:?}", b.stop);
+    for p in &b.points {
+        let l = p.lambda;
+        // Radius and period to the integration accuracy (rtol 1e-12 over one period).
+        assert!(
+            (p.u[0] - l.sqrt()).abs() < 1e-9,
+            "r = {} at lambda {l}",
+            p.u[0]
+        );
+        assert!(
+            (p.u[2] - 2.0 * std::f64::consts::PI).abs() < 1e-9,
+            "T = {}",
+            p.u[2]
+        );
+        let mut mu: Vec<f64> = p.spectrum.values.iter().map(|m| m.norm()).collect();
+        mu.sort_by(f64::total_cmp);
+        let expect = (-4.0 * std::f64::consts::PI * l).exp();
+        assert!(
+            (mu[0] - expect).abs() < 1e-8 * expect.max(1e-3),
+            "multiplier {} vs {expect}",
+            mu[0]
+        );
+        assert!((mu[1] - 1.0).abs() < 1e-9, "trivial multiplier {}", mu[1]);
+        assert!(p.spectrum.stable());
+    }
+}
+
+/// The stick-slip cycle at ω = 1 by shooting agrees with the cycle found by simulation
+/// (a second method: the time between consecutive stick ends), and has multipliers {1, 0}.
+#[test]
+fn stick_slip_cycle_by_shooting_matches_simulation() {
+    let p = Params::leine2002();
+    let make = move |omega| Filippov::exact(StickSlip { params: p, omega });
+    let (z0, period) = settle_on_section(
+        &make(1.0),
+        SVector::from([0.0, 0.5]),
+        300.0,
+        (1, 0.0),
+        &opts(),
+    )
+    .unwrap();
+    let problem = Periodic::new(make, (1, 0.0), opts());
+    let mut t = DVector::zeros(4);
+    t[3] = 1.0;
+    let s = Settings {
+        max_steps: 1,
+        newton_tol: 1e-10,
+        ..PeriodicSettings::default().continuation
+    };
+    let b = continue_branch(
+        &problem,
+        &DVector::from_vec(vec![z0[0], z0[1], period]),
+        1.0,
+        &t,
+        &s,
+        &mut Quiet,
+    );
+    let p0 = &b.points[0];
+    assert!((p0.lambda - 1.0).abs() < 1e-12);
+    // 6.31632025816673 s between stick ends, from the event-located simulation (stick_slip.rs).
+    assert!(
+        (p0.u[2] - 6.31632025816673).abs() < 1e-8,
+        "period {}",
+        p0.u[2]
+    );
+    let phi = problem.stability_matrix(&p0.u, p0.lambda).unwrap();
+    assert!(
+        (phi.trace() - 1.0).abs() < 1e-8 && phi.determinant().abs() < 1e-12,
+        "{phi}"
+    );
+}
+
+/// Along p1 the stick phase exists below ω ≈ 1.84 and disappears above (Fig. 7): the
+/// located boundary point must sit where, at the return to w = 0 from below, the spring
+/// torque equals the static friction: |k_φ φ| = T_0 there.
+#[test]
+fn p1_loses_its_stick_phase_where_the_return_to_w_zero_is_at_the_stick_limit() {
+    let params = Params::leine2002();
+    let fig = figure7(&params, &PeriodicSettings::default()).unwrap();
+    let b = fig
+        .bifurcations
+        .iter()
+        .filter(|b| b.branch == "p1")
+        .map(|b| b.omega)
+        .collect::<Vec<_>>();
+    assert_eq!(b.len(), 2, "{b:?}");
+    let omega = b[1];
+    let sys = Filippov::exact(StickSlip { params, omega });
+    let (z, _) =
+        settle_on_section(&sys, SVector::from([0.0, 0.5]), 300.0, (1, 0.0), &opts()).unwrap();
+    // `settle_on_section` interpolates its section point linearly between samples, ~1e-7
+    // off the cycle, which moves the first return by about as much; the cycle's
+    // contraction removes that within a period, so the last of three returns is measured.
+    let mut rec = Recorder::new(Record::Nothing);
+    integrate(&sys, 0.0, z, 19.0, &opts(), &mut rec).unwrap();
+    // The event where w returns to 0 from below: a stick start or a crossing into slip+.
+    let back = rec
+        .events
+        .iter()
+        .rev()
+        .find(|e| e.before.bit == Some(Friction::Slipping(Sign::Neg)))
+        .unwrap();
+    let torque = (params.k_phi * back.z[0]).abs();
+    eprintln!(
+        "boundary at omega = {omega}: |k phi| - T0 = {:e}",
+        torque - params.t0
+    );
+    // The boundary is located to 1e-9 in arclength; |k φ| varies with ω at O(0.1) per
+    // rad/s there, so 1e-8 bounds the located point's torque error with room.
+    assert!(
+        (torque - params.t0).abs() < 1e-8,
+        "|k phi| = {torque} at omega = {omega}"
+    );
+}
