@@ -146,3 +146,37 @@ fn hopf_of_the_normal_form() {
     assert!((omega - 1.0).abs() < 1e-9, "frequency {omega}");
     assert!(b.points[0].spectrum.stable() && !b.points.last().unwrap().spectrum.stable());
 }
+
+/// ż = (λ + iω0) z + (a + ib) z|z|² in real form: at λ = 0 a Hopf point with frequency ω0
+/// and first Lyapunov coefficient l1 = 2a/ω0 in Kuznetsov's normalisation ⟨q, q⟩ = 1
+/// (with q = (1, −i)/√2 the coordinate of the normal form is z/√2, which doubles the cubic
+/// coefficient: for f = −x|x|², C(q, q, q̄) = −4q and l1 = −4/(2ω0)).
+fn normal_form_jacobian(w0: f64, a: f64, b: f64) -> impl Fn(&DVector<f64>) -> DMatrix<f64> {
+    move |u: &DVector<f64>| {
+        let (x, y) = (u[0], u[1]);
+        let r2 = x * x + y * y;
+        // f1 = −ω0 y + (a x − b y) r², f2 = ω0 x + (b x + a y) r² (at λ = 0).
+        DMatrix::from_row_slice(
+            2,
+            2,
+            &[
+                a * r2 + (a * x - b * y) * 2.0 * x,
+                -w0 - b * r2 + (a * x - b * y) * 2.0 * y,
+                w0 + b * r2 + (b * x + a * y) * 2.0 * x,
+                a * r2 + (b * x + a * y) * 2.0 * y,
+            ],
+        )
+    }
+}
+
+#[test]
+fn first_lyapunov_coefficient_of_normal_forms() {
+    use stickwhirl::continuation::hopf::first_lyapunov;
+    for (w0, a, b) in [(1.0, -1.0, 0.0), (2.0, -2.0, 0.5), (1.5, 0.6, -0.3)] {
+        let jac = normal_form_jacobian(w0, a, b);
+        let l1 = first_lyapunov(&jac, &DVector::zeros(2), w0).unwrap();
+        // B and C come from central differences of the Jacobian: O(h²) ≈ 1e-6 relative
+        // for C with h = 1e-3 on these cubic fields (exact up to rounding, in fact).
+        assert!((l1 - 2.0 * a / w0).abs() < 1e-6, "l1 = {l1}, expected {}", 2.0 * a / w0);
+    }
+}

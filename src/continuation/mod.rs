@@ -6,6 +6,7 @@
 //! ([`equilibrium`]).
 
 pub mod equilibrium;
+pub mod hopf;
 pub mod palc;
 pub mod periodic;
 pub mod problem;

@@ -254,19 +254,22 @@ fn bordered_det_sign<P: Problem>(p: &P, pt: &Point) -> f64 {
         .signum()
 }
 
-/// Values of one kind nearest a target, as the signed distance used as a test function.
-fn nearest(
-    values: &[nalgebra::Complex<f64>],
-    complex: bool,
-    dist: impl Fn(&nalgebra::Complex<f64>) -> f64,
-) -> f64 {
-    values
+/// A test function over the values of one kind (complex with Im > 0, or real): the product
+/// of the signs of `dist` times the smallest |dist|. It changes sign exactly when one of the
+/// values crosses (dist = 0), and not when the value nearest the boundary changes identity
+/// (which a plain "nearest value" test would mistake for a crossing).
+fn signed_nearest(values: &[nalgebra::Complex<f64>], complex: bool, dist: impl Fn(&nalgebra::Complex<f64>) -> f64) -> f64 {
+    let ds: Vec<f64> = values
         .iter()
         .filter(|l| (l.im.abs() > 1e-8 * l.norm().max(1.0)) == complex)
         .filter(|l| !complex || l.im > 0.0)
         .map(dist)
-        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
-        .unwrap_or(f64::INFINITY)
+        .collect();
+    if ds.is_empty() {
+        return f64::INFINITY;
+    }
+    let sign: f64 = ds.iter().map(|d| d.signum()).product();
+    sign * ds.iter().fold(f64::INFINITY, |m, d| m.min(d.abs()))
 }
 
 /// The continuous test functions of a point:
@@ -278,20 +281,11 @@ fn nearest(
 fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
     let v = &pt.spectrum.values;
     let (oscillatory, real, flip) = match pt.spectrum.kind {
-        SpectrumKind::Eigenvalues => (
-            nearest(v, true, |l| l.re),
-            nearest(v, false, |l| l.re),
-            f64::INFINITY,
-        ),
-        SpectrumKind::Multipliers => (
-            nearest(v, true, |l| l.norm() - 1.0),
-            f64::INFINITY,
-            v.iter()
-                .filter(|l| l.im.abs() <= 1e-8 && l.re < 0.0)
-                .map(|l| l.re + 1.0)
-                .min_by(|a, b| a.abs().total_cmp(&b.abs()))
-                .unwrap_or(f64::INFINITY),
-        ),
+        SpectrumKind::Eigenvalues => (signed_nearest(v, true, |l| l.re), signed_nearest(v, false, |l| l.re), f64::INFINITY),
+        SpectrumKind::Multipliers => {
+            let negative: Vec<_> = v.iter().copied().filter(|l| l.re < 0.0).collect();
+            (signed_nearest(v, true, |l| l.norm() - 1.0), f64::INFINITY, signed_nearest(&negative, false, |l| l.re + 1.0))
+        }
     };
     [
         pt.tangent[pt.tangent.len() - 1],

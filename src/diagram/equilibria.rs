@@ -15,6 +15,7 @@ use super::{
     split_by_stability, with_detections,
 };
 use crate::continuation::equilibrium::Equilibrium;
+use crate::continuation::hopf::first_lyapunov;
 use crate::continuation::spectrum::eigenvalues;
 use crate::continuation::{
     Change, Detection, Location, Quiet, Settings, SpectrumKind, continue_branch,
@@ -139,11 +140,21 @@ where
     let pieces = follow(polar, polar_mode, z0, omega_c, t0, &cont, 4);
     let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
     let junction_labels = ["f", "d", "g", "h"];
+    let lyapunov = |mode: Mode, pt: &crate::continuation::Point, frequency: f64| {
+        let problem = Equilibrium::new(polar, mode, &SVector::<f64, NP>::from_iterator(pt.u.iter().copied()), pt.lambda);
+        let jac = |x: &DVector<f64>| {
+            let z = SVector::<f64, NP>::from_iterator(x.iter().copied());
+            nalgebra::DMatrix::from_column_slice(NP, NP, problem.field_jacobian(&z, pt.lambda).as_slice())
+        };
+        first_lyapunov(&jac, &pt.u, frequency)
+    };
     for (k, piece) in pieces.iter().enumerate() {
         add_piece(
             &mut branches,
             &mut bifurcations,
             piece,
+            &FP::NAMES,
+            &lyapunov,
             &labels[k],
             junction_labels.get(k).copied(),
             &labels[k + 1],
@@ -221,16 +232,17 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
     });
 }
 
+#[allow(clippy::too_many_arguments)]
 fn add_piece<const N: usize>(
     branches: &mut Vec<BranchData>,
     bifurcations: &mut Vec<Bifurcation>,
     piece: &Piece<N>,
+    names: &[&str],
+    lyapunov: &dyn Fn(Mode, &crate::continuation::Point, f64) -> Option<f64>,
     label: &str,
     junction_label: Option<&str>,
     next_label: &str,
 ) -> Result<(), String> {
-    let names: Vec<String> = (0..N).map(|i| format!("u{i}")).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let points = with_detections(&piece.branch)
         .iter()
         .map(|q| equilibrium_point(q, &names, q.u[0], q.lambda))
@@ -243,6 +255,14 @@ fn add_piece<const N: usize>(
     ));
     for d in &piece.branch.detections {
         push_smooth(bifurcations, d, label, d.point.u[0]);
+        if d.change == Change::Hopf
+            && let Some(last) = bifurcations.last_mut()
+        {
+            let frequency = last.details.0.first().map(|(_, f)| *f).unwrap_or(0.0);
+            if let Some(l1) = lyapunov(piece.mode, &d.point, frequency) {
+                last.details.0.push(("first_lyapunov_coefficient".into(), l1));
+            }
+        }
     }
     if let (Some(j), Some(jl)) = (&piece.junction, junction_label) {
         let path = jump_path(&j.j_minus, &j.j_plus, SpectrumKind::Eigenvalues, 100)
