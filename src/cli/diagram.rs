@@ -6,6 +6,7 @@ use crate::diagram::equilibria::EquilibriumSettings;
 use crate::diagram::fig6::figure6;
 use crate::diagram::fig7::{PeriodicSettings, figure7};
 use crate::diagram::fig8::figure8;
+use crate::diagram::fig9::figure9;
 use crate::plot::figure_svg;
 use crate::session::Session;
 use anyhow::{Context, bail};
@@ -57,10 +58,7 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
             },
         )?),
         8 => Ok(figure8(&session.params, &s)?),
-        9..=12 => bail!(
-            "figure {} is not computed yet (the periodic branches are work in progress); available: 6, 7, 8",
-            a.figure
-        ),
+        9..=12 => Ok(figure9(&session.params, &PeriodicSettings { omega_max: a.omega_max, ..PeriodicSettings::default() })?),
         n => bail!("the paper has no bifurcation diagram {n}; its diagrams are figures 6 to 12"),
     }
 }

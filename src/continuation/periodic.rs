@@ -6,8 +6,10 @@
 //! carried through every event by saltation matrices — which is why the multipliers of an
 //! orbit with a stick phase include an exact 0, and why a Newton step across events is
 //! exact to first order. The ω column comes from central differences of the flow with a
-//! step of 1e-4 (truncation ≈ 1e-8, integration noise ≈ rtol/1e-4 ≈ 1e-7), enough for the
-//! corrector and the tangent.
+//! step of 1e-6: its error (integration noise ≈ rtol/1e-6 ≈ 1e-5 relative) only slows the
+//! corrector from quadratic to fast linear convergence, whereas a larger step can cross a
+//! boundary near grazing (where the branch's r_max changes by ~10 per rad/s) and make the
+//! column inconsistent with the shot.
 //!
 //! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
 //! and signature all ask for the same shot.
@@ -56,10 +58,27 @@ struct Track<'a, F, const N: usize> {
 
 impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
     fn on_step(&mut self, s: &StepView<'_, N>) {
+        let t = |k: f64| s.t0 + (s.t1 - s.t0) * k / 8.0;
+        let mut best = (0.0, f64::NEG_INFINITY);
         for k in 0..=8 {
-            let z = s.at(s.t0 + (s.t1 - s.t0) * k as f64 / 8.0);
+            let z = s.at(t(k as f64));
             self.w_min = self.w_min.min(self.form.rotor_speed(&z));
-            self.r_max = self.r_max.max(self.form.radius(&z));
+            let r = self.form.radius(&z);
+            if r > best.1 {
+                best = (k as f64, r);
+            }
+        }
+        if best.1 > self.r_max {
+            // Refine the largest sample by golden-section search on the dense output: the
+            // grazing test (R_c − max r) must be accurate to the integration tolerance.
+            let (mut a, mut b) = ((best.0 - 1.0).max(0.0), (best.0 + 1.0).min(8.0));
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let r = |k: f64| self.form.radius(&s.at(t(k)));
+            for _ in 0..60 {
+                let (c, d) = (b - g * (b - a), a + g * (b - a));
+                if r(c) > r(d) { b = d } else { a = c }
+            }
+            self.r_max = best.1.max(r(0.5 * (a + b)));
         }
     }
     fn on_event(&mut self, e: &Event<N>) {
@@ -157,7 +176,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
             return DMatrix::from_element(N + 1, N + 2, f64::NAN);
         };
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
-        let h = 1e-4 * omega.abs().max(1.0);
+        let h = 1e-6 * omega.abs().max(1.0);
         let (plus, minus) = (
             self.run(&z0, u[N], omega + h),
             self.run(&z0, u[N], omega - h),
@@ -187,6 +206,20 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
             values,
             unstable,
         })
+    }
+
+    /// Grazing test: while the orbit has no contact event, R_c − max r must stay positive.
+    /// Where it reaches zero the orbit touches the wall — a boundary point at which the
+    /// branch turns with a corner (a discontinuous fold, the paper's P5–P6 junction), so the
+    /// continuation stops there with the located grazing orbit.
+    fn region(&self, u: &DVector<f64>, omega: f64) -> Vec<f64> {
+        let contact = crate::dynamics::EventKind::ContactStart as u32 + 1;
+        match self.shot(u, omega) {
+            Ok(s) if !s.signature.contains(&contact) => {
+                vec![(self.make)(omega).form.params().clearance() - s.measures.r_max]
+            }
+            _ => Vec::new(),
+        }
     }
 
     fn signature(&self, u: &DVector<f64>, omega: f64) -> Vec<u32> {

@@ -51,7 +51,7 @@ impl Default for PeriodicSettings {
                 max_steps: 400,
                 lambda_min: 0.1,
                 lambda_max: 6.0,
-                newton_tol: 1e-10,
+                newton_tol: 1e-9,
                 newton_max_iter: 10,
                 locate_tol: 1e-9,
             },
@@ -130,10 +130,26 @@ pub fn periodic_bifurcations<P: Problem>(
     out: &mut Vec<Bifurcation>,
 ) {
     for d in &b.detections {
+        let mut details = NamedValues::default();
         let (kind, before, after, path) = match d.change {
             Change::Fold => (BifurcationType::Fold, None, None, None),
             Change::PeriodDoubling => (BifurcationType::Flip, None, None, None),
-            Change::NeimarkSacker => (BifurcationType::NeimarkSacker, None, None, None),
+            Change::NeimarkSacker => {
+                // The critical pair: complex, nearest the unit circle. A pair that crosses at
+                // argument ≈ 0 is two real multipliers colliding at 1 next to a fold, not a
+                // Neimark–Sacker point.
+                let pair = d.point.spectrum.values.iter().filter(|m| m.im > 1e-8).min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()));
+                let Some(mu) = pair else { continue };
+                if mu.arg().abs() < 1e-2 {
+                    continue;
+                }
+                details.0.push(("rotation_number".into(), mu.arg() / std::f64::consts::TAU));
+                (BifurcationType::NeimarkSacker, None, None, None)
+            }
+            Change::Boundary(_) => {
+                details.0.push(("grazing".into(), 1.0));
+                (BifurcationType::Boundary, Some(pairs(&d.point.spectrum.values)), None, None)
+            }
             Change::Signature => {
                 let Some(pb) = &d.before else { continue };
                 let (Some(m0), Some(m1)) = (
@@ -168,7 +184,7 @@ pub fn periodic_bifurcations<P: Problem>(
             before,
             after,
             jump_path: path,
-            details: NamedValues::default(),
+            details,
         });
     }
 }
