@@ -45,6 +45,7 @@ pub struct Periodic<F, const N: usize, M> {
     pub section: (usize, f64),
     pub opts: Options,
     cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
+    jacobian_cache: RefCell<Option<((Vec<f64>, f64), DMatrix<f64>)>>,
     _form: std::marker::PhantomData<F>,
 }
 
@@ -93,16 +94,16 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
             section,
             opts,
             cache: RefCell::new(None),
+            jacobian_cache: RefCell::new(None),
             _form: std::marker::PhantomData,
         }
     }
 
-    fn run(
-        &self,
-        z0: &SVector<f64, N>,
-        period: f64,
-        omega: f64,
-    ) -> Result<Shot<N>, IntegrationError> {
+    fn run(&self, z0: &SVector<f64, N>, period: f64, omega: f64) -> Result<Shot<N>, IntegrationError> {
+        self.run_with(z0, period, omega, &self.opts)
+    }
+
+    fn run_with(&self, z0: &SVector<f64, N>, period: f64, omega: f64, opts: &Options) -> Result<Shot<N>, IntegrationError> {
         let sys = (self.make)(omega);
         let mut track = Track {
             form: &sys.form,
@@ -115,7 +116,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
                 "period {period} must be > 0"
             )));
         }
-        let out = integrate(&sys, 0.0, *z0, period, &self.opts, &mut track)?;
+        let out = integrate(&sys, 0.0, *z0, period, opts, &mut track)?;
         let f_end = sys.field(out.mode, &out.z);
         Ok(Shot {
             key: (z0.iter().copied().chain([period]).collect(), omega),
@@ -171,16 +172,21 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
     }
 
     fn jacobian(&self, u: &DVector<f64>, omega: f64) -> DMatrix<f64> {
+        if let Some((key, j)) = self.jacobian_cache.borrow().as_ref()
+            && key.0.as_slice() == u.as_slice()
+            && key.1 == omega
+        {
+            return j.clone();
+        }
         let mut j = DMatrix::zeros(N + 1, N + 2);
         let Ok(s) = self.shot(u, omega) else {
             return DMatrix::from_element(N + 1, N + 2, f64::NAN);
         };
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
         let h = 1e-6 * omega.abs().max(1.0);
-        let (plus, minus) = (
-            self.run(&z0, u[N], omega + h),
-            self.run(&z0, u[N], omega - h),
-        );
+        // The parameter column needs the end states only: no variational equations.
+        let fd = Options { variational: false, ..self.opts };
+        let (plus, minus) = (self.run_with(&z0, u[N], omega + h, &fd), self.run_with(&z0, u[N], omega - h, &fd));
         for r in 0..N {
             for c in 0..N {
                 j[(r, c)] = s.phi[(r, c)] - if r == c { 1.0 } else { 0.0 };
@@ -192,6 +198,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
             };
         }
         j[(N, self.section.0)] = 1.0;
+        *self.jacobian_cache.borrow_mut() = Some(((u.iter().copied().collect(), omega), j.clone()));
         j
     }
 

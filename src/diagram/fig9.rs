@@ -54,16 +54,29 @@ fn periodic_branch(label: &str, mode: &str, b: &Branch, points: Vec<PointData>) 
 
 /// Compute Fig. 9 (with the zooms of Figs. 10–12 being views of the same data).
 pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramError> {
-    let fail = |message: String| DiagramError::Failed { figure: 9, message };
-    let p = *params;
     let eq = EquilibriumSettings { omega_max: s.omega_max, ..EquilibriumSettings::default() };
     let mut fig = figure8(params, &eq)?;
     fig.figure = 9;
     fig.title = "Stick-slip Whirl Model, periodic branches".into();
     fig.y_label = "r (equilibria), max r (periodic) [m]".into();
+
+    add_p1(params, s, &mut fig)?;
+    add_p6(params, s, &mut fig)?;
+    fig.y_axis = YAxis::Radius;
+    Ok(fig)
+}
+
+fn window(s: &PeriodicSettings) -> Settings {
     let mut cont = s.continuation;
     (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
+    cont
+}
 
+/// P1 (both ways from `omega_start`), added to `fig`.
+pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
+    let fail = |message: String| DiagramError::Failed { figure: 9, message };
+    let p = *params;
+    let cont = window(s);
     // P1: the stick-slip cycle at r = 0.
     let ss = Filippov::exact(StickSlip { params: p, omega: s.omega_start });
     let (z, period) = settle_on_section(&ss, SVector::from([0.0, 0.5]), 300.0, (1, 0.0), &s.integration)
@@ -78,6 +91,14 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     let pts: Vec<Point> = down.points.iter().rev().chain(up.points.iter().skip(1)).cloned().collect();
     fig.branches.extend(periodic_branch("P1", "periodic, r = 0 (stationary coordinates)", &up, periodic_points(&p1, &pts)));
 
+    Ok(())
+}
+
+/// P6 from the Hopf point on E2 of `fig` (a Fig. 8), until it grazes the wall.
+pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
+    let fail = |message: String| DiagramError::Failed { figure: 9, message };
+    let p = *params;
+    let cont = window(s);
     // P6: from the Hopf point on E2.
     if let Some(h) = fig.bifurcations.iter().find(|b| b.kind == super::BifurcationType::Hopf && b.branch.starts_with("E2")).cloned() {
         let e2 = fig.branches.iter().filter(|b| b.label.starts_with("E2")).flat_map(|b| b.points.iter()).min_by(|a, b| (a.omega - h.omega).abs().total_cmp(&(b.omega - h.omega).abs()));
@@ -104,6 +125,5 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
             fig.branches.extend(periodic_branch("P6", "periodic, polar coordinates", &b6, periodic_points(&p6, &b6.points)));
         }
     }
-    fig.y_axis = YAxis::Radius;
-    Ok(fig)
+    Ok(())
 }

@@ -1,0 +1,35 @@
+//! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (E branches,
+//! P1 both ways, P6), and branch P6 alone from the Hopf point on E2 until it grazes the wall.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use stickwhirl::diagram::equilibria::EquilibriumSettings;
+use stickwhirl::diagram::fig6::figure6;
+use stickwhirl::diagram::fig7::PeriodicSettings;
+use stickwhirl::diagram::fig8::figure8;
+use stickwhirl::diagram::fig9::{add_p6, figure9};
+use stickwhirl::model::Params;
+
+fn bench(c: &mut Criterion) {
+    let p = Params::leine2002();
+    let mut g = c.benchmark_group("diagrams");
+    g.sample_size(10);
+    g.bench_function("figure6", |b| b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap()));
+    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    g.bench_function("branch_p6", |b| {
+        b.iter(|| {
+            let mut f = f8.clone();
+            add_p6(black_box(&p), &PeriodicSettings::default(), &mut f).unwrap();
+            f
+        })
+    });
+    g.bench_function("figure9", |b| b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap()));
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = bench
+}
+criterion_main!(benches);
