@@ -14,7 +14,9 @@ fn bench(c: &mut Criterion) {
     let p = Params::leine2002();
     let mut g = c.benchmark_group("diagrams");
     g.sample_size(10);
-    g.bench_function("figure6", |b| b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap()));
+    g.bench_function("figure6", |b| {
+        b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap())
+    });
     let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
     g.bench_function("branch_p6", |b| {
         b.iter(|| {
@@ -23,7 +25,9 @@ fn bench(c: &mut Criterion) {
             f
         })
     });
-    g.bench_function("figure9", |b| b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap()));
+    g.bench_function("figure9", |b| {
+        b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap())
+    });
     g.finish();
 }
 

@@ -9,6 +9,7 @@
 //! * [`plot`]: SVG figures.
 //! * [`cli`]: the command line.
 
+pub mod check;
 pub mod cli;
 pub mod continuation;
 pub mod diagram;

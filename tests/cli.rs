@@ -194,3 +194,76 @@ fn no_command_runs_the_default_simulation() {
         "{out}"
     );
 }
+
+#[test]
+fn diagram_writes_yaml_with_branches_and_bifurcations() {
+    let (yaml, svg) = (tmp("f6.yaml"), tmp("f6.svg"));
+    let (ok, out, err) = stickwhirl(&[
+        "diagram",
+        "--figure",
+        "6",
+        "--yaml",
+        yaml.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("discontinuous_fold") && out.contains("e4"),
+        "{out}"
+    );
+    let doc: yaml_serde::Value =
+        yaml_serde::from_str(&std::fs::read_to_string(&yaml).unwrap()).unwrap();
+    let branches = doc["branches"].as_sequence().unwrap();
+    let e2 = branches
+        .iter()
+        .find(|b| b["label"].as_str() == Some("e2"))
+        .unwrap();
+    assert_eq!(e2["kind"].as_str(), Some("equilibrium"));
+    let p = &e2["points"][0];
+    for key in ["omega", "r", "w_min", "stable", "eigenvalues"] {
+        assert!(!p[key].is_null(), "point lacks {key}");
+    }
+    let f = doc["bifurcations"]
+        .as_sequence()
+        .unwrap()
+        .iter()
+        .find(|b| b["label"].as_str() == Some("f"))
+        .unwrap();
+    assert_eq!(f["discontinuous"].as_bool(), Some(true));
+    assert!(
+        f["before"].is_sequence()
+            && f["after"].is_sequence()
+            && f["jump_path"]["samples"].is_sequence()
+    );
+    let (ok, _, err) = stickwhirl(&["diagram", "--figure", "5"]);
+    assert!(!ok && err.contains("figures 6 to 12"), "{err}");
+}
+
+#[test]
+fn analytics_and_check_commands() {
+    let yaml = tmp("an.yaml");
+    let (ok, out, err) = stickwhirl(&["analytics", "--yaml", yaml.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out.contains("omega_c") && out.contains("r_p"), "{out}");
+    let doc: yaml_serde::Value =
+        yaml_serde::from_str(&std::fs::read_to_string(&yaml).unwrap()).unwrap();
+    for key in [
+        "omega_c",
+        "omega_ca",
+        "omega_cb",
+        "omega_b",
+        "omega_d",
+        "omega_d_approx",
+        "omega_f",
+        "drs_domega_f",
+    ] {
+        assert!(doc[key]["value"].as_f64().is_some(), "no {key}");
+    }
+    assert!(doc["r_p"].as_sequence().unwrap().len() > 5);
+    let (ok, _, err) = stickwhirl(&["analytics", "--omega-step", "0"]);
+    assert!(!ok && err.contains("--omega-step"), "{err}");
+    let (ok, out, err) = stickwhirl(&["check"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("omega_d") && !out.contains("FAIL"), "{out}");
+}

@@ -177,6 +177,10 @@ fn first_lyapunov_coefficient_of_normal_forms() {
         let l1 = first_lyapunov(&jac, &DVector::zeros(2), w0).unwrap();
         // B and C come from central differences of the Jacobian: O(h²) ≈ 1e-6 relative
         // for C with h = 1e-3 on these cubic fields (exact up to rounding, in fact).
-        assert!((l1 - 2.0 * a / w0).abs() < 1e-6, "l1 = {l1}, expected {}", 2.0 * a / w0);
+        assert!(
+            (l1 - 2.0 * a / w0).abs() < 1e-6,
+            "l1 = {l1}, expected {}",
+            2.0 * a / w0
+        );
     }
 }

@@ -1,20 +1,32 @@
 //! The paper's diagrams: structure, stability, and checks of each located point against
 //! what it must satisfy independently of how it was found.
 
+use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig6::figure6;
 use stickwhirl::diagram::fig7::{PeriodicSettings, figure7};
 use stickwhirl::diagram::fig8::figure8;
 use stickwhirl::diagram::fig9::figure9;
-use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::{Bifurcation, BifurcationType, Figure};
 use stickwhirl::model::Params;
 
 fn bif<'a>(f: &'a Figure, label: &str) -> &'a Bifurcation {
-    f.bifurcations.iter().find(|b| b.label == label).unwrap_or_else(|| panic!("no {label}: {:?}", f.bifurcations.iter().map(|b| &b.label).collect::<Vec<_>>()))
+    f.bifurcations
+        .iter()
+        .find(|b| b.label == label)
+        .unwrap_or_else(|| {
+            panic!(
+                "no {label}: {:?}",
+                f.bifurcations.iter().map(|b| &b.label).collect::<Vec<_>>()
+            )
+        })
 }
 
 fn stability(f: &Figure, label: &str) -> (usize, usize) {
-    let b = f.branches.iter().find(|b| b.label == label).unwrap_or_else(|| panic!("no branch {label}"));
+    let b = f
+        .branches
+        .iter()
+        .find(|b| b.label == label)
+        .unwrap_or_else(|| panic!("no branch {label}"));
     let body = &b.points[1..b.points.len() - 1];
     (body.iter().filter(|p| p.stable).count(), body.len())
 }
@@ -24,7 +36,13 @@ fn figure6_structure_and_stability() {
     let f = figure6(&Params::leine2002(), &EquilibriumSettings::default()).unwrap();
     let labels: Vec<&str> = f.branches.iter().map(|b| b.label.as_str()).collect();
     assert_eq!(labels, ["e1a", "e1b", "e2", "e3", "e4"]);
-    for (label, stable) in [("e1a", true), ("e1b", false), ("e2", true), ("e3", false), ("e4", true)] {
+    for (label, stable) in [
+        ("e1a", true),
+        ("e1b", false),
+        ("e2", true),
+        ("e3", false),
+        ("e4", true),
+    ] {
         let (s, n) = stability(&f, label);
         assert_eq!(s, if stable { n } else { 0 }, "{label}: {s} of {n} stable");
     }
@@ -41,11 +59,21 @@ fn figure6_structure_and_stability() {
     // d: the slip velocity of e3 has reached zero, and the rolling branch e4 starts there.
     let dp = bif(&f, "d");
     assert_eq!(dp.kind, BifurcationType::DiscontinuousFold);
-    let e3_end = f.branches.iter().find(|b| b.label == "e3").unwrap().points.last().unwrap();
+    let e3_end = f
+        .branches
+        .iter()
+        .find(|b| b.label == "e3")
+        .unwrap()
+        .points
+        .last()
+        .unwrap();
     let e4_start = &f.branches.iter().find(|b| b.label == "e4").unwrap().points[0];
     // e4's first point is the junction corrected once more by its own problem's Newton.
-    assert!((e3_end.omega - e4_start.omega).abs() < 1e-9 && (e3_end.omega - dp.omega).abs() < 1e-12);
-    let v_rel = |p: &stickwhirl::diagram::PointData| p.state.0[2].1 * p.state.0[0].1 + p.omega * 2.0;
+    assert!(
+        (e3_end.omega - e4_start.omega).abs() < 1e-9 && (e3_end.omega - dp.omega).abs() < 1e-12
+    );
+    let v_rel =
+        |p: &stickwhirl::diagram::PointData| p.state.0[2].1 * p.state.0[0].1 + p.omega * 2.0;
     assert!(v_rel(e3_end).abs() < 1e-9, "v_rel at d = {}", v_rel(e3_end));
     assert!(v_rel(&f.branches.iter().find(|b| b.label == "e4").unwrap().points[10]).abs() < 1e-9);
 }
@@ -66,44 +94,109 @@ fn figure6_c_is_where_the_trivial_branch_has_a_pair_on_the_imaginary_axis() {
 fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     let p = Params::leine2002();
     let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
-    let h = f8.bifurcations.iter().find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2")).unwrap();
-    let l1 = h.details.0.iter().find(|(k, _)| k == "first_lyapunov_coefficient").unwrap().1;
-    let freq = h.details.0.iter().find(|(k, _)| k == "frequency").unwrap().1;
+    let h = f8
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2"))
+        .unwrap();
+    let l1 = h
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "first_lyapunov_coefficient")
+        .unwrap()
+        .1;
+    let freq = h
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "frequency")
+        .unwrap()
+        .1;
     assert!(l1 > 0.0, "l1 = {l1}");
     // A second method: the cycles born there (P6, by shooting) lie on the side where E2 is
     // stable and are unstable, as a subcritical Hopf point requires; their period tends to
     // 2π/frequency at the Hopf point.
     let f9 = figure9(&p, &PeriodicSettings::default()).unwrap();
-    let p6: Vec<_> = f9.branches.iter().filter(|b| b.label.starts_with("P6")).flat_map(|b| b.points.iter()).collect();
-    let near: Vec<_> = p6.iter().filter(|q| q.omega - h.omega < 0.01 && q.r_max.unwrap() < 0.4).collect();
+    let p6: Vec<_> = f9
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with("P6"))
+        .flat_map(|b| b.points.iter())
+        .collect();
+    let near: Vec<_> = p6
+        .iter()
+        .filter(|q| q.omega - h.omega < 0.01 && q.r_max.unwrap() < 0.4)
+        .collect();
     assert!(near.len() >= 3);
     // Close to the Hopf point the critical multiplier is 1 to within the stability
     // tolerance; from an amplitude of a few hundredths on it is decidedly outside.
     for q in near.iter().filter(|q| q.r_max.unwrap() > h.y + 0.02) {
-        assert!(q.omega > h.omega && !q.stable, "P6 point at omega {} stable = {}", q.omega, q.stable);
+        assert!(
+            q.omega > h.omega && !q.stable,
+            "P6 point at omega {} stable = {}",
+            q.omega,
+            q.stable
+        );
     }
     let t0 = near[0].period.unwrap();
-    assert!((t0 - std::f64::consts::TAU / freq).abs() < 1e-4 * t0, "period {t0} vs {}", std::f64::consts::TAU / freq);
+    assert!(
+        (t0 - std::f64::consts::TAU / freq).abs() < 1e-4 * t0,
+        "period {t0} vs {}",
+        std::f64::consts::TAU / freq
+    );
     // P6 ends where it grazes the wall.
-    let grazing = f9.bifurcations.iter().find(|b| b.branch == "P6" && b.kind == BifurcationType::Boundary).unwrap();
-    assert!((grazing.y - 1.0).abs() < 1e-8, "P6 ends at max r = {}", grazing.y);
+    let grazing = f9
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P6" && b.kind == BifurcationType::Boundary)
+        .unwrap();
+    assert!(
+        (grazing.y - 1.0).abs() < 1e-8,
+        "P6 ends at max r = {}",
+        grazing.y
+    );
 }
 
 #[test]
 fn p1_has_the_stick_multiplier_zero_while_it_sticks() {
     let f9 = figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap();
-    let lost = f9.bifurcations.iter().filter(|b| b.branch == "P1" && b.kind == BifurcationType::Boundary).map(|b| b.omega).fold(0.0, f64::max);
+    let lost = f9
+        .bifurcations
+        .iter()
+        .filter(|b| b.branch == "P1" && b.kind == BifurcationType::Boundary)
+        .map(|b| b.omega)
+        .fold(0.0, f64::max);
     assert!(lost > 1.8 && lost < 1.9, "stick phase lost at {lost}");
-    for q in f9.branches.iter().filter(|b| b.label.starts_with("P1")).flat_map(|b| b.points.iter()) {
+    for q in f9
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with("P1"))
+        .flat_map(|b| b.points.iter())
+    {
         let m = q.multipliers.as_ref().unwrap();
-        let smallest = m.iter().map(|z| z[0].hypot(z[1])).fold(f64::INFINITY, f64::min);
-        let trivial = m.iter().map(|z| (z[0] - 1.0).hypot(z[1])).fold(f64::INFINITY, f64::min);
+        let smallest = m
+            .iter()
+            .map(|z| z[0].hypot(z[1]))
+            .fold(f64::INFINITY, f64::min);
+        let trivial = m
+            .iter()
+            .map(|z| (z[0] - 1.0).hypot(z[1]))
+            .fold(f64::INFINITY, f64::min);
         assert!(trivial < 1e-8, "no trivial multiplier at omega {}", q.omega);
         if q.omega < lost - 1e-6 {
-            assert!(smallest < 1e-10, "omega {}: smallest multiplier {smallest}", q.omega);
+            assert!(
+                smallest < 1e-10,
+                "omega {}: smallest multiplier {smallest}",
+                q.omega
+            );
         }
     }
-    let ns = f9.bifurcations.iter().find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker).unwrap();
+    let ns = f9
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .unwrap();
     assert!(ns.details.0[0].1.abs() > 0.0);
 }
 
@@ -112,9 +205,18 @@ fn figure7_p1_is_stable_and_the_equilibrium_unstable() {
     let f = figure7(&Params::leine2002(), &PeriodicSettings::default()).unwrap();
     let p1 = f.branches.iter().find(|b| b.label == "p1").unwrap();
     assert!(p1.points.iter().all(|p| p.stable));
-    let eq = f.branches.iter().find(|b| b.label == "equilibrium").unwrap();
+    let eq = f
+        .branches
+        .iter()
+        .find(|b| b.label == "equilibrium")
+        .unwrap();
     assert!(eq.points.iter().all(|p| !p.stable));
     // min w decreases (backward slip grows) with ω beyond the stick-only range.
-    let w: Vec<f64> = p1.points.iter().filter(|p| p.omega > 2.0).map(|p| p.w_min).collect();
+    let w: Vec<f64> = p1
+        .points
+        .iter()
+        .filter(|p| p.omega > 2.0)
+        .map(|p| p.w_min)
+        .collect();
     assert!(w.windows(2).all(|x| x[1] <= x[0] + 1e-9));
 }

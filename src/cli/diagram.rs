@@ -58,7 +58,13 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
             },
         )?),
         8 => Ok(figure8(&session.params, &s)?),
-        9..=12 => Ok(figure9(&session.params, &PeriodicSettings { omega_max: a.omega_max, ..PeriodicSettings::default() })?),
+        9..=12 => Ok(figure9(
+            &session.params,
+            &PeriodicSettings {
+                omega_max: a.omega_max,
+                ..PeriodicSettings::default()
+            },
+        )?),
         n => bail!("the paper has no bifurcation diagram {n}; its diagrams are figures 6 to 12"),
     }
 }

@@ -3,6 +3,7 @@
 //! Every command that computes writes a machine-readable file (CSV/YAML) when asked and
 //! prints a human summary on stdout; progress goes to stderr, only when it is a terminal.
 
+mod analytics;
 mod diagram;
 mod simulate;
 
@@ -11,6 +12,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
+pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
 pub use diagram::{DiagramArgs, diagram};
 pub use simulate::{SimulateArgs, simulate};
 
@@ -35,6 +37,10 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Compute one of the paper's bifurcation diagrams.
     Diagram(DiagramArgs),
+    /// The closed-form results (Sections 7.2–7.4) for the session's parameters.
+    Analytics(AnalyticsArgs),
+    /// Check every closed form against the continuation; non-zero exit on a failure.
+    Check(CheckArgs),
 }
 
 /// The session a command works on: the given file, else the shipped default, else the
@@ -56,6 +62,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Simulate(args)) => simulate(&session, &args),
         Some(Command::Diagram(args)) => diagram(&session, &args),
+        Some(Command::Analytics(args)) => analytics(&session, &args),
+        Some(Command::Check(args)) => check_command(&session, &args),
         None => simulate::default_run(&session),
     }
 }

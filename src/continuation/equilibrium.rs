@@ -13,7 +13,7 @@
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::{SpectrumError, eigenvalues, unstable_count};
-use crate::dynamics::mode::ContactId;
+use crate::dynamics::mode::{ContactId, Surface};
 use crate::dynamics::rk::field_and_jacobian;
 use crate::dynamics::{Filippov, Friction, Mode};
 use crate::model::{Form, Scalar};
@@ -26,6 +26,8 @@ pub struct Equilibrium<F, const N: usize, M> {
     pub mode: Mode,
     /// The sticking contacts and the component each one's constraint is added to.
     constraints: Vec<(ContactId, usize)>,
+    /// Which of the mode's switching surfaces bound the region (all by default).
+    region_filter: fn(Surface) -> bool,
     _form: std::marker::PhantomData<F>,
 }
 
@@ -46,8 +48,16 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Equilibrium<F, N,
             make,
             mode,
             constraints,
+            region_filter: |_| true,
             _form: std::marker::PhantomData,
         }
+    }
+
+    /// Restrict the region to the surfaces `keep` accepts: e.g. rolling equilibria without
+    /// the friction bound, to follow them to where the normal force vanishes.
+    pub fn only_surfaces(mut self, keep: fn(Surface) -> bool) -> Self {
+        self.region_filter = keep;
+        self
     }
 
     fn residual_generic<D: Scalar>(
@@ -184,6 +194,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equil
         sys.surfaces(self.mode)
             .as_slice()
             .iter()
+            .filter(|&&s| (self.region_filter)(s))
             .map(|&s| sys.surface_value(self.mode, s, &z))
             .collect()
     }

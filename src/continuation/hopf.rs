@@ -20,7 +20,8 @@ fn complexify(m: &DMatrix<f64>) -> DMatrix<C64> {
 /// A null vector of (M − s I) by inverse iteration with a slightly perturbed shift.
 fn null_vector(m: &DMatrix<C64>, s: C64) -> Option<DVector<C64>> {
     let n = m.nrows();
-    let shifted = m - DMatrix::<C64>::identity(n, n) * (s + C64::new(1e-10, 1e-10) * s.norm().max(1.0));
+    let shifted =
+        m - DMatrix::<C64>::identity(n, n) * (s + C64::new(1e-10, 1e-10) * s.norm().max(1.0));
     let lu = shifted.lu();
     let mut v = DVector::<C64>::from_fn(n, |i, _| C64::new(1.0 + i as f64 * 0.1, 0.3));
     for _ in 0..4 {
@@ -45,24 +46,44 @@ pub fn critical_eigenvectors(a: &DMatrix<f64>, omega: f64) -> Option<(DVector<C6
 }
 
 /// The bilinear form B(u, v) = D²f(x)[u, v] from a Jacobian function, for real u, v.
-fn b_real(jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>, x: &DVector<f64>, u: &DVector<f64>, v: &DVector<f64>, h: f64) -> DVector<f64> {
+fn b_real(
+    jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>,
+    x: &DVector<f64>,
+    u: &DVector<f64>,
+    v: &DVector<f64>,
+    h: f64,
+) -> DVector<f64> {
     (jac(&(x + u * h)) * v - jac(&(x - u * h)) * v) / (2.0 * h)
 }
 
 /// The trilinear form C(u, v, w) = D³f(x)[u, v, w], for real arguments.
-fn c_real(jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>, x: &DVector<f64>, u: &DVector<f64>, v: &DVector<f64>, w: &DVector<f64>, h: f64) -> DVector<f64> {
+fn c_real(
+    jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>,
+    x: &DVector<f64>,
+    u: &DVector<f64>,
+    v: &DVector<f64>,
+    w: &DVector<f64>,
+    h: f64,
+) -> DVector<f64> {
     let j = |s: f64, t: f64| jac(&(x + u * (s * h) + v * (t * h))) * w;
     (j(1.0, 1.0) - j(1.0, -1.0) - j(-1.0, 1.0) + j(-1.0, -1.0)) / (4.0 * h * h)
 }
 
 fn cplx(re: DVector<f64>, im: DVector<f64>) -> DVector<C64> {
-    DVector::from_iterator(re.len(), re.iter().zip(im.iter()).map(|(a, b)| C64::new(*a, *b)))
+    DVector::from_iterator(
+        re.len(),
+        re.iter().zip(im.iter()).map(|(a, b)| C64::new(*a, *b)),
+    )
 }
 
 /// First Lyapunov coefficient at a Hopf point x with frequency ω of the field whose
 /// Jacobian is `jac`. Difference steps: 1e-4 for B (error O(h²) ≈ 1e-8) and 1e-3 for C
 /// (error O(h²) plus rounding 1e-16/h² ≈ 1e-10 on the AD Jacobian).
-pub fn first_lyapunov(jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>, x: &DVector<f64>, omega: f64) -> Option<f64> {
+pub fn first_lyapunov(
+    jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>,
+    x: &DVector<f64>,
+    omega: f64,
+) -> Option<f64> {
     let a = jac(x);
     let (q, p) = critical_eigenvectors(&a, omega)?;
     let (qa, qb) = (q.map(|c| c.re), q.map(|c| c.im));
@@ -73,7 +94,10 @@ pub fn first_lyapunov(jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>, x: &DVector<f
     let b_qq = cplx(b(&qa, &qa) - b(&qb, &qb), b(&qa, &qb) * 2.0);
     // C(q, q, q̄) = C(a,a,a) + C(a,b,b) + i [C(a,a,b) + C(b,b,b)].
     let c = |u: &DVector<f64>, v: &DVector<f64>, w: &DVector<f64>| c_real(jac, x, u, v, w, hc);
-    let c_qqqbar = cplx(c(&qa, &qa, &qa) + c(&qa, &qb, &qb), c(&qa, &qa, &qb) + c(&qb, &qb, &qb));
+    let c_qqqbar = cplx(
+        c(&qa, &qa, &qa) + c(&qa, &qb, &qb),
+        c(&qa, &qa, &qb) + c(&qb, &qb, &qb),
+    );
     // s = A⁻¹ B(q, q̄) (real); B(q, s) = B(a, s) + i B(b, s).
     let s = a.clone().lu().solve(&b_qqbar)?;
     let b_qs = cplx(b(&qa, &s), b(&qb, &s));
@@ -92,7 +116,12 @@ pub fn first_lyapunov(jac: &dyn Fn(&DVector<f64>) -> DMatrix<f64>, x: &DVector<f
 /// component where the critical eigenvector is largest; the period 2π/ω; and the unit
 /// direction in which the start's amplitude grows (for the first, amplitude-fixing
 /// corrector step).
-pub fn cycle_start(a: &DMatrix<f64>, x: &DVector<f64>, omega: f64, eps: f64) -> Option<(DVector<f64>, usize, f64, DVector<f64>)> {
+pub fn cycle_start(
+    a: &DMatrix<f64>,
+    x: &DVector<f64>,
+    omega: f64,
+    eps: f64,
+) -> Option<(DVector<f64>, usize, f64, DVector<f64>)> {
     let (q, _) = critical_eigenvectors(a, omega)?;
     let k = (0..q.len()).max_by(|&i, &j| q[i].norm().total_cmp(&q[j].norm()))?;
     // Re(q_k e^{iθ}) = 0 with d/dt Re(q_k e^{i(θ + ωt)}) = −ω Im(q_k e^{iθ}) > 0.

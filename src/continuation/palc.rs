@@ -258,7 +258,11 @@ fn bordered_det_sign<P: Problem>(p: &P, pt: &Point) -> f64 {
 /// of the signs of `dist` times the smallest |dist|. It changes sign exactly when one of the
 /// values crosses (dist = 0), and not when the value nearest the boundary changes identity
 /// (which a plain "nearest value" test would mistake for a crossing).
-fn signed_nearest(values: &[nalgebra::Complex<f64>], complex: bool, dist: impl Fn(&nalgebra::Complex<f64>) -> f64) -> f64 {
+fn signed_nearest(
+    values: &[nalgebra::Complex<f64>],
+    complex: bool,
+    dist: impl Fn(&nalgebra::Complex<f64>) -> f64,
+) -> f64 {
     let ds: Vec<f64> = values
         .iter()
         .filter(|l| (l.im.abs() > 1e-8 * l.norm().max(1.0)) == complex)
@@ -272,19 +276,74 @@ fn signed_nearest(values: &[nalgebra::Complex<f64>], complex: bool, dist: impl F
     sign * ds.iter().fold(f64::INFINITY, |m, d| m.min(d.abs()))
 }
 
+/// Π_{i<j} g(λ_i, λ_j) (real: the factors come in conjugate pairs). With g = λ_i + λ_j it
+/// vanishes where a complex pair is on the imaginary axis (a Hopf point) or two real
+/// eigenvalues are opposite (a neutral saddle); with g = μ_i μ_j − 1, where a complex pair
+/// is on the unit circle (Neimark–Sacker) or two real multipliers are reciprocal. Unlike a
+/// test on "the pair nearest the boundary" it is continuous where a pair turns real.
+fn pair_product(
+    v: &[nalgebra::Complex<f64>],
+    g: impl Fn(nalgebra::Complex<f64>, nalgebra::Complex<f64>) -> nalgebra::Complex<f64>,
+) -> f64 {
+    let mut prod = nalgebra::Complex::new(1.0, 0.0);
+    for i in 0..v.len() {
+        for j in i + 1..v.len() {
+            prod *= g(v[i], v[j]);
+        }
+    }
+    if v.len() < 2 { f64::INFINITY } else { prod.re }
+}
+
+/// Whether a located point is the oscillatory bifurcation its test function stands for: a
+/// complex pair on the imaginary axis (unit circle, away from 1), not a neutral saddle.
+fn is_oscillatory(pt: &Point) -> bool {
+    let scale = pt
+        .spectrum
+        .values
+        .iter()
+        .map(|l| l.norm())
+        .fold(1.0, f64::max);
+    pt.spectrum.values.iter().any(|l| {
+        l.im > 1e-8 * scale
+            && match pt.spectrum.kind {
+                SpectrumKind::Eigenvalues => l.re.abs() < 1e-6 * scale,
+                SpectrumKind::Multipliers => (l.norm() - 1.0).abs() < 1e-6 && l.arg().abs() > 1e-2,
+            }
+    })
+}
+
 /// The continuous test functions of a point:
 /// 0 fold (dλ/ds), 1 branch point (sign of the bordered determinant),
-/// 2 Hopf (Re of the complex pair nearest the imaginary axis) or Neimark–Sacker (|μ| − 1
-/// of the complex pair nearest the unit circle), 3 a real eigenvalue through 0
+/// 2 Hopf or Neimark–Sacker ([`pair_product`]), 3 a real eigenvalue through 0
 /// (equilibria only: a periodic orbit always has its trivial multiplier at 1),
 /// 4 period doubling (μ + 1 of the real multiplier nearest −1; periodic orbits only).
 fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
     let v = &pt.spectrum.values;
     let (oscillatory, real, flip) = match pt.spectrum.kind {
-        SpectrumKind::Eigenvalues => (signed_nearest(v, true, |l| l.re), signed_nearest(v, false, |l| l.re), f64::INFINITY),
+        SpectrumKind::Eigenvalues => (
+            pair_product(v, |a, b| a + b),
+            signed_nearest(v, false, |l| l.re),
+            f64::INFINITY,
+        ),
         SpectrumKind::Multipliers => {
             let negative: Vec<_> = v.iter().copied().filter(|l| l.re < 0.0).collect();
-            (signed_nearest(v, true, |l| l.norm() - 1.0), f64::INFINITY, signed_nearest(&negative, false, |l| l.re + 1.0))
+            // The trivial multiplier (nearest 1) is left out of the Neimark–Sacker product.
+            let trivial = v
+                .iter()
+                .enumerate()
+                .min_by(|a, b| (a.1 - 1.0).norm().total_cmp(&(b.1 - 1.0).norm()))
+                .map(|(i, _)| i);
+            let others: Vec<_> = v
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| Some(*i) != trivial)
+                .map(|(_, l)| *l)
+                .collect();
+            (
+                pair_product(&others, |a, b| a * b - 1.0),
+                f64::INFINITY,
+                signed_nearest(&negative, false, |l| l.re + 1.0),
+            )
         }
     };
     [
@@ -420,6 +479,9 @@ fn run<P: Problem, O: Observer>(
         for (hit, change, k) in changes {
             if hit {
                 let (pt, location) = locate(p, &prev, ds, s, |q: &Point| tests(p, q)[k]);
+                if k == 2 && !is_oscillatory(&pt) {
+                    continue;
+                }
                 detections.push(Detection {
                     change,
                     point: pt,

@@ -39,13 +39,16 @@ struct Shot<const N: usize> {
     measures: Measures,
 }
 
+/// (u, ω) of a cached evaluation.
+type Key = (Vec<f64>, f64);
+
 /// Periodic orbits of the system `make(ω)` through the section z[k] = c.
 pub struct Periodic<F, const N: usize, M> {
     pub make: M,
     pub section: (usize, f64),
     pub opts: Options,
     cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
-    jacobian_cache: RefCell<Option<((Vec<f64>, f64), DMatrix<f64>)>>,
+    jacobian_cache: RefCell<Option<(Key, DMatrix<f64>)>>,
     _form: std::marker::PhantomData<F>,
 }
 
@@ -99,11 +102,22 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
         }
     }
 
-    fn run(&self, z0: &SVector<f64, N>, period: f64, omega: f64) -> Result<Shot<N>, IntegrationError> {
+    fn run(
+        &self,
+        z0: &SVector<f64, N>,
+        period: f64,
+        omega: f64,
+    ) -> Result<Shot<N>, IntegrationError> {
         self.run_with(z0, period, omega, &self.opts)
     }
 
-    fn run_with(&self, z0: &SVector<f64, N>, period: f64, omega: f64, opts: &Options) -> Result<Shot<N>, IntegrationError> {
+    fn run_with(
+        &self,
+        z0: &SVector<f64, N>,
+        period: f64,
+        omega: f64,
+        opts: &Options,
+    ) -> Result<Shot<N>, IntegrationError> {
         let sys = (self.make)(omega);
         let mut track = Track {
             form: &sys.form,
@@ -185,8 +199,14 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
         let h = 1e-6 * omega.abs().max(1.0);
         // The parameter column needs the end states only: no variational equations.
-        let fd = Options { variational: false, ..self.opts };
-        let (plus, minus) = (self.run_with(&z0, u[N], omega + h, &fd), self.run_with(&z0, u[N], omega - h, &fd));
+        let fd = Options {
+            variational: false,
+            ..self.opts
+        };
+        let (plus, minus) = (
+            self.run_with(&z0, u[N], omega + h, &fd),
+            self.run_with(&z0, u[N], omega - h, &fd),
+        );
         for r in 0..N {
             for c in 0..N {
                 j[(r, c)] = s.phi[(r, c)] - if r == c { 1.0 } else { 0.0 };

@@ -141,10 +141,19 @@ where
     let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
     let junction_labels = ["f", "d", "g", "h"];
     let lyapunov = |mode: Mode, pt: &crate::continuation::Point, frequency: f64| {
-        let problem = Equilibrium::new(polar, mode, &SVector::<f64, NP>::from_iterator(pt.u.iter().copied()), pt.lambda);
+        let problem = Equilibrium::new(
+            polar,
+            mode,
+            &SVector::<f64, NP>::from_iterator(pt.u.iter().copied()),
+            pt.lambda,
+        );
         let jac = |x: &DVector<f64>| {
             let z = SVector::<f64, NP>::from_iterator(x.iter().copied());
-            nalgebra::DMatrix::from_column_slice(NP, NP, problem.field_jacobian(&z, pt.lambda).as_slice())
+            nalgebra::DMatrix::from_column_slice(
+                NP,
+                NP,
+                problem.field_jacobian(&z, pt.lambda).as_slice(),
+            )
         };
         first_lyapunov(&jac, &pt.u, frequency)
     };
@@ -245,7 +254,7 @@ fn add_piece<const N: usize>(
 ) -> Result<(), String> {
     let points = with_detections(&piece.branch)
         .iter()
-        .map(|q| equilibrium_point(q, &names, q.u[0], q.lambda))
+        .map(|q| equilibrium_point(q, names, q.u[0], q.lambda))
         .collect();
     branches.extend(split_by_stability(
         label,
@@ -260,7 +269,9 @@ fn add_piece<const N: usize>(
         {
             let frequency = last.details.0.first().map(|(_, f)| *f).unwrap_or(0.0);
             if let Some(l1) = lyapunov(piece.mode, &d.point, frequency) {
-                last.details.0.push(("first_lyapunov_coefficient".into(), l1));
+                last.details
+                    .0
+                    .push(("first_lyapunov_coefficient".into(), l1));
             }
         }
     }
@@ -281,6 +292,15 @@ fn add_piece<const N: usize>(
             details: NamedValues(vec![
                 ("domega_ds_before".into(), j.omega_rate_before),
                 ("domega_ds_after".into(), j.omega_rate_after),
+                // Slope of the radius (the first polar component) on each side.
+                (
+                    "dr_domega_before".into(),
+                    j.tangent_before[0] / j.tangent_before[N],
+                ),
+                (
+                    "dr_domega_after".into(),
+                    j.tangent_after[0] / j.tangent_after[N],
+                ),
             ]),
         });
     }

@@ -138,17 +138,30 @@ pub fn periodic_bifurcations<P: Problem>(
                 // The critical pair: complex, nearest the unit circle. A pair that crosses at
                 // argument ≈ 0 is two real multipliers colliding at 1 next to a fold, not a
                 // Neimark–Sacker point.
-                let pair = d.point.spectrum.values.iter().filter(|m| m.im > 1e-8).min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()));
+                let pair = d
+                    .point
+                    .spectrum
+                    .values
+                    .iter()
+                    .filter(|m| m.im > 1e-8)
+                    .min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()));
                 let Some(mu) = pair else { continue };
                 if mu.arg().abs() < 1e-2 {
                     continue;
                 }
-                details.0.push(("rotation_number".into(), mu.arg() / std::f64::consts::TAU));
+                details
+                    .0
+                    .push(("rotation_number".into(), mu.arg() / std::f64::consts::TAU));
                 (BifurcationType::NeimarkSacker, None, None, None)
             }
             Change::Boundary(_) => {
                 details.0.push(("grazing".into(), 1.0));
-                (BifurcationType::Boundary, Some(pairs(&d.point.spectrum.values)), None, None)
+                (
+                    BifurcationType::Boundary,
+                    Some(pairs(&d.point.spectrum.values)),
+                    None,
+                    None,
+                )
             }
             Change::Signature => {
                 let Some(pb) = &d.before else { continue };

@@ -15,7 +15,9 @@
 use super::equilibria::{DiagramError, EquilibriumSettings};
 use super::fig7::{PeriodicSettings, both_ways, periodic_bifurcations, settle_on_section};
 use super::fig8::figure8;
-use super::{BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis, pairs, split_by_stability};
+use super::{
+    BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis, pairs, split_by_stability,
+};
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::cycle_start;
 use crate::continuation::periodic::Periodic;
@@ -24,7 +26,10 @@ use crate::dynamics::{Filippov, Friction, Mode, Wall};
 use crate::model::{Form, FullPolar, FullStationary, Params, Sign, StickSlip};
 use nalgebra::{DVector, SVector};
 
-fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(problem: &Periodic<F, N, M>, points: &[Point]) -> Vec<PointData> {
+fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    points: &[Point],
+) -> Vec<PointData> {
     points
         .iter()
         .map(|q| {
@@ -38,7 +43,14 @@ fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(pro
                 stable: q.spectrum.stable(),
                 eigenvalues: None,
                 multipliers: Some(pairs(&q.spectrum.values)),
-                state: NamedValues(F::NAMES.iter().zip(q.u.iter()).map(|(n, v)| (n.to_string(), *v)).chain([("T".to_string(), q.u[N])]).collect()),
+                state: NamedValues(
+                    F::NAMES
+                        .iter()
+                        .zip(q.u.iter())
+                        .map(|(n, v)| (n.to_string(), *v))
+                        .chain([("T".to_string(), q.u[N])])
+                        .collect(),
+                ),
             }
         })
         .collect()
@@ -54,7 +66,10 @@ fn periodic_branch(label: &str, mode: &str, b: &Branch, points: Vec<PointData>) 
 
 /// Compute Fig. 9 (with the zooms of Figs. 10–12 being views of the same data).
 pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramError> {
-    let eq = EquilibriumSettings { omega_max: s.omega_max, ..EquilibriumSettings::default() };
+    let eq = EquilibriumSettings {
+        omega_max: s.omega_max,
+        ..EquilibriumSettings::default()
+    };
     let mut fig = figure8(params, &eq)?;
     fig.figure = 9;
     fig.title = "Stick-slip Whirl Model, periodic branches".into();
@@ -78,18 +93,42 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let p = *params;
     let cont = window(s);
     // P1: the stick-slip cycle at r = 0.
-    let ss = Filippov::exact(StickSlip { params: p, omega: s.omega_start });
-    let (z, period) = settle_on_section(&ss, SVector::from([0.0, 0.5]), 300.0, (1, 0.0), &s.integration)
-        .ok_or_else(|| fail("no stick-slip cycle found by simulation".into()))?;
+    let ss = Filippov::exact(StickSlip {
+        params: p,
+        omega: s.omega_start,
+    });
+    let (z, period) = settle_on_section(
+        &ss,
+        SVector::from([0.0, 0.5]),
+        300.0,
+        (1, 0.0),
+        &s.integration,
+    )
+    .ok_or_else(|| fail("no stick-slip cycle found by simulation".into()))?;
     let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
     let p1 = Periodic::new(stationary, (5, 0.0), s.integration);
     let u0 = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]);
     let (down, up) = both_ways(&p1, &u0, s.omega_start, &cont);
-    let y = |q: &Point| p1.measures(&q.u, q.lambda).map(|m| m.r_max).unwrap_or(f64::NAN);
+    let y = |q: &Point| {
+        p1.measures(&q.u, q.lambda)
+            .map(|m| m.r_max)
+            .unwrap_or(f64::NAN)
+    };
     periodic_bifurcations(&p1, &down, "P1", y, &mut fig.bifurcations);
     periodic_bifurcations(&p1, &up, "P1", y, &mut fig.bifurcations);
-    let pts: Vec<Point> = down.points.iter().rev().chain(up.points.iter().skip(1)).cloned().collect();
-    fig.branches.extend(periodic_branch("P1", "periodic, r = 0 (stationary coordinates)", &up, periodic_points(&p1, &pts)));
+    let pts: Vec<Point> = down
+        .points
+        .iter()
+        .rev()
+        .chain(up.points.iter().skip(1))
+        .cloned()
+        .collect();
+    fig.branches.extend(periodic_branch(
+        "P1",
+        "periodic, r = 0 (stationary coordinates)",
+        &up,
+        periodic_points(&p1, &pts),
+    ));
 
     Ok(())
 }
@@ -100,29 +139,81 @@ pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let p = *params;
     let cont = window(s);
     // P6: from the Hopf point on E2.
-    if let Some(h) = fig.bifurcations.iter().find(|b| b.kind == super::BifurcationType::Hopf && b.branch.starts_with("E2")).cloned() {
-        let e2 = fig.branches.iter().filter(|b| b.label.starts_with("E2")).flat_map(|b| b.points.iter()).min_by(|a, b| (a.omega - h.omega).abs().total_cmp(&(b.omega - h.omega).abs()));
-        let frequency = h.details.0.iter().find(|(k, _)| k == "frequency").map(|(_, v)| *v).unwrap_or(0.0);
+    if let Some(h) = fig
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == super::BifurcationType::Hopf && b.branch.starts_with("E2"))
+        .cloned()
+    {
+        let e2 = fig
+            .branches
+            .iter()
+            .filter(|b| b.label.starts_with("E2"))
+            .flat_map(|b| b.points.iter())
+            .min_by(|a, b| {
+                (a.omega - h.omega)
+                    .abs()
+                    .total_cmp(&(b.omega - h.omega).abs())
+            });
+        let frequency = h
+            .details
+            .0
+            .iter()
+            .find(|(k, _)| k == "frequency")
+            .map(|(_, v)| *v)
+            .unwrap_or(0.0);
         if let Some(e2) = e2 {
             let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
-            let mode = Mode { bit: Some(Friction::Slipping(Sign::Pos)), wall: Some(Wall::Free) };
+            let mode = Mode {
+                bit: Some(Friction::Slipping(Sign::Pos)),
+                wall: Some(Wall::Free),
+            };
             let z_guess = SVector::<f64, 5>::from_iterator(e2.state.0.iter().map(|(_, v)| *v));
             let problem = Equilibrium::new(polar, mode, &z_guess, h.omega);
             let mut t = DVector::zeros(6);
             t[5] = 1.0;
-            let at_h = continue_branch(&problem, &DVector::from_column_slice(z_guess.as_slice()), h.omega, &t, &Settings { max_steps: 0, ..Settings::default() }, &mut Quiet);
-            let x_h = at_h.points.first().ok_or_else(|| fail("E2 could not be re-solved at the Hopf point".into()))?.u.clone();
+            let at_h = continue_branch(
+                &problem,
+                &DVector::from_column_slice(z_guess.as_slice()),
+                h.omega,
+                &t,
+                &Settings {
+                    max_steps: 0,
+                    ..Settings::default()
+                },
+                &mut Quiet,
+            );
+            let x_h = at_h
+                .points
+                .first()
+                .ok_or_else(|| fail("E2 could not be re-solved at the Hopf point".into()))?
+                .u
+                .clone();
             let zh = SVector::<f64, 5>::from_iterator(x_h.iter().copied());
-            let a = nalgebra::DMatrix::from_column_slice(5, 5, problem.field_jacobian(&zh, h.omega).as_slice());
-            let (x0, k, t_period, dir) = cycle_start(&a, &x_h, frequency, 1e-3).ok_or_else(|| fail("no critical eigenvector at the Hopf point".into()))?;
+            let a = nalgebra::DMatrix::from_column_slice(
+                5,
+                5,
+                problem.field_jacobian(&zh, h.omega).as_slice(),
+            );
+            let (x0, k, t_period, dir) = cycle_start(&a, &x_h, frequency, 1e-3)
+                .ok_or_else(|| fail("no critical eigenvector at the Hopf point".into()))?;
             let p6 = Periodic::new(polar, (k, x_h[k]), s.integration);
             let u0 = DVector::from_iterator(6, x0.iter().copied().chain([t_period]));
             let mut t0 = DVector::zeros(7);
             t0.rows_mut(0, 5).copy_from(&dir);
             let b6 = continue_branch(&p6, &u0, h.omega, &t0, &cont, &mut Quiet);
-            let y6 = |q: &Point| p6.measures(&q.u, q.lambda).map(|m| m.r_max).unwrap_or(f64::NAN);
+            let y6 = |q: &Point| {
+                p6.measures(&q.u, q.lambda)
+                    .map(|m| m.r_max)
+                    .unwrap_or(f64::NAN)
+            };
             periodic_bifurcations(&p6, &b6, "P6", y6, &mut fig.bifurcations);
-            fig.branches.extend(periodic_branch("P6", "periodic, polar coordinates", &b6, periodic_points(&p6, &b6.points)));
+            fig.branches.extend(periodic_branch(
+                "P6",
+                "periodic, polar coordinates",
+                &b6,
+                periodic_points(&p6, &b6.points),
+            ));
         }
     }
     Ok(())

@@ -26,6 +26,9 @@ pub struct Junction<const N: usize> {
     /// dω/ds on the two sides: opposite signs mean the branch turns back at the junction.
     pub omega_rate_before: f64,
     pub omega_rate_after: f64,
+    /// Unit tangents (u, ω) of the two pieces at the junction.
+    pub tangent_before: DVector<f64>,
+    pub tangent_after: DVector<f64>,
 }
 
 /// One smooth piece of a piecewise branch.
@@ -127,6 +130,8 @@ pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
             after,
             omega_rate_before: end.tangent[N],
             omega_rate_after: tn[N],
+            tangent_before: end.tangent.clone(),
+            tangent_after: tn.clone(),
         };
         pieces.push(Piece {
             mode,
