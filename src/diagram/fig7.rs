@@ -10,7 +10,7 @@
 use super::equilibria::DiagramError;
 use super::jump::jump_path;
 use super::{
-    Bifurcation, BifurcationType, Figure, NamedValues, PointData, SolutionKind, YAxis,
+    Bifurcation, BifurcationType, BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis,
     equilibrium_point, pairs, split_by_stability,
 };
 use crate::continuation::equilibrium::Equilibrium;
@@ -95,30 +95,49 @@ pub fn settle_on_section<F: Form<N>, const N: usize>(
     Some((a.1, b.0 - a.0))
 }
 
-fn periodic_point<P: Fn(&DVector<f64>, f64) -> Option<crate::continuation::periodic::Measures>>(
-    q: &Point,
-    names: &[&str],
-    measures: P,
-) -> PointData {
-    let m = measures(&q.u, q.lambda);
-    PointData {
-        omega: q.lambda,
-        r: None,
-        r_max: m.map(|m| m.r_max),
-        period: m.map(|m| m.period),
-        w_min: m.map(|m| m.w_min).unwrap_or(f64::NAN),
-        stable: q.spectrum.stable(),
-        eigenvalues: None,
-        multipliers: Some(pairs(&q.spectrum.values)),
-        state: NamedValues(
-            names
-                .iter()
-                .zip(q.u.iter())
-                .map(|(n, v)| (n.to_string(), *v))
-                .chain([("T".to_string(), q.u[q.u.len() - 1])])
-                .collect(),
-        ),
+/// Periodic continuation points as figure points (measures from the cached shots).
+pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    points: &[Point],
+) -> Vec<PointData> {
+    points
+        .iter()
+        .map(|q| {
+            let m = problem.measures(&q.u, q.lambda);
+            PointData {
+                omega: q.lambda,
+                r: None,
+                r_max: m.map(|m| m.r_max),
+                period: m.map(|m| m.period),
+                w_min: m.map(|m| m.w_min).unwrap_or(f64::NAN),
+                stable: q.spectrum.stable(),
+                eigenvalues: None,
+                multipliers: Some(pairs(&q.spectrum.values)),
+                state: NamedValues(
+                    F::NAMES
+                        .iter()
+                        .zip(q.u.iter())
+                        .map(|(n, v)| (n.to_string(), *v))
+                        .chain([("T".to_string(), q.u[N])])
+                        .collect(),
+                ),
+            }
+        })
+        .collect()
+}
+
+/// Split a periodic branch by stability and mark its pieces periodic.
+pub fn periodic_branch(
+    label: &str,
+    mode: &str,
+    b: &Branch,
+    points: Vec<PointData>,
+) -> Vec<BranchData> {
+    let mut out = split_by_stability(label, mode, b, points);
+    for x in &mut out {
+        x.kind = SolutionKind::Periodic;
     }
+    out
 }
 
 /// The detections of a periodic branch as bifurcations of the figure.
@@ -278,17 +297,19 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     };
     periodic_bifurcations(&problem, &down, "p1", w_min, &mut bifurcations);
     periodic_bifurcations(&problem, &up, "p1", w_min, &mut bifurcations);
-    let points: Vec<PointData> = down
+    let pts: Vec<Point> = down
         .points
         .iter()
         .rev()
         .chain(up.points.iter().skip(1))
-        .map(|q| periodic_point(q, &StickSlip::NAMES, |u, l| problem.measures(u, l)))
+        .cloned()
         .collect();
-    let mut p1 = split_by_stability("p1", "periodic: stick-slip cycle", &up, points);
-    for b in &mut p1 {
-        b.kind = SolutionKind::Periodic;
-    }
+    let p1 = periodic_branch(
+        "p1",
+        "periodic: stick-slip cycle",
+        &up,
+        periodic_points(&problem, &pts),
+    );
     branches.extend(p1);
     Ok(Figure {
         figure: 7,

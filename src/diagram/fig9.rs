@@ -13,56 +13,19 @@
 //! yet.
 
 use super::equilibria::{DiagramError, EquilibriumSettings};
-use super::fig7::{PeriodicSettings, both_ways, periodic_bifurcations, settle_on_section};
-use super::fig8::figure8;
-use super::{
-    BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis, pairs, split_by_stability,
+use super::fig7::{
+    PeriodicSettings, both_ways, periodic_bifurcations, periodic_branch, periodic_points,
+    settle_on_section,
 };
+use super::fig8::figure8;
+use super::{Figure, YAxis};
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::cycle_start;
 use crate::continuation::periodic::Periodic;
-use crate::continuation::{Branch, Point, Quiet, Settings, continue_branch};
+use crate::continuation::{Point, Quiet, Settings, continue_branch};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
-use crate::model::{Form, FullPolar, FullStationary, Params, Sign, StickSlip};
+use crate::model::{FullPolar, FullStationary, Params, Sign, StickSlip};
 use nalgebra::{DVector, SVector};
-
-fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
-    problem: &Periodic<F, N, M>,
-    points: &[Point],
-) -> Vec<PointData> {
-    points
-        .iter()
-        .map(|q| {
-            let m = problem.measures(&q.u, q.lambda);
-            PointData {
-                omega: q.lambda,
-                r: None,
-                r_max: m.map(|m| m.r_max),
-                period: m.map(|m| m.period),
-                w_min: m.map(|m| m.w_min).unwrap_or(f64::NAN),
-                stable: q.spectrum.stable(),
-                eigenvalues: None,
-                multipliers: Some(pairs(&q.spectrum.values)),
-                state: NamedValues(
-                    F::NAMES
-                        .iter()
-                        .zip(q.u.iter())
-                        .map(|(n, v)| (n.to_string(), *v))
-                        .chain([("T".to_string(), q.u[N])])
-                        .collect(),
-                ),
-            }
-        })
-        .collect()
-}
-
-fn periodic_branch(label: &str, mode: &str, b: &Branch, points: Vec<PointData>) -> Vec<BranchData> {
-    let mut out = split_by_stability(label, mode, b, points);
-    for x in &mut out {
-        x.kind = SolutionKind::Periodic;
-    }
-    out
-}
 
 /// Compute Fig. 9 (with the zooms of Figs. 10–12 being views of the same data).
 pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramError> {
