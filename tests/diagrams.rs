@@ -220,3 +220,71 @@ fn figure7_p1_is_stable_and_the_equilibrium_unstable() {
         .collect();
     assert!(w.windows(2).all(|x| x[1] <= x[0] + 1e-9));
 }
+
+/// P2 is born at the Neimark–Sacker point of P1: its first orbit has a vanishing whirl
+/// radius, P1's period and ω, and it is periodic in polar coordinates (trivial multiplier 1).
+#[test]
+fn p2_starts_at_the_neimark_sacker_point_of_p1() {
+    let f9 = figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap();
+    let ns = f9
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .unwrap();
+    let p2 = f9
+        .branches
+        .iter()
+        .find(|b| b.label.starts_with("P2"))
+        .unwrap();
+    let first = &p2.points[0];
+    assert!(
+        (first.omega - ns.omega).abs() < 1e-6,
+        "P2 starts at {} vs NS at {}",
+        first.omega,
+        ns.omega
+    );
+    assert!(first.r_max.unwrap() < 0.01);
+    let p1 = f9
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with("P1"))
+        .flat_map(|b| b.points.iter());
+    let near = p1
+        .min_by(|a, b| {
+            (a.omega - ns.omega)
+                .abs()
+                .total_cmp(&(b.omega - ns.omega).abs())
+        })
+        .unwrap();
+    // P1's period changes by ~1e-2 per rad/s here; the nearest P1 point is within 0.1 rad/s.
+    assert!(
+        (first.period.unwrap() - near.period.unwrap()).abs() < 2e-3,
+        "{} vs {}",
+        first.period.unwrap(),
+        near.period.unwrap()
+    );
+    for q in &p2.points {
+        let m = q.multipliers.as_ref().unwrap();
+        assert!(
+            m.iter().any(|z| (z[0] - 1.0).hypot(z[1]) < 1e-7),
+            "no trivial multiplier at {}",
+            q.omega
+        );
+    }
+    // Along P2 the event structure changes: a stick phase appears, then contact with the wall.
+    let grazing = f9
+        .bifurcations
+        .iter()
+        .find(|b| {
+            b.branch == "P2"
+                && b.events_after
+                    .as_ref()
+                    .is_some_and(|e| e.contains(&"contact_start".to_string()))
+        })
+        .unwrap();
+    assert!(
+        (grazing.y - 1.0).abs() < 1e-6,
+        "P2 reaches the wall at max r = {}",
+        grazing.y
+    );
+}

@@ -32,6 +32,11 @@ fn null_vector(m: &DMatrix<C64>, s: C64) -> Option<DVector<C64>> {
     Some(v)
 }
 
+/// An eigenvector of the real matrix `a` for its (complex) eigenvalue `lambda`.
+pub fn eigenvector(a: &DMatrix<f64>, lambda: C64) -> Option<DVector<C64>> {
+    null_vector(&complexify(a), lambda)
+}
+
 /// Right and left eigenvectors of A for the eigenvalue iω, normalised ⟨q, q⟩ = 1 and
 /// ⟨p, q⟩ = 1 (⟨a, b⟩ = āᵀb).
 pub fn critical_eigenvectors(a: &DMatrix<f64>, omega: f64) -> Option<(DVector<C64>, DVector<C64>)> {

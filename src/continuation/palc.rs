@@ -462,8 +462,13 @@ fn run<P: Problem, O: Observer>(
             points.push(pt);
             return StopReason::Boundary { index: i, lambda };
         }
+        // Across a change of event structure the spectrum jumps, so the smooth test
+        // functions of the two points are not comparable: the jump path of the located
+        // boundary point classifies what happens there instead.
+        let same_structure = prev.signature == next.signature;
         let (a, b) = (tests(p, &prev), tests(p, &next));
-        let crossed = |k: usize| a[k].is_finite() && b[k].is_finite() && a[k] * b[k] < 0.0;
+        let crossed =
+            |k: usize| same_structure && a[k].is_finite() && b[k].is_finite() && a[k] * b[k] < 0.0;
         let fold = crossed(0);
         let oscillatory = match next.spectrum.kind {
             SpectrumKind::Eigenvalues => Change::Hopf,
@@ -491,7 +496,7 @@ fn run<P: Problem, O: Observer>(
                 });
             }
         }
-        if prev.signature != next.signature {
+        if !same_structure {
             let old = prev.signature.clone();
             let (pt, location, before) = locate_with_before(p, &prev, ds, s, true, |q: &Point| {
                 if q.signature == old { 1.0 } else { -1.0 }

@@ -128,6 +128,8 @@ where
         before: None,
         after: None,
         jump_path: None,
+        events_before: None,
+        events_after: None,
         details: NamedValues(vec![("whirl_speed".into(), whirl_speed)]),
     }];
     for d in b1.detections.iter().filter(|d| !std::ptr::eq(*d, c)) {
@@ -237,6 +239,8 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         before: None,
         after: None,
         jump_path: None,
+        events_before: None,
+        events_after: None,
         details,
     });
 }
@@ -289,6 +293,8 @@ fn add_piece<const N: usize>(
             before: Some(pairs(&j.before.values)),
             after: Some(pairs(&j.after.values)),
             jump_path: Some(path),
+            events_before: None,
+            events_after: None,
             details: NamedValues(vec![
                 ("domega_ds_before".into(), j.omega_rate_before),
                 ("domega_ds_after".into(), j.omega_rate_after),

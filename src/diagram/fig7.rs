@@ -11,7 +11,7 @@ use super::equilibria::DiagramError;
 use super::jump::jump_path;
 use super::{
     Bifurcation, BifurcationType, BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis,
-    equilibrium_point, pairs, split_by_stability,
+    equilibrium_point, event_names, pairs, split_by_stability,
 };
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::periodic::Periodic;
@@ -121,6 +121,7 @@ pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>
                         .chain([("T".to_string(), q.u[N])])
                         .collect(),
                 ),
+                events: event_names(&q.signature),
             }
         })
         .collect()
@@ -216,6 +217,12 @@ pub fn periodic_bifurcations<P: Problem>(
             before,
             after,
             jump_path: path,
+            events_before: d
+                .before
+                .as_ref()
+                .filter(|_| d.change == Change::Signature)
+                .map(|b| event_names(&b.signature)),
+            events_after: (d.change == Change::Signature).then(|| event_names(&d.point.signature)),
             details,
         });
     }

@@ -19,9 +19,11 @@ use super::fig7::{
 };
 use super::fig8::figure8;
 use super::{Figure, YAxis};
+use crate::continuation::Problem;
 use crate::continuation::equilibrium::Equilibrium;
-use crate::continuation::hopf::cycle_start;
+use crate::continuation::hopf::{cycle_start, eigenvector};
 use crate::continuation::periodic::Periodic;
+use crate::continuation::spectrum::eigenvalues;
 use crate::continuation::{Point, Quiet, Settings, continue_branch};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
 use crate::model::{FullPolar, FullStationary, Params, Sign, StickSlip};
@@ -39,6 +41,7 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     fig.y_label = "r (equilibria), max r (periodic) [m]".into();
 
     add_p1(params, s, &mut fig)?;
+    add_p2(params, s, &mut fig)?;
     add_p6(params, s, &mut fig)?;
     fig.y_axis = YAxis::Radius;
     Ok(fig)
@@ -179,5 +182,95 @@ pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             ));
         }
     }
+    Ok(())
+}
+
+/// P2 from the Neimark–Sacker point of P1 (in `fig`), in polar coordinates.
+///
+/// At the Neimark–Sacker point a lateral Floquet mode of P1 has modulus 1. The model is
+/// isotropic, so that mode is a circular whirl: in polar coordinates its ṙ/r and Ω do not
+/// depend on its amplitude or phase, and the torus born there is a periodic orbit with
+/// P1's period. The start is that mode at radius ε on P1's section φ̇ = 0.
+pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
+    let fail = |message: String| DiagramError::Failed { figure: 9, message };
+    let p = *params;
+    let cont = window(s);
+    let Some(ns) = fig
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P1" && b.kind == super::BifurcationType::NeimarkSacker)
+        .cloned()
+    else {
+        return Ok(());
+    };
+    let p1_points = fig
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with("P1"))
+        .flat_map(|b| b.points.iter());
+    let near = p1_points
+        .min_by(|a, b| {
+            (a.omega - ns.omega)
+                .abs()
+                .total_cmp(&(b.omega - ns.omega).abs())
+        })
+        .ok_or_else(|| fail("no P1 point".into()))?;
+    let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
+    let p1 = Periodic::new(stationary, (5, 0.0), s.integration);
+    let u = DVector::from_iterator(7, near.state.0.iter().map(|(_, v)| *v));
+    let mut t = DVector::zeros(8);
+    t[7] = 1.0;
+    let at = continue_branch(
+        &p1,
+        &u,
+        ns.omega,
+        &t,
+        &Settings {
+            max_steps: 0,
+            ..cont
+        },
+        &mut Quiet,
+    );
+    let x = at
+        .points
+        .first()
+        .ok_or_else(|| fail("P1 could not be re-solved at the Neimark-Sacker point".into()))?
+        .u
+        .clone();
+    let phi = p1
+        .stability_matrix(&x, ns.omega)
+        .ok_or_else(|| fail("no monodromy matrix at the Neimark-Sacker point".into()))?;
+    let mu = eigenvalues(&phi)
+        .map_err(|e| fail(e.to_string()))?
+        .into_iter()
+        .filter(|m| m.im > 1e-8)
+        .min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()))
+        .ok_or_else(|| fail("no critical pair at the Neimark-Sacker point".into()))?;
+    let v = eigenvector(&phi, mu).ok_or_else(|| fail("no critical eigenvector".into()))?;
+    let (xl, yl, xd, yd) = (v[0].re, v[1].re, v[2].re, v[3].re);
+    let r2 = xl * xl + yl * yl;
+    if r2 < 1e-20 {
+        return Err(fail("the critical mode has no lateral displacement".into()));
+    }
+    let (rate, whirl) = ((xl * xd + yl * yd) / r2, (xl * yd - yl * xd) / r2);
+    let eps = 1e-3;
+    let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
+    let p2 = Periodic::new(polar, (4, 0.0), s.integration);
+    let u0 = DVector::from_vec(vec![eps, eps * rate, whirl, x[4], x[5], x[6]]);
+    let mut t0 = DVector::zeros(7);
+    t0[0] = 1.0;
+    let b2 = continue_branch(&p2, &u0, ns.omega, &t0, &cont, &mut Quiet);
+    let y2 = |q: &Point| {
+        p2.measures(&q.u, q.lambda)
+            .map(|m| m.r_max)
+            .unwrap_or(f64::NAN)
+    };
+    periodic_bifurcations(&p2, &b2, "P2", y2, &mut fig.bifurcations);
+    fig.branches.extend(periodic_branch(
+        "P2",
+        "periodic, polar coordinates",
+        &b2,
+        periodic_points(&p2, &b2.points),
+    ));
     Ok(())
 }

@@ -88,6 +88,9 @@ pub struct PointData {
     pub multipliers: Option<Vec<[f64; 2]>>,
     /// The state, by component name.
     pub state: NamedValues,
+    /// Periodic solutions: the events of one period in order (stick_start, contact_start, …).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<String>,
 }
 
 /// Values by name, serialised as a YAML map in their order.
@@ -167,6 +170,11 @@ pub struct Bifurcation {
     /// The set-valued jump: eigenvalues of (1 − q) J₋ + q J₊ along q ∈ [0, 1].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jump_path: Option<jump::JumpPath>,
+    /// Signature changes: the events of one period on each side.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub events_before: Option<Vec<String>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub events_after: Option<Vec<String>>,
     /// Extra numbers: Hopf frequency, first Lyapunov coefficient, rotation number, …
     #[serde(skip_serializing_if = "NamedValues::is_empty")]
     pub details: NamedValues,
@@ -200,6 +208,7 @@ pub fn equilibrium_point(p: &Point, names: &[&str], r: f64, w_min: f64) -> Point
                 .map(|(n, v)| (n.to_string(), *v))
                 .collect(),
         ),
+        events: Vec::new(),
     }
 }
 
@@ -263,4 +272,34 @@ pub fn with_detections(b: &Branch) -> Vec<Point> {
         }
     }
     out
+}
+
+/// Event names of a periodic solution's signature (codes of `EventKind` + 1).
+pub fn event_names(signature: &[u32]) -> Vec<String> {
+    use crate::dynamics::EventKind::*;
+    const KINDS: [crate::dynamics::EventKind; 9] = [
+        StickStart,
+        StickEnd,
+        ContactStart,
+        ContactEnd,
+        RollStart,
+        RollEnd,
+        Crossing,
+        BandEnter,
+        BandExit,
+    ];
+    signature
+        .iter()
+        .map(|&c| {
+            KINDS
+                .get(c as usize - 1)
+                .map(|k| {
+                    yaml_serde::to_string(k)
+                        .unwrap_or_default()
+                        .trim()
+                        .to_string()
+                })
+                .unwrap_or_else(|| format!("event{c}"))
+        })
+        .collect()
 }
