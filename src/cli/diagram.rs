@@ -6,7 +6,7 @@ use crate::diagram::equilibria::EquilibriumSettings;
 use crate::diagram::fig6::figure6;
 use crate::diagram::fig7::{PeriodicSettings, figure7};
 use crate::diagram::fig8::figure8;
-use crate::diagram::fig9::figure9;
+use crate::diagram::fig9::{figure9, zoom};
 use crate::plot::figure_svg;
 use crate::session::Session;
 use anyhow::{Context, bail};
@@ -58,7 +58,17 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
             },
         )?),
         8 => Ok(figure8(&session.params, &s)?),
-        9..=12 => Ok(figure9(
+        10..=12 => Ok(zoom(
+            figure9(
+                &session.params,
+                &PeriodicSettings {
+                    omega_max: a.omega_max,
+                    ..PeriodicSettings::default()
+                },
+            )?,
+            a.figure,
+        )),
+        9 => Ok(figure9(
             &session.params,
             &PeriodicSettings {
                 omega_max: a.omega_max,

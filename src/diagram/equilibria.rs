@@ -178,6 +178,7 @@ where
         x_label: "rotary speed ω [rad/s]".into(),
         y_label: "radial displacement r [m]".into(),
         y_axis: super::YAxis::Radius,
+        window: None,
         branches,
         bifurcations,
     })

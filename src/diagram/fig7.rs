@@ -324,6 +324,7 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         x_label: "rotary speed ω [rad/s]".into(),
         y_label: "min dϕ/dt [rad/s]".into(),
         y_axis: YAxis::WMin,
+        window: None,
         branches,
         bifurcations,
     })

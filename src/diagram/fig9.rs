@@ -274,3 +274,34 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     ));
     Ok(())
 }
+
+/// Figs. 10–12: zooms of Fig. 9 (the paper's figures are lost, so the windows are chosen
+/// from the data: Fig. 10 frames the periodic branches P2–P6, Figs. 11 and 12 close in on
+/// the junction f, where P4 and P5 attach).
+pub fn zoom(mut fig: Figure, figure: u32) -> Figure {
+    let f = fig
+        .bifurcations
+        .iter()
+        .find(|b| b.label == "f")
+        .map(|b| (b.omega, b.y));
+    let periodic: Vec<f64> = fig
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with('P') && !b.label.starts_with("P1"))
+        .flat_map(|b| b.points.iter().map(|p| p.omega))
+        .collect();
+    let (lo, hi) = periodic
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &w| {
+            (a.min(w), b.max(w))
+        });
+    fig.window = match (figure, f) {
+        (10, _) if lo.is_finite() => Some([lo - 0.05, hi + 0.05, 0.0, 1.1]),
+        (11, Some((w, r))) => Some([w - 0.15, w + 0.1, r - 0.15, r + 0.06]),
+        (12, Some((w, r))) => Some([w - 0.05, w + 0.03, r - 0.05, r + 0.02]),
+        _ => None,
+    };
+    fig.title = format!("{} (zoom)", fig.title);
+    fig.figure = figure;
+    fig
+}

@@ -25,6 +25,9 @@ pub struct Figure {
     pub y_label: String,
     /// Which measure of a point the vertical axis shows.
     pub y_axis: YAxis,
+    /// A zoom window [ω0, ω1, y0, y1] for drawing (Figs. 10–12 are zooms of Fig. 9).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub window: Option<[f64; 4]>,
     pub branches: Vec<BranchData>,
     pub bifurcations: Vec<Bifurcation>,
 }

@@ -35,6 +35,20 @@ fn runs(b: &BranchData, y: YAxis) -> Vec<(bool, Vec<(f64, f64)>)> {
     out
 }
 
+/// The parts of a polyline inside the window.
+fn clip(pts: Vec<(f64, f64)>, inside: &impl Fn((f64, f64)) -> bool) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new()];
+    for p in pts {
+        if inside(p) {
+            out.last_mut().expect("non-empty").push(p);
+        } else if !out.last().expect("non-empty").is_empty() {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|r| r.len() > 1);
+    out
+}
+
 /// Write the figure as SVG.
 pub fn figure_svg(fig: &Figure, path: &Path) -> Result<(), PlotError> {
     draw(fig, path).map_err(|e| PlotError {
@@ -62,6 +76,11 @@ fn draw(fig: &Figure, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
         });
     let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-6);
     let (px, py) = (pad(x0, x1), pad(y0, y1));
+    let [x0, x1, y0, y1, px, py] = match fig.window {
+        Some([a, b, c, d]) => [a, b, c, d, 0.0, 0.0],
+        None => [x0, x1, y0, y1, px, py],
+    };
+    let inside = |(x, y): (f64, f64)| x >= x0 - px && x <= x1 + px && y >= y0 - py && y <= y1 + py;
     let root = SVGBackend::new(path, (900, 620)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
@@ -80,14 +99,22 @@ fn draw(fig: &Figure, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
         .draw()?;
     for (k, b) in fig.branches.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
-        for (stable, pts) in runs(b, fig.y_axis) {
+        for (stable, pts) in runs(b, fig.y_axis)
+            .into_iter()
+            .flat_map(|(s, pts)| clip(pts, &inside).into_iter().map(move |p| (s, p)))
+        {
             if stable {
                 chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?;
             } else {
                 chart.draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(1)))?;
             }
         }
-        if let Some(mid) = b.points.get(b.points.len() / 2) {
+        let visible: Vec<_> = b
+            .points
+            .iter()
+            .filter(|p| inside((p.omega, y_of(p))))
+            .collect();
+        if let Some(mid) = visible.get(visible.len() / 2) {
             chart.draw_series(std::iter::once(Text::new(
                 b.label.clone(),
                 (mid.omega, y_of(mid)),
@@ -95,7 +122,7 @@ fn draw(fig: &Figure, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
             )))?;
         }
     }
-    for bif in &fig.bifurcations {
+    for bif in fig.bifurcations.iter().filter(|b| inside((b.omega, b.y))) {
         let style = if bif.discontinuous {
             BLACK.filled()
         } else {
