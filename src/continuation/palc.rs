@@ -215,10 +215,22 @@ fn correct<P: Problem>(
         let mut rhs = join(&f, t.dot(&(&x - x_pred)));
         rhs.neg_mut();
         let b = bordered(&p.jacobian(&u, l), t);
-        let dx = b
+        let mut dx = b
             .lu()
             .solve(&rhs)
             .ok_or_else(|| format!("singular bordered Jacobian at lambda = {l}"))?;
+        // Far from a solution a full step can leave the problem's domain (a negative period,
+        // a shot that fails): halve it until the residual is defined, at most 8 times.
+        let defined = |x: &DVector<f64>| {
+            let (u, l) = split(x);
+            p.residual(&u, l).iter().all(|v| v.is_finite())
+        };
+        for _ in 0..8 {
+            if defined(&(&x + &dx)) {
+                break;
+            }
+            dx *= 0.5;
+        }
         x += &dx;
         if dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 10.0 * s.newton_tol {
             return Ok((x, it));
