@@ -288,3 +288,15 @@ fn p2_starts_at_the_neimark_sacker_point_of_p1() {
         grazing.y
     );
 }
+
+/// With a flat friction curve (δ = 0) the torsional pair of E1 sits on the imaginary axis
+/// for every ω; the lateral crossing c must still be found, where the Whirl Model has it
+/// (at r = 0 the lateral block does not see the torsion).
+#[test]
+fn c_is_found_when_the_torsional_pair_is_neutral() {
+    let p = Params::leine2002().with("delta", 0.0).unwrap();
+    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let f6 = figure6(&p, &EquilibriumSettings::default()).unwrap();
+    let (c8, c6) = (bif(&f8, "c").omega, bif(&f6, "c").omega);
+    assert!((c8 - c6).abs() < 1e-9, "{c8} vs {c6}");
+}

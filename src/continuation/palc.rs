@@ -297,10 +297,17 @@ fn pair_product(
     v: &[nalgebra::Complex<f64>],
     g: impl Fn(nalgebra::Complex<f64>, nalgebra::Complex<f64>) -> nalgebra::Complex<f64>,
 ) -> f64 {
+    // Factors that vanish to rounding are left out: a pair that sits on the boundary for
+    // every parameter value (a neutral torsional pair when the friction curve is flat, δ = 0
+    // or T_0 = 0) would otherwise hold the product at zero and hide every real crossing.
+    let scale = v.iter().map(|l| l.norm()).fold(1.0, f64::max);
     let mut prod = nalgebra::Complex::new(1.0, 0.0);
     for i in 0..v.len() {
         for j in i + 1..v.len() {
-            prod *= g(v[i], v[j]);
+            let factor = g(v[i], v[j]);
+            if factor.norm() > 1e-12 * scale * scale {
+                prod *= factor;
+            }
         }
     }
     if v.len() < 2 { f64::INFINITY } else { prod.re }

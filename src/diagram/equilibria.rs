@@ -96,7 +96,12 @@ where
     t0[NS] = 1.0;
     let b1 = continue_branch(&e1, &DVector::zeros(NS), 0.05, &t0, &cont, &mut Quiet);
     let c = lateral_hopf(&e1, &b1.detections)
-        .ok_or_else(|| fail(format!("no bifurcation c on {p}1")))?;
+        .ok_or_else(|| {
+        fail(format!(
+            "no bifurcation c on {p}1: no lateral eigenvalue of the trivial branch crosses the imaginary axis for omega up to {} (with D = 0 the crossing is a degenerate double zero, not detected)",
+            s.omega_max
+        ))
+    })?;
     let omega_c = c.point.lambda;
     // The pair on the imaginary axis at c: its frequency is the whirl speed at r → 0.
     let whirl_speed = c
@@ -184,20 +189,24 @@ where
     })
 }
 
-/// The Hopf detection of the trivial branch whose critical pair lives in the lateral
-/// coordinates: at r = 0 the lateral block (x, y, ẋ, ẏ: the first four components of every
-/// stationary form) decouples from torsion, so the pair must be an eigenvalue of that block.
+/// The detection of the trivial branch where the whirl branch bifurcates: the critical
+/// value lives in the lateral coordinates (at r = 0 the lateral block x, y, ẋ, ẏ — the
+/// first four components of every stationary form — decouples from torsion). Usually a
+/// complex pair (a Hopf point in stationary coordinates, whirl speed Ω_e > 0); without
+/// fluid damping (D = 0, whirl speed 0) a real eigenvalue through 0 (a pitchfork).
 fn lateral_hopf<'a, F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
     problem: &Equilibrium<F, N, M>,
     ds: &'a [Detection],
 ) -> Option<&'a Detection> {
-    ds.iter().filter(|d| d.change == Change::Hopf).find(|d| {
-        let z = SVector::<f64, N>::from_iterator(d.point.u.iter().copied());
-        let j = problem.field_jacobian(&z, d.point.lambda);
-        let block = nalgebra::DMatrix::from_fn(4, 4, |r, c| j[(r, c)]);
-        eigenvalues(&block)
-            .is_ok_and(|ev| ev.iter().any(|l| l.re.abs() < 1e-6 && l.im.abs() > 1e-8))
-    })
+    let candidates = [Change::Hopf, Change::BranchPoint, Change::RealCrossing];
+    ds.iter()
+        .filter(|d| candidates.contains(&d.change))
+        .find(|d| {
+            let z = SVector::<f64, N>::from_iterator(d.point.u.iter().copied());
+            let j = problem.field_jacobian(&z, d.point.lambda);
+            let block = nalgebra::DMatrix::from_fn(4, 4, |r, c| j[(r, c)]);
+            eigenvalues(&block).is_ok_and(|ev| ev.iter().any(|l| l.re.abs() < 1e-6))
+        })
 }
 
 fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str, y: f64) {
