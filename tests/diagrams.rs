@@ -300,3 +300,23 @@ fn c_is_found_when_the_torsional_pair_is_neutral() {
     let (c8, c6) = (bif(&f8, "c").omega, bif(&f6, "c").omega);
     assert!((c8 - c6).abs() < 1e-9, "{c8} vs {c6}");
 }
+
+/// The shipped variant `sessions/stable-e3.yaml` (c = 3, so μ_b ω m_f / c < 1 at f): as the
+/// paper says (Section 7.4), e3 starts at f with a positive slope as a stable branch, turns
+/// around at a fold and continues unstable towards d; f is then a boundary point where no
+/// eigenvalue crosses.
+#[test]
+fn stable_e3_variant_turns_at_a_smooth_fold() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/stable-e3.yaml");
+    let session = stickwhirl::session::load(&path).unwrap();
+    let f = figure6(&session.params, &EquilibriumSettings::default()).unwrap();
+    assert_eq!(bif(&f, "f").kind, BifurcationType::Boundary);
+    let fold = f
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationType::Fold && b.branch == "e3")
+        .unwrap();
+    assert!(fold.omega > bif(&f, "f").omega);
+    assert_eq!(stability(&f, "e3a").0, stability(&f, "e3a").1);
+    assert_eq!(stability(&f, "e3b").0, 0);
+}

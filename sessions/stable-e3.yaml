@@ -1,0 +1,23 @@
+# A variant the paper discusses (Section 7.4): with mu_b omega m_f / c < 1 the slipping branch
+# e3 starts at f with a positive slope, as a stable branch, and turns back later.
+schema_version: 1
+name: stable-e3
+description: "Appendix C with c = 3: mu_b omega m_f / c < 1 at f, so e3 starts stable with positive slope (Section 7.4)"
+params:
+  m: 1.0        # rotor mass [kg]
+  c: 3.0        # lateral structural damping [N s/m]: raised from 0.3 so that mu_b omega_f m_f / c < 1
+  k: 1.0        # lateral bending stiffness [N/m]
+  m_f: 1.0      # added fluid mass [kg]
+  D: 0.1        # fluid damping [N s/m]
+  R: 2.0        # rotor radius [m]
+  R_b: 3.0      # stator (borehole) radius [m]; clearance R_c = R_b - R = 1 m
+  k_b: 50.0     # wall contact stiffness [N/m]
+  c_b: 30.0     # wall contact damping [N s/m] (listed in Appendix C, used by no equation)
+  mu_b: 0.5     # rotor-wall friction coefficient
+  B1: 0.1       # nonlinear fluid stiffness [N/m^3]
+  B2: 0.0       # nonlinear fluid damping [N s/m^3]
+  J: 1.0        # rotor inertia [kg m^2]
+  k_phi: 1.0    # torsional stiffness [N m]
+  T0: 0.2       # bit friction torque level [N m]
+  delta: 0.3    # friction curve decay [s]
+omega: 1.0      # rotary-table speed of the default simulation [rad/s]
