@@ -114,3 +114,11 @@ fn yaml_errors_name_the_field_and_line() {
         .to_string();
     assert!(e.contains("omega = NaN"), "{e}");
 }
+
+/// The names used in files are the serde names of the event kinds.
+#[test]
+fn event_kind_names_match_their_serialisation() {
+    for k in stickwhirl::dynamics::EventKind::ALL {
+        assert_eq!(yaml_serde::to_string(&k).unwrap().trim(), k.name());
+    }
+}

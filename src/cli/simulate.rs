@@ -450,11 +450,7 @@ impl Summary {
     ) -> Summary {
         let mut counts = BTreeMap::new();
         for e in events {
-            let key = yaml_serde::to_string(&e.kind)
-                .unwrap_or_default()
-                .trim()
-                .to_string();
-            *counts.entry(key).or_insert(0) += 1;
+            *counts.entry(e.kind.name().to_string()).or_insert(0) += 1;
         }
         let coordinates = (s.model != ModelKind::StickSlip).then(|| match F::NAMES[0] {
             "x" => Coordinates::Stationary,

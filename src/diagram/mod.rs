@@ -279,30 +279,13 @@ pub fn with_detections(b: &Branch) -> Vec<Point> {
 
 /// Event names of a periodic solution's signature (codes of `EventKind` + 1).
 pub fn event_names(signature: &[u32]) -> Vec<String> {
-    use crate::dynamics::EventKind::*;
-    const KINDS: [crate::dynamics::EventKind; 9] = [
-        StickStart,
-        StickEnd,
-        ContactStart,
-        ContactEnd,
-        RollStart,
-        RollEnd,
-        Crossing,
-        BandEnter,
-        BandExit,
-    ];
     signature
         .iter()
-        .map(|&c| {
-            KINDS
-                .get(c as usize - 1)
-                .map(|k| {
-                    yaml_serde::to_string(k)
-                        .unwrap_or_default()
-                        .trim()
-                        .to_string()
-                })
-                .unwrap_or_else(|| format!("event{c}"))
-        })
+        .map(
+            |&c| match crate::dynamics::EventKind::ALL.get((c as usize).wrapping_sub(1)) {
+                Some(k) => k.name().to_string(),
+                None => format!("event{c}"),
+            },
+        )
         .collect()
 }

@@ -215,6 +215,36 @@ pub enum EventKind {
     BandExit,
 }
 
+impl EventKind {
+    /// Every kind, in declaration order (a kind's code in a signature is its index + 1).
+    pub const ALL: [EventKind; 9] = [
+        EventKind::StickStart,
+        EventKind::StickEnd,
+        EventKind::ContactStart,
+        EventKind::ContactEnd,
+        EventKind::RollStart,
+        EventKind::RollEnd,
+        EventKind::Crossing,
+        EventKind::BandEnter,
+        EventKind::BandExit,
+    ];
+
+    /// The snake_case name used in YAML files.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::StickStart => "stick_start",
+            EventKind::StickEnd => "stick_end",
+            EventKind::ContactStart => "contact_start",
+            EventKind::ContactEnd => "contact_end",
+            EventKind::RollStart => "roll_start",
+            EventKind::RollEnd => "roll_end",
+            EventKind::Crossing => "crossing",
+            EventKind::BandEnter => "band_enter",
+            EventKind::BandExit => "band_exit",
+        }
+    }
+}
+
 /// The event kinds that the change from `old` to `new` makes, in bit-then-wall order
 /// (at most three: a contact start that goes straight into rolling, plus a bit change).
 pub fn event_kinds(old: &Mode, new: &Mode) -> impl Iterator<Item = EventKind> {
