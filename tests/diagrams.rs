@@ -271,6 +271,22 @@ fn p2_starts_at_the_neimark_sacker_point_of_p1() {
             q.omega
         );
     }
+    // The chain is named by event structure as in the paper: P2 (no contact), P3 (contact
+    // and stick), P4 (contact, no stick), in that order from the Neimark–Sacker point.
+    let order: Vec<&str> = f9
+        .branches
+        .iter()
+        .map(|b| b.label.as_str())
+        .filter(|l| ["P2", "P3", "P4"].iter().any(|p| l.starts_with(p)))
+        .collect();
+    let first: Vec<char> = order.iter().map(|l| l.chars().nth(1).unwrap()).collect();
+    let dedup: Vec<char> = first.iter().copied().fold(Vec::new(), |mut v, c| {
+        if v.last() != Some(&c) {
+            v.push(c);
+        }
+        v
+    });
+    assert_eq!(&dedup[..3], &['2', '3', '4'], "{order:?}");
     // Along P2 the event structure changes: a stick phase appears, then contact with the wall.
     let grazing = f9
         .bifurcations

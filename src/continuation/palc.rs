@@ -515,18 +515,34 @@ fn run<P: Problem, O: Observer>(
                 });
             }
         }
-        if !same_structure {
-            let old = prev.signature.clone();
-            let (pt, location, before) = locate_with_before(p, &prev, ds, s, true, |q: &Point| {
-                if q.signature == old { 1.0 } else { -1.0 }
-            });
+        // The event structure may change more than once within a step: locate the first
+        // change, then look again between the located point and the step's end (at most
+        // four changes per step).
+        let mut from = prev.clone();
+        let mut left = ds;
+        for _ in 0..4 {
+            if from.signature == next.signature {
+                break;
+            }
+            let old = from.signature.clone();
+            let (pt, location, before) =
+                locate_with_before(p, &from, left, s, true, |q: &Point| {
+                    if q.signature == old { 1.0 } else { -1.0 }
+                });
+            let done = (&join(&pt.u, pt.lambda) - &join(&from.u, from.lambda)).norm();
+            left = (left - done).max(0.0);
+            let stuck = location == Location::Guess || done == 0.0;
             detections.push(Detection {
                 change: Change::Signature,
-                point: pt,
+                point: pt.clone(),
                 location,
                 after_index: points.len() - 1,
                 before,
             });
+            if stuck || left <= s.locate_tol {
+                break;
+            }
+            from = pt;
         }
         obs.on_point(&next);
         points.push(next.clone());
@@ -536,7 +552,11 @@ fn run<P: Problem, O: Observer>(
             };
         }
         prev = next;
-        ds = if iters <= 3 {
+        ds = if !same_structure {
+            // After a change of event structure, step short: the structure often changes
+            // again close by, and each piece should get points of its own.
+            (ds * 0.25).max(s.ds_min)
+        } else if iters <= 3 {
             (ds * 1.5).min(s.ds_max)
         } else if iters > 6 {
             (ds * 0.7).max(s.ds_min)

@@ -18,7 +18,7 @@ use super::fig7::{
     settle_on_section,
 };
 use super::fig8::figure8;
-use super::{Figure, YAxis};
+use super::{Figure, PointData, YAxis, with_detections};
 use crate::continuation::Problem;
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::{cycle_start, eigenvector};
@@ -266,13 +266,53 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             .unwrap_or(f64::NAN)
     };
     periodic_bifurcations(&p2, &b2, "P2", y2, &mut fig.bifurcations);
-    fig.branches.extend(periodic_branch(
-        "P2",
-        "periodic, polar coordinates",
-        &b2,
-        periodic_points(&p2, &b2.points),
-    ));
+    let mut joint: Option<PointData> = None;
+    // The located points of the structure changes are part of the branch: a piece between
+    // two changes close together may have no other point.
+    for (label, points) in by_event_structure(periodic_points(&p2, &with_detections(&b2))) {
+        let last = points.last().cloned();
+        let mut pieces = periodic_branch(&label, "periodic, polar coordinates", &b2, points);
+        // Consecutive pieces share their joining point so that they connect in the drawing
+        // (added after the split by stability, which it must not influence).
+        if let (Some(j), Some(first)) = (joint.take(), pieces.first_mut()) {
+            first.points.insert(0, j);
+        }
+        joint = last;
+        fig.branches.extend(pieces);
+    }
     Ok(())
+}
+
+/// The paper's names for the pieces of the chain that starts at P1's Neimark–Sacker point,
+/// by event structure (Section 9.3): P2 combines stick-slip and whirl without touching the
+/// wall, P3 has contact and stick events, P4 contact without stick.
+///
+/// Where the chain comes back to a structure it had before, the piece is primed (P4, P4').
+fn by_event_structure(points: Vec<PointData>) -> Vec<(String, Vec<PointData>)> {
+    let class = |p: &PointData| {
+        let has = |e: &str| p.events.iter().any(|x| x == e);
+        match (has("contact_start"), has("stick_start")) {
+            (false, _) => "P2",
+            (true, true) => "P3",
+            (true, false) => "P4",
+        }
+    };
+    let mut out: Vec<(&'static str, Vec<PointData>)> = Vec::new();
+    for p in points {
+        let c = class(&p);
+        match out.last_mut() {
+            Some((last, pts)) if *last == c => pts.push(p),
+            _ => out.push((c, vec![p])),
+        }
+    }
+    let mut seen: Vec<&str> = Vec::new();
+    out.into_iter()
+        .map(|(c, pts)| {
+            let primes = seen.iter().filter(|s| **s == c).count();
+            seen.push(c);
+            (format!("{c}{}", "'".repeat(primes)), pts)
+        })
+        .collect()
 }
 
 /// Figs. 10–12: zooms of Fig. 9 (the paper's figures are lost, so the windows are chosen
