@@ -11,8 +11,8 @@
 use super::jump::jump_path;
 use super::piecewise::{Piece, follow};
 use super::{
-    Bifurcation, BifurcationType, BranchData, Figure, NamedValues, equilibrium_point, pairs,
-    split_by_stability, with_detections,
+    Bifurcation, BifurcationType, BranchData, Figure, NamedValues, critical_frequency,
+    equilibrium_point, pairs, split_by_stability, with_detections,
 };
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::first_lyapunov;
@@ -104,14 +104,7 @@ where
     })?;
     let omega_c = c.point.lambda;
     // The pair on the imaginary axis at c: its frequency is the whirl speed at r → 0.
-    let whirl_speed = c
-        .point
-        .spectrum
-        .values
-        .iter()
-        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
-        .map(|l| l.im.abs())
-        .unwrap_or(0.0);
+    let whirl_speed = critical_frequency(&c.point.spectrum);
     let trivial_points = with_detections(&b1)
         .iter()
         .map(|q| equilibrium_point(q, &FS::NAMES, 0.0, q.lambda))
@@ -219,14 +212,7 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         Change::RealCrossing | Change::Boundary(_) | Change::Signature => return,
     };
     let n = bifurcations.iter().filter(|b| b.kind == kind).count() + 1;
-    let frequency = d
-        .point
-        .spectrum
-        .values
-        .iter()
-        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
-        .map(|l| l.im.abs())
-        .unwrap_or(0.0);
+    let frequency = critical_frequency(&d.point.spectrum);
     let details = match kind {
         BifurcationType::Hopf => NamedValues(vec![("frequency".into(), frequency)]),
         _ => NamedValues::default(),

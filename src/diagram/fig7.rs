@@ -228,19 +228,35 @@ pub fn periodic_bifurcations<P: Problem>(
     }
 }
 
-/// Continue a periodic problem both ways from a start and join the two halves.
-pub fn both_ways<P: Problem>(
-    problem: &P,
+/// A periodic branch continued both ways in ω from a start: its detections on both halves
+/// go to `bifurcations` (placed at height `y`), and the two halves are joined into one
+/// branch, split by stability, labelled `label`.
+#[allow(clippy::too_many_arguments)]
+pub fn both_ways_branch<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    problem: &Periodic<F, N, M>,
     u0: &DVector<f64>,
     omega0: f64,
     s: &Settings,
-) -> (Branch, Branch) {
+    label: &str,
+    mode: &str,
+    y: impl Fn(&Point) -> f64,
+    bifurcations: &mut Vec<Bifurcation>,
+) -> Vec<BranchData> {
     let n = u0.len();
     let mut t = DVector::zeros(n + 1);
     t[n] = 1.0;
     let up = continue_branch(problem, u0, omega0, &t, s, &mut Quiet);
     let down = continue_branch(problem, u0, omega0, &(-t), s, &mut Quiet);
-    (down, up)
+    periodic_bifurcations(problem, &down, label, &y, bifurcations);
+    periodic_bifurcations(problem, &up, label, &y, bifurcations);
+    let pts: Vec<Point> = down
+        .points
+        .iter()
+        .rev()
+        .chain(up.points.iter().skip(1))
+        .cloned()
+        .collect();
+    periodic_branch(label, mode, &up, periodic_points(problem, &pts))
 }
 
 /// Compute Fig. 7.
@@ -294,7 +310,6 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     })?;
     let problem = Periodic::new(make, (1, 0.0), s.integration);
     let u0 = DVector::from_iterator(3, z0.iter().copied().chain([period]));
-    let (down, up) = both_ways(&problem, &u0, s.omega_start, &cont);
     let mut bifurcations = Vec::new();
     let w_min = |q: &Point| {
         problem
@@ -302,20 +317,15 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
             .map(|m| m.w_min)
             .unwrap_or(f64::NAN)
     };
-    periodic_bifurcations(&problem, &down, "p1", w_min, &mut bifurcations);
-    periodic_bifurcations(&problem, &up, "p1", w_min, &mut bifurcations);
-    let pts: Vec<Point> = down
-        .points
-        .iter()
-        .rev()
-        .chain(up.points.iter().skip(1))
-        .cloned()
-        .collect();
-    let p1 = periodic_branch(
+    let p1 = both_ways_branch(
+        &problem,
+        &u0,
+        s.omega_start,
+        &cont,
         "p1",
         "periodic: stick-slip cycle",
-        &up,
-        periodic_points(&problem, &pts),
+        w_min,
+        &mut bifurcations,
     );
     branches.extend(p1);
     Ok(Figure {

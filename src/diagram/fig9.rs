@@ -14,7 +14,7 @@
 
 use super::equilibria::{DiagramError, EquilibriumSettings};
 use super::fig7::{
-    PeriodicSettings, both_ways, periodic_bifurcations, periodic_branch, periodic_points,
+    PeriodicSettings, both_ways_branch, periodic_bifurcations, periodic_branch, periodic_points,
     settle_on_section,
 };
 use super::fig8::figure8;
@@ -74,28 +74,22 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
     let p1 = Periodic::new(stationary, (5, 0.0), s.integration);
     let u0 = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]);
-    let (down, up) = both_ways(&p1, &u0, s.omega_start, &cont);
     let y = |q: &Point| {
         p1.measures(&q.u, q.lambda)
             .map(|m| m.r_max)
             .unwrap_or(f64::NAN)
     };
-    periodic_bifurcations(&p1, &down, "P1", y, &mut fig.bifurcations);
-    periodic_bifurcations(&p1, &up, "P1", y, &mut fig.bifurcations);
-    let pts: Vec<Point> = down
-        .points
-        .iter()
-        .rev()
-        .chain(up.points.iter().skip(1))
-        .cloned()
-        .collect();
-    fig.branches.extend(periodic_branch(
+    let branches = both_ways_branch(
+        &p1,
+        &u0,
+        s.omega_start,
+        &cont,
         "P1",
         "periodic, r = 0 (stationary coordinates)",
-        &up,
-        periodic_points(&p1, &pts),
-    ));
-
+        y,
+        &mut fig.bifurcations,
+    );
+    fig.branches.extend(branches);
     Ok(())
 }
 

@@ -183,6 +183,17 @@ pub struct Bifurcation {
     pub details: NamedValues,
 }
 
+/// The frequency |Im λ| of the eigenvalue nearest the imaginary axis: at a located Hopf
+/// point (or at c) that of the critical pair.
+pub fn critical_frequency(spectrum: &crate::continuation::Spectrum) -> f64 {
+    spectrum
+        .values
+        .iter()
+        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+        .map(|l| l.im.abs())
+        .unwrap_or(0.0)
+}
+
 /// `[re, im]` pairs.
 pub fn pairs(v: &[Complex<f64>]) -> Vec<[f64; 2]> {
     v.iter().map(|c| [c.re, c.im]).collect()
