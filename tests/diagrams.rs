@@ -336,3 +336,15 @@ fn stable_e3_variant_turns_at_a_smooth_fold() {
     assert_eq!(stability(&f, "e3a").0, stability(&f, "e3a").1);
     assert_eq!(stability(&f, "e3b").0, 0);
 }
+
+#[test]
+fn a_figure_survives_a_yaml_round_trip() {
+    // Sessions store computed figures; reading one back must give the same figure, so the
+    // YAML written from the read-back figure is the YAML written from the original.
+    let f = figure8(&Params::leine2002(), &EquilibriumSettings::default()).unwrap();
+    let text = yaml_serde::to_string(&f).unwrap();
+    let back: Figure = yaml_serde::from_str(&text).unwrap();
+    assert_eq!(yaml_serde::to_string(&back).unwrap(), text);
+    assert_eq!(back.branches.len(), f.branches.len());
+    assert!(back.bifurcations.iter().any(|b| b.jump_path.is_some()));
+}

@@ -12,14 +12,14 @@ use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 /// One sample of the path.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct JumpSample {
     pub q: f64,
     pub values: Vec<[f64; 2]>,
 }
 
 /// A crossing of the stability boundary along the path.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct JumpCrossing {
     /// Where along the path (located by bisection to 1e-12).
     pub q: f64,
@@ -30,7 +30,7 @@ pub struct JumpCrossing {
 }
 
 /// The path and its crossings.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct JumpPath {
     pub kind: SpectrumKind,
     pub samples: Vec<JumpSample>,

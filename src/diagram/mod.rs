@@ -13,10 +13,10 @@ pub mod piecewise;
 
 use crate::continuation::{Branch, Point, SpectrumKind, StopReason};
 use nalgebra::Complex;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A figure: branches and bifurcation points.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Figure {
     pub figure: u32,
     pub title: String,
@@ -26,14 +26,14 @@ pub struct Figure {
     /// Which measure of a point the vertical axis shows.
     pub y_axis: YAxis,
     /// A zoom window [ω0, ω1, y0, y1] for drawing (Figs. 10–12 are zooms of Fig. 9).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<[f64; 4]>,
     pub branches: Vec<BranchData>,
     pub bifurcations: Vec<Bifurcation>,
 }
 
 /// The measure on a figure's vertical axis.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum YAxis {
     /// r for equilibria, r_max for periodic solutions.
@@ -53,7 +53,7 @@ impl YAxis {
 }
 
 /// Equilibrium or periodic solution.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SolutionKind {
     Equilibrium,
@@ -61,7 +61,7 @@ pub enum SolutionKind {
 }
 
 /// One labelled branch.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BranchData {
     pub label: String,
     pub kind: SolutionKind,
@@ -72,27 +72,27 @@ pub struct BranchData {
 }
 
 /// One solution of a branch, in the figure's terms.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PointData {
     pub omega: f64,
     /// Radial displacement (equilibria) — for periodic solutions see `r_max`.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub r_max: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<f64>,
     /// Minimum rotor speed ϕ̇ over the solution.
     pub w_min: f64,
     pub stable: bool,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub eigenvalues: Option<Vec<[f64; 2]>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub multipliers: Option<Vec<[f64; 2]>>,
     /// The state, by component name.
     pub state: NamedValues,
     /// Periodic solutions: the events of one period in order (stick_start, contact_start, …).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub events: Vec<String>,
 }
 
@@ -117,8 +117,32 @@ impl Serialize for NamedValues {
     }
 }
 
+impl<'de> Deserialize<'de> for NamedValues {
+    /// A YAML map, its order kept.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Ordered;
+        impl<'de> serde::de::Visitor<'de> for Ordered {
+            type Value = NamedValues;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a map of names to numbers")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut m: A,
+            ) -> Result<NamedValues, A::Error> {
+                let mut v = Vec::new();
+                while let Some(entry) = m.next_entry::<String, f64>()? {
+                    v.push(entry);
+                }
+                Ok(NamedValues(v))
+            }
+        }
+        d.deserialize_map(Ordered)
+    }
+}
+
 /// The kind of a bifurcation, by the paper's names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BifurcationType {
     Pitchfork,
@@ -152,7 +176,7 @@ impl BifurcationType {
 }
 
 /// One bifurcation (or boundary) point.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Bifurcation {
     pub label: String,
     #[serde(rename = "type")]
@@ -166,20 +190,20 @@ pub struct Bifurcation {
     /// Whether the location met its tolerance.
     pub converged: bool,
     /// Spectrum before / after (discontinuous ones), `[re, im]`.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub before: Option<Vec<[f64; 2]>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub after: Option<Vec<[f64; 2]>>,
     /// The set-valued jump: eigenvalues of (1 − q) J₋ + q J₊ along q ∈ [0, 1].
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jump_path: Option<jump::JumpPath>,
     /// Signature changes: the events of one period on each side.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub events_before: Option<Vec<String>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub events_after: Option<Vec<String>>,
     /// Extra numbers: Hopf frequency, first Lyapunov coefficient, rotation number, …
-    #[serde(skip_serializing_if = "NamedValues::is_empty")]
+    #[serde(default, skip_serializing_if = "NamedValues::is_empty")]
     pub details: NamedValues,
 }
 
