@@ -348,3 +348,26 @@ fn a_figure_survives_a_yaml_round_trip() {
     assert_eq!(back.branches.len(), f.branches.len());
     assert!(back.bifurcations.iter().any(|b| b.jump_path.is_some()));
 }
+
+#[test]
+fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points() {
+    use stickwhirl::continuation::Control;
+    use stickwhirl::diagram::{DiagramError, compute_figure};
+    let p = Params::leine2002();
+    let watched = Control::new();
+    let f = compute_figure(6, &p, 6.0, &watched).unwrap();
+    let shown: usize = f.branches.iter().map(|b| b.points.len()).sum();
+    // Every drawn point was a continuation point (plus the located ones), so the count is
+    // at least the number of points the figure shows, less one shared point per junction.
+    assert!(
+        watched.points() + f.branches.len() >= shown,
+        "{} vs {shown}",
+        watched.points()
+    );
+    let cancelled = Control::new();
+    cancelled.cancel();
+    assert!(matches!(
+        compute_figure(9, &p, 6.0, &cancelled),
+        Err(DiagramError::Cancelled)
+    ));
+}

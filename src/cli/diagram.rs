@@ -1,12 +1,8 @@
 //! `stickwhirl diagram`: compute one of the paper's figures, print its branches and
 //! bifurcations, and write it as YAML and SVG.
 
-use crate::diagram::Figure;
-use crate::diagram::equilibria::EquilibriumSettings;
-use crate::diagram::fig6::figure6;
-use crate::diagram::fig7::{PeriodicSettings, figure7};
-use crate::diagram::fig8::figure8;
-use crate::diagram::fig9::{figure9, zoom};
+use crate::continuation::Control;
+use crate::diagram::{Figure, compute_figure};
 use crate::plot::figure_svg;
 use crate::session::Session;
 use anyhow::{Context, bail};
@@ -44,39 +40,18 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
             a.omega_max
         );
     }
-    let s = EquilibriumSettings {
-        omega_max: a.omega_max,
-        ..EquilibriumSettings::default()
-    };
-    match a.figure {
-        6 => Ok(figure6(&session.params, &s)?),
-        7 => Ok(figure7(
-            &session.params,
-            &PeriodicSettings {
-                omega_max: a.omega_max,
-                ..PeriodicSettings::default()
-            },
-        )?),
-        8 => Ok(figure8(&session.params, &s)?),
-        10..=12 => Ok(zoom(
-            figure9(
-                &session.params,
-                &PeriodicSettings {
-                    omega_max: a.omega_max,
-                    ..PeriodicSettings::default()
-                },
-            )?,
-            a.figure,
-        )),
-        9 => Ok(figure9(
-            &session.params,
-            &PeriodicSettings {
-                omega_max: a.omega_max,
-                ..PeriodicSettings::default()
-            },
-        )?),
-        n => bail!("the paper has no bifurcation diagram {n}; its diagrams are figures 6 to 12"),
+    if !(6..=12).contains(&a.figure) {
+        bail!(
+            "the paper has no bifurcation diagram {}; its diagrams are figures 6 to 12",
+            a.figure
+        );
     }
+    Ok(compute_figure(
+        a.figure,
+        &session.params,
+        a.omega_max,
+        &Control::new(),
+    )?)
 }
 
 /// `stickwhirl diagram`.

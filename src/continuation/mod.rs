@@ -5,6 +5,7 @@
 //! loop, [`continue_branch`], runs them all. Equilibria of a mode are one problem
 //! ([`equilibrium`]).
 
+pub mod control;
 pub mod equilibrium;
 pub mod hopf;
 pub mod palc;
@@ -12,6 +13,7 @@ pub mod periodic;
 pub mod problem;
 pub mod spectrum;
 
+pub use control::Control;
 pub use palc::{
     Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason,
     continue_branch,

@@ -427,11 +427,12 @@ fn run<P: Problem, O: Observer>(
             };
         }
     };
+    super::control::count_point();
     obs.on_point(&prev);
     points.push(prev.clone());
     let mut ds = s.ds.abs();
     for _ in 0..s.max_steps {
-        if obs.cancelled() {
+        if obs.cancelled() || super::control::cancelled() {
             return StopReason::Cancelled;
         }
         // Predict and correct, halving the step on failure.
@@ -477,6 +478,7 @@ fn run<P: Problem, O: Observer>(
                 after_index: points.len() - 1,
                 before: None,
             });
+            super::control::count_point();
             obs.on_point(&pt);
             points.push(pt);
             return StopReason::Boundary { index: i, lambda };
@@ -544,6 +546,7 @@ fn run<P: Problem, O: Observer>(
             }
             from = pt;
         }
+        super::control::count_point();
         obs.on_point(&next);
         points.push(next.clone());
         if next.lambda < s.lambda_min || next.lambda > s.lambda_max {

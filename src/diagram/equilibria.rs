@@ -55,6 +55,8 @@ impl Default for EquilibriumSettings {
 pub enum DiagramError {
     #[error("figure {figure}: {message}")]
     Failed { figure: u32, message: String },
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// What distinguishes Fig. 6 from Fig. 8.

@@ -12,8 +12,47 @@ pub mod jump;
 pub mod piecewise;
 
 use crate::continuation::{Branch, Point, SpectrumKind, StopReason};
+pub use equilibria::DiagramError;
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
+
+/// Compute the paper's figure `number` (6–12; 10–12 are zooms of 9) for `params` up to
+/// ω = `omega_max`, with the default settings, under `control`: its continuation points
+/// are counted into it, and once it is cancelled the figure stops at the next continuation
+/// step with [`DiagramError::Cancelled`] rather than returning a partial figure.
+pub fn compute_figure(
+    number: u32,
+    params: &crate::model::Params,
+    omega_max: f64,
+    control: &crate::continuation::Control,
+) -> Result<Figure, DiagramError> {
+    use equilibria::EquilibriumSettings;
+    use fig7::PeriodicSettings;
+    let eq = EquilibriumSettings {
+        omega_max,
+        ..EquilibriumSettings::default()
+    };
+    let per = PeriodicSettings {
+        omega_max,
+        ..PeriodicSettings::default()
+    };
+    let fig = control.run(|| match number {
+        6 => fig6::figure6(params, &eq),
+        7 => fig7::figure7(params, &per),
+        8 => fig8::figure8(params, &eq),
+        9 => fig9::figure9(params, &per),
+        10..=12 => fig9::figure9(params, &per).map(|f| fig9::zoom(f, number)),
+        n => Err(DiagramError::Failed {
+            figure: n,
+            message: "the paper has no such bifurcation diagram; its diagrams are figures 6 to 12"
+                .into(),
+        }),
+    });
+    if control.is_cancelled() {
+        return Err(DiagramError::Cancelled);
+    }
+    fig
+}
 
 /// A figure: branches and bifurcation points.
 #[derive(Clone, Debug, Serialize, Deserialize)]
