@@ -1,5 +1,6 @@
-//! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (E branches,
-//! P1 both ways, P6), and branch P6 alone from the Hopf point on E2 until it grazes the wall.
+//! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (all its
+//! branches; Figs. 10–12 are views of it), and branch P6 alone from the Hopf point on E2
+//! until it reaches the wall.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -7,7 +8,7 @@ use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig6::figure6;
 use stickwhirl::diagram::fig7::PeriodicSettings;
 use stickwhirl::diagram::fig8::figure8;
-use stickwhirl::diagram::fig9::{add_p6, figure9};
+use stickwhirl::diagram::fig9::{branch_p6, figure9};
 use stickwhirl::model::Params;
 
 fn bench(c: &mut Criterion) {
@@ -19,11 +20,7 @@ fn bench(c: &mut Criterion) {
     });
     let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
     g.bench_function("branch_p6", |b| {
-        b.iter(|| {
-            let mut f = f8.clone();
-            add_p6(black_box(&p), &PeriodicSettings::default(), &mut f).unwrap();
-            f
-        })
+        b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
     });
     g.bench_function("figure9", |b| {
         b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap())

@@ -145,17 +145,106 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         "period {t0} vs {}",
         std::f64::consts::TAU / freq
     );
-    // P6 ends where it grazes the wall.
+    // P6 reaches the wall, where it turns into P5 at a discontinuous fold (the paper's
+    // P5–P6 junction): contact events appear, and a real multiplier crosses +1 on the jump.
     let grazing = f9
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P6" && b.kind == BifurcationType::Boundary)
+        .find(|b| {
+            b.branch == "P6"
+                && b.events_after
+                    .as_ref()
+                    .is_some_and(|e| e.iter().any(|x| x == "contact_start"))
+                && !b
+                    .events_before
+                    .as_ref()
+                    .is_some_and(|e| e.iter().any(|x| x == "contact_start"))
+        })
         .unwrap();
     assert!(
-        (grazing.y - 1.0).abs() < 1e-8,
-        "P6 ends at max r = {}",
+        (grazing.y - 1.0).abs() < 1e-6,
+        "P6 reaches the wall at max r = {}",
         grazing.y
     );
+    assert_eq!(grazing.kind, BifurcationType::DiscontinuousFold);
+    // P5 ends where its orbit shrinks onto the equilibrium at the junction f: found by
+    // shooting, it must be the point f that the equilibrium continuation located.
+    let f = bif(&f9, "f");
+    let end = f9
+        .bifurcations
+        .iter()
+        .find(|b| {
+            b.branch == "P6"
+                && b.details
+                    .0
+                    .iter()
+                    .any(|(k, _)| k == "collapsed_onto_equilibrium")
+        })
+        .unwrap();
+    assert!(
+        (end.omega - f.omega).abs() < 1e-7,
+        "P5 ends at omega {} but f is at {}",
+        end.omega,
+        f.omega
+    );
+}
+
+#[test]
+fn p6_multipliers_are_converged_to_nine_digits() {
+    // The benchmark's claim: P6 (Hopf point to the wall) at the default tolerance has
+    // multipliers that agree to 1e-9 with the same orbits re-solved at rtol 1e-13.
+    use stickwhirl::continuation::{Problem, Settings, solve_at};
+    use stickwhirl::diagram::fig9::branch_p6;
+    let p = Params::leine2002();
+    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let s = PeriodicSettings::default();
+    let (p6, b6) = branch_p6(&p, &s, &f8, true).unwrap().unwrap();
+    let mut fine = stickwhirl::continuation::periodic::Periodic::new(
+        p6.make,
+        p6.section,
+        stickwhirl::dynamics::Options {
+            rtol: 1e-13,
+            atol: 1e-15,
+            ..s.integration
+        },
+    );
+    fine.stop_at_grazing = true;
+    let n = b6.points.len();
+    assert!(n > 10, "{n} points");
+    let mut worst: f64 = 0.0;
+    // Not at the Hopf point itself, where ω is fixed along a fold of the amplitude, nor at
+    // the grazing orbit, whose monodromy changes like the square root of the penetration.
+    assert!(matches!(
+        b6.stop,
+        stickwhirl::continuation::StopReason::Boundary { index: 1, .. }
+    ));
+    for q in b6.points[..n - 1].iter().skip(n / 6).step_by(n / 6) {
+        let r = solve_at(
+            &fine,
+            &q.u,
+            q.lambda,
+            &Settings {
+                newton_tol: 1e-12,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
+        let mut a: Vec<_> = q.spectrum.values.clone();
+        let mut b: Vec<_> = fine.spectrum(&r.u, r.lambda).unwrap().values;
+        let key = |z: &nalgebra::Complex<f64>| {
+            (z.re * 1e6).round() as i64 * 1000 + (z.im * 1e3).round() as i64
+        };
+        a.sort_by_key(key);
+        b.sort_by_key(key);
+        let here = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).norm())
+            .fold(0.0, f64::max);
+        worst = worst.max(here);
+    }
+    assert!(worst < 1e-9, "multipliers differ by {worst:e}");
+    eprintln!("P6 multipliers: default vs rtol 1e-13 differ by at most {worst:e}");
 }
 
 #[test]
@@ -303,6 +392,63 @@ fn p2_starts_at_the_neimark_sacker_point_of_p1() {
         "P2 reaches the wall at max r = {}",
         grazing.y
     );
+    // There it becomes P3 at a discontinuous flip, as the paper says: on the jump path a
+    // real multiplier leaves the unit circle through −1.
+    assert_eq!(grazing.kind, BifurcationType::DiscontinuousFlip);
+    let crossing = &grazing.jump_path.as_ref().unwrap().crossings[0];
+    assert!((crossing.value[0] + 1.0).abs() < 1e-8 && crossing.change == 1);
+}
+
+#[test]
+fn period_doubled_branches_start_at_the_flips_with_twice_the_period() {
+    // The doubled orbit is born at a flip point of its base: there its period is twice the
+    // base's, and its monodromy matrix is the square of the base's, so the base's
+    // multiplier −1 shows as a second multiplier +1 beside the trivial one. Away from the
+    // flip the orbit does not close after half its period (else it would be the base run
+    // twice).
+    let p = Params::leine2002();
+    let f9 = figure9(&p, &PeriodicSettings::default()).unwrap();
+    let flip = f9
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P2" && b.kind == BifurcationType::Flip)
+        .expect("a flip on the P2-P4 chain");
+    let base = f9
+        .branches
+        .iter()
+        .filter(|b| ["P3", "P4"].iter().any(|l| b.label.starts_with(l)) && !b.label.contains('x'))
+        .flat_map(|b| b.points.iter())
+        .min_by(|a, b| {
+            (a.omega - flip.omega)
+                .abs()
+                .total_cmp(&(b.omega - flip.omega).abs())
+        })
+        .unwrap();
+    let doubled = f9
+        .branches
+        .iter()
+        .find(|b| b.label.starts_with("P4x2"))
+        .expect("the doubled branch P4x2");
+    let start = &doubled.points[0];
+    assert!(
+        (start.omega - flip.omega).abs() < 1e-4,
+        "{} vs {}",
+        start.omega,
+        flip.omega
+    );
+    let (t2, t1) = (start.period.unwrap(), base.period.unwrap());
+    assert!((t2 - 2.0 * t1).abs() < 1e-3 * t1, "T = {t2} vs 2 × {t1}");
+    let near_one = start
+        .multipliers
+        .as_ref()
+        .unwrap()
+        .iter()
+        .filter(|z| (z[0] - 1.0).hypot(z[1]) < 1e-2)
+        .count();
+    assert_eq!(near_one, 2, "{:?}", start.multipliers);
+    let far = &doubled.points[doubled.points.len() - 1];
+    let r_far = far.r_max.unwrap();
+    assert!((far.omega - flip.omega).abs() > 1e-2 && r_far > 1.0);
 }
 
 /// With a flat friction curve (δ = 0) the torsional pair of E1 sits on the imaginary axis

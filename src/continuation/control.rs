@@ -5,8 +5,9 @@
 //! duration of a closure with [`Control::run`]; every [`continue_branch`] on that thread
 //! then counts its points into it and stops with [`StopReason::Cancelled`] once it is
 //! cancelled. Installing it per thread, rather than threading it through every recipe's
-//! signature, keeps the figure recipes readable; the cost is that work a recipe hands to
-//! other threads is not watched (none does today).
+//! signature, keeps the figure recipes readable; a recipe that hands work to other
+//! threads (Fig. 9 computes its two chains of periodic branches in parallel) takes
+//! [`current`] along and installs it there with [`run_under`].
 //!
 //! [`continue_branch`]: super::continue_branch
 //! [`StopReason::Cancelled`]: super::StopReason::Cancelled
@@ -60,6 +61,19 @@ impl Control {
         }
         let _restore = Restore(previous);
         f()
+    }
+}
+
+/// The control installed on this thread, to install on threads the work is handed to.
+pub fn current() -> Option<Control> {
+    CURRENT.with(|c| c.borrow().clone())
+}
+
+/// Run `f` under `control` if there is one.
+pub fn run_under<T>(control: &Option<Control>, f: impl FnOnce() -> T) -> T {
+    match control {
+        Some(c) => c.run(f),
+        None => f(),
     }
 }
 

@@ -166,6 +166,26 @@ pub trait Observer {
 pub struct Quiet;
 impl Observer for Quiet {}
 
+/// Solve `p` at the fixed parameter `lambda` from the guess `u` (Newton on the bordered
+/// system whose tangent is the λ direction): how a located point is re-solved with other
+/// settings, or a point of one figure found again for a branch switch.
+pub fn solve_at<P: Problem>(
+    p: &P,
+    u: &DVector<f64>,
+    lambda: f64,
+    s: &Settings,
+) -> Result<Point, StopReason> {
+    let mut along = DVector::zeros(u.len() + 1);
+    along[u.len()] = 1.0;
+    let settings = Settings { max_steps: 0, ..*s };
+    let mut b = continue_branch(p, u, lambda, &along, &settings, &mut Quiet);
+    if b.points.is_empty() {
+        Err(b.stop)
+    } else {
+        Ok(b.points.swap_remove(0))
+    }
+}
+
 fn join(u: &DVector<f64>, lambda: f64) -> DVector<f64> {
     let mut x = DVector::zeros(u.len() + 1);
     x.rows_mut(0, u.len()).copy_from(u);
@@ -199,11 +219,15 @@ pub fn tangent<P: Problem>(p: &P, x: &DVector<f64>, t_ref: &DVector<f64>) -> Opt
 }
 
 /// Newton on [F(x); tᵀ(x − x_pred)] = 0. Returns the point and the iteration count.
+/// Newton on the bordered system from `x_pred`. A solution more than `max_move` from the
+/// predictor is refused: the corrector has jumped to another part of the solution set
+/// (another branch through the hyperplane, or the far side of a sharp turn).
 fn correct<P: Problem>(
     p: &P,
     x_pred: &DVector<f64>,
     t: &DVector<f64>,
     s: &Settings,
+    max_move: f64,
 ) -> Result<(DVector<f64>, usize), String> {
     let mut x = x_pred.clone();
     for it in 1..=s.newton_max_iter {
@@ -233,6 +257,14 @@ fn correct<P: Problem>(
         }
         x += &dx;
         if dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 10.0 * s.newton_tol {
+            let moved = (&x - x_pred).norm();
+            if moved > max_move {
+                return Err(format!(
+                    "the corrector converged {moved:e} away from the predictor at lambda = {} \
+                     (more than the step, {max_move:e})",
+                    x[x.len() - 1]
+                ));
+            }
             return Ok((x, it));
         }
     }
@@ -414,7 +446,7 @@ fn run<P: Problem, O: Observer>(
     // First point: correct the start on the hyperplane through it normal to t0.
     let t0 = t0.normalize();
     let x0 = join(u0, lambda0);
-    let first = correct(p, &x0, &t0, s).and_then(|(x, _)| {
+    let first = correct(p, &x0, &t0, s, f64::INFINITY).and_then(|(x, _)| {
         let t = tangent(p, &x, &t0).ok_or("no tangent at the start")?;
         make_point(p, x, t).map_err(|e| e.to_string())
     });
@@ -439,7 +471,7 @@ fn run<P: Problem, O: Observer>(
         let x_prev = join(&prev.u, prev.lambda);
         let (x, iters) = loop {
             let x_pred = &x_prev + &prev.tangent * ds;
-            match correct(p, &x_pred, &prev.tangent, s) {
+            match correct(p, &x_pred, &prev.tangent, s, f64::INFINITY) {
                 Ok(ok) => break ok,
                 Err(message) => {
                     ds *= 0.5;
@@ -483,69 +515,30 @@ fn run<P: Problem, O: Observer>(
             points.push(pt);
             return StopReason::Boundary { index: i, lambda };
         }
-        // Across a change of event structure the spectrum jumps, so the smooth test
-        // functions of the two points are not comparable: the jump path of the located
-        // boundary point classifies what happens there instead.
-        let same_structure = prev.signature == next.signature;
-        let (a, b) = (tests(p, &prev), tests(p, &next));
-        let crossed =
-            |k: usize| same_structure && a[k].is_finite() && b[k].is_finite() && a[k] * b[k] < 0.0;
-        let fold = crossed(0);
-        let oscillatory = match next.spectrum.kind {
-            SpectrumKind::Eigenvalues => Change::Hopf,
-            SpectrumKind::Multipliers => Change::NeimarkSacker,
-        };
-        let changes = [
-            (fold, Change::Fold, 0),
-            (!fold && crossed(1), Change::BranchPoint, 1),
-            (crossed(2), oscillatory, 2),
-            (!fold && !crossed(1) && crossed(3), Change::RealCrossing, 3),
-            (crossed(4), Change::PeriodDoubling, 4),
-        ];
-        for (hit, change, k) in changes {
-            if hit {
-                let (pt, location) = locate(p, &prev, ds, s, |q: &Point| tests(p, q)[k]);
-                if k == 2 && !is_oscillatory(&pt) {
-                    continue;
-                }
-                detections.push(Detection {
-                    change,
-                    point: pt,
-                    location,
-                    after_index: points.len() - 1,
-                    before: None,
-                });
+        // The event structure may change within the step (several times): locate each
+        // change. Across one the spectrum jumps, so smooth test functions are compared only
+        // within each piece of one structure — between the step's ends and the located
+        // points — and the jump path of each located boundary point classifies it instead.
+        // The detections are recorded in their order along the step.
+        let (changes, pieces) = structure_changes(p, &prev, &next, ds, s);
+        let after_index = points.len() - 1;
+        let mut pieces = pieces.into_iter();
+        for (point, location, before) in changes {
+            if let Some((from, to, len)) = pieces.next() {
+                detections.extend(smooth_changes(p, &from, &to, len, s, after_index));
             }
-        }
-        // The event structure may change more than once within a step: locate the first
-        // change, then look again between the located point and the step's end (at most
-        // four changes per step).
-        let mut from = prev.clone();
-        let mut left = ds;
-        for _ in 0..4 {
-            if from.signature == next.signature {
-                break;
-            }
-            let old = from.signature.clone();
-            let (pt, location, before) =
-                locate_with_before(p, &from, left, s, true, |q: &Point| {
-                    if q.signature == old { 1.0 } else { -1.0 }
-                });
-            let done = (&join(&pt.u, pt.lambda) - &join(&from.u, from.lambda)).norm();
-            left = (left - done).max(0.0);
-            let stuck = location == Location::Guess || done == 0.0;
             detections.push(Detection {
                 change: Change::Signature,
-                point: pt.clone(),
+                point,
                 location,
-                after_index: points.len() - 1,
+                after_index,
                 before,
             });
-            if stuck || left <= s.locate_tol {
-                break;
-            }
-            from = pt;
         }
+        for (from, to, len) in pieces {
+            detections.extend(smooth_changes(p, &from, &to, len, s, after_index));
+        }
+        let same_structure = prev.signature == next.signature;
         super::control::count_point();
         obs.on_point(&next);
         points.push(next.clone());
@@ -568,6 +561,119 @@ fn run<P: Problem, O: Observer>(
         };
     }
     StopReason::MaxSteps
+}
+
+/// The located changes of event structure between `prev` and `next` (at most four; each
+/// with the bracket's end on the old side), and the pieces of one structure between them
+/// as (start, end, arclength).
+#[allow(clippy::type_complexity)]
+fn structure_changes<P: Problem>(
+    p: &P,
+    prev: &Point,
+    next: &Point,
+    ds: f64,
+    s: &Settings,
+) -> (
+    Vec<(Point, Location, Option<Point>)>,
+    Vec<(Point, Point, f64)>,
+) {
+    let dist = |a: &Point, b: &Point| (&join(&a.u, a.lambda) - &join(&b.u, b.lambda)).norm();
+    let (mut changes, mut pieces) = (Vec::new(), Vec::new());
+    let mut from = prev.clone();
+    let mut left = ds;
+    for _ in 0..4 {
+        if from.signature == next.signature {
+            break;
+        }
+        let old = from.signature.clone();
+        let changed = |q: &Point| if q.signature == old { 1.0 } else { -1.0 };
+        let (mut pt, mut location, mut before) =
+            locate_with_before(p, &from, left, s, true, changed);
+        if before.is_none() {
+            // No bracket along the tangent (at a located boundary point near a steep corner
+            // it may point anywhere): search along the chord to the step's end, which is
+            // known to be on the new side.
+            let chord = &join(&next.u, next.lambda) - &join(&from.u, from.lambda);
+            let len = chord.norm();
+            if len == 0.0 {
+                break;
+            }
+            let along = Point {
+                tangent: chord / len,
+                ..from.clone()
+            };
+            (pt, location, before) = locate_with_before(p, &along, len, s, true, changed);
+        }
+        let done = dist(&pt, &from);
+        left = dist(&pt, next);
+        // An unconverged location still brackets the change: go on from it unless it made
+        // no progress.
+        let stuck = done == 0.0 || pt.signature == from.signature;
+        if stuck {
+            break;
+        }
+        // The piece of the old structure before this change (empty without a bracket).
+        let end = before.clone().unwrap_or_else(|| from.clone());
+        let len = dist(&end, &from);
+        pieces.push((from.clone(), end, len));
+        changes.push((pt.clone(), location, before));
+        if left <= s.locate_tol {
+            return (changes, pieces);
+        }
+        from = pt;
+    }
+    if from.signature == next.signature {
+        let len = if changes.is_empty() { ds } else { left };
+        pieces.push((from, next.clone(), len));
+    }
+    (changes, pieces)
+}
+
+/// Smooth bifurcations between two points of one event structure, `len` apart along the
+/// tangent of `from`: a sign change of a test function, located.
+fn smooth_changes<P: Problem>(
+    p: &P,
+    from: &Point,
+    to: &Point,
+    len: f64,
+    s: &Settings,
+    after_index: usize,
+) -> Vec<Detection> {
+    if from.signature != to.signature || len <= 0.0 {
+        return Vec::new();
+    }
+    let (a, b) = (tests(p, from), tests(p, to));
+    let crossed = |k: usize| a[k].is_finite() && b[k].is_finite() && a[k] * b[k] < 0.0;
+    let fold = crossed(0);
+    let oscillatory = match to.spectrum.kind {
+        SpectrumKind::Eigenvalues => Change::Hopf,
+        SpectrumKind::Multipliers => Change::NeimarkSacker,
+    };
+    let candidates = [
+        (fold, Change::Fold, 0),
+        (!fold && crossed(1), Change::BranchPoint, 1),
+        (crossed(2), oscillatory, 2),
+        (!fold && !crossed(1) && crossed(3), Change::RealCrossing, 3),
+        (crossed(4), Change::PeriodDoubling, 4),
+    ];
+    let mut found = Vec::new();
+    for (hit, change, k) in candidates {
+        if !hit {
+            continue;
+        }
+        let (point, location) = locate(p, from, len, s, |q: &Point| tests(p, q)[k]);
+        if k == 2 && !is_oscillatory(&point) {
+            continue;
+        }
+        found.push(Detection {
+            change,
+            point,
+            location,
+            after_index,
+            before: None,
+        });
+    }
+    found
 }
 
 /// Locate the zero of a test function between `prev` (σ = 0) and the step of length `ds`
@@ -596,8 +702,15 @@ fn locate_with_before<P: Problem>(
     test: impl Fn(&Point) -> f64,
 ) -> (Point, Location, Option<Point>) {
     let x_prev = join(&prev.u, prev.lambda);
+    // Near a boundary the residual is only piecewise smooth (a grazing orbit's flow map has
+    // a 3/2-power term), so Newton converges more slowly there than along the branch.
+    let s = &Settings {
+        newton_max_iter: 2 * s.newton_max_iter,
+        ..*s
+    };
     let at = |sigma: f64| -> Option<Point> {
-        let (x, _) = correct(p, &(&x_prev + &prev.tangent * sigma), &prev.tangent, s).ok()?;
+        let x_pred = &x_prev + &prev.tangent * sigma;
+        let (x, _) = correct(p, &x_pred, &prev.tangent, s, 2.0 * ds.abs().max(s.ds_min)).ok()?;
         let t = tangent(p, &x, &prev.tangent)?;
         make_point(p, x, t).ok()
     };
@@ -607,6 +720,11 @@ fn locate_with_before<P: Problem>(
         return (prev.clone(), Location::Guess, None);
     };
     let (mut b, mut fb) = (ds, test(&pb));
+    if discrete && (fa > 0.0) == (fb > 0.0) {
+        // The corrector from the step's end found a point on the old side (the branch is
+        // steep there): no bracket.
+        return (pb, Location::Guess, None);
+    }
     let mut side = 0i8;
     for _ in 0..100 {
         if (b - a).abs() <= s.locate_tol {

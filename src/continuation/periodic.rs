@@ -6,10 +6,13 @@
 //! carried through every event by saltation matrices — which is why the multipliers of an
 //! orbit with a stick phase include an exact 0, and why a Newton step across events is
 //! exact to first order. The ω column comes from central differences of the flow with a
-//! step of 1e-6: its error (integration noise ≈ rtol/1e-6 ≈ 1e-5 relative) only slows the
-//! corrector from quadratic to fast linear convergence, whereas a larger step can cross a
-//! boundary near grazing (where the branch's r_max changes by ~10 per rad/s) and make the
-//! column inconsistent with the shot.
+//! step of 1e-6 (two shots without variational equations): its error (integration noise
+//! ≈ rtol/1e-6 ≈ 1e-5 relative) only slows the corrector from quadratic to fast linear
+//! convergence, whereas a larger step can cross a boundary near grazing (where the
+//! branch's r_max changes by ~10 per rad/s) and make the column inconsistent with the
+//! shot. (A forward difference saves a shot per iteration, 25 % of P6's time, but its
+//! O(h) error was enough to send the continuation back along P6 at the sharp P6–P5
+//! corner instead of on into P5.)
 //!
 //! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
 //! and signature all ask for the same shot.
@@ -27,6 +30,9 @@ pub struct Measures {
     pub period: f64,
     pub w_min: f64,
     pub r_max: f64,
+    /// The orbit's size: max over the period of |z(t) − z(0)|∞. It tends to zero where
+    /// the orbit shrinks onto an equilibrium (a Hopf point, or the junction f).
+    pub size: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -39,6 +45,11 @@ struct Shot<const N: usize> {
     measures: Measures,
 }
 
+/// The size below which an orbit counts as collapsed onto an equilibrium: well below the
+/// smallest start amplitude of a branch (1e-3 at a Hopf or Neimark–Sacker point), well
+/// above the integration accuracy.
+pub const COLLAPSED: f64 = 1e-6;
+
 /// (u, ω) of a cached evaluation.
 type Key = (Vec<f64>, f64);
 
@@ -47,6 +58,10 @@ pub struct Periodic<F, const N: usize, M> {
     pub make: M,
     pub section: (usize, f64),
     pub opts: Options,
+    /// Whether reaching the wall ends the branch (see `region`). Off by default: the
+    /// integrator sees grazing contacts, so a branch goes on through the wall with a
+    /// change of event structure; on, it stops at the located grazing orbit.
+    pub stop_at_grazing: bool,
     cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
     jacobian_cache: RefCell<Option<(Key, DMatrix<f64>)>>,
     _form: std::marker::PhantomData<F>,
@@ -58,6 +73,8 @@ struct Track<'a, F, const N: usize> {
     kinds: Vec<u32>,
     w_min: f64,
     r_max: f64,
+    z0: SVector<f64, N>,
+    size: f64,
 }
 
 impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
@@ -66,6 +83,7 @@ impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
         let mut best = (0.0, f64::NEG_INFINITY);
         for k in 0..=8 {
             let z = s.at(t(k as f64));
+            self.size = self.size.max((z - self.z0).amax());
             self.w_min = self.w_min.min(self.form.rotor_speed(&z));
             let r = self.form.radius(&z);
             if r > best.1 {
@@ -96,6 +114,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
             make,
             section,
             opts,
+            stop_at_grazing: false,
             cache: RefCell::new(None),
             jacobian_cache: RefCell::new(None),
             _form: std::marker::PhantomData,
@@ -124,6 +143,8 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
             kinds: Vec::new(),
             w_min: f64::INFINITY,
             r_max: 0.0,
+            z0: *z0,
+            size: 0.0,
         };
         if period.is_nan() || period <= 0.0 {
             return Err(IntegrationError::BadOptions(format!(
@@ -142,6 +163,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
                 period,
                 w_min: track.w_min,
                 r_max: track.r_max,
+                size: track.size,
             },
         })
     }
@@ -235,15 +257,21 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
         })
     }
 
-    /// Grazing test: while the orbit has no contact event, R_c − max r must stay positive.
-    /// Where it reaches zero the orbit touches the wall — a boundary point at which the
-    /// branch turns with a corner (a discontinuous fold, the paper's P5–P6 junction), so the
-    /// continuation stops there with the located grazing orbit.
+    /// Two boundaries of a periodic branch:
+    /// 0. collapse: the orbit's size (see [`Measures::size`]) must stay above
+    ///    [`COLLAPSED`]; where it reaches it, the orbit has shrunk onto an equilibrium — a
+    ///    branch that ends on the equilibrium branch at a (smooth or discontinuous) Hopf
+    ///    point, as P5 does at the junction f — and shooting there is singular.
+    /// 1. grazing, only with `stop_at_grazing`: R_c − max r must stay positive; where it
+    ///    reaches zero the orbit touches the wall.
     fn region(&self, u: &DVector<f64>, omega: f64) -> Vec<f64> {
-        let contact = crate::dynamics::EventKind::ContactStart as u32 + 1;
         match self.shot(u, omega) {
-            Ok(s) if !s.signature.contains(&contact) => {
-                vec![(self.make)(omega).form.params().clearance() - s.measures.r_max]
+            Ok(s) => {
+                let mut r = vec![s.measures.size - COLLAPSED];
+                if self.stop_at_grazing {
+                    r.push((self.make)(omega).form.params().clearance() - s.measures.r_max);
+                }
+                r
             }
             _ => Vec::new(),
         }

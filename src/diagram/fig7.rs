@@ -174,8 +174,13 @@ pub fn periodic_bifurcations<P: Problem>(
                     .push(("rotation_number".into(), mu.arg() / std::f64::consts::TAU));
                 (BifurcationType::NeimarkSacker, None, None, None)
             }
-            Change::Boundary(_) => {
-                details.0.push(("grazing".into(), 1.0));
+            Change::Boundary(i) => {
+                let what = if i == 0 {
+                    "collapsed_onto_equilibrium"
+                } else {
+                    "grazing"
+                };
+                details.0.push((what.into(), 1.0));
                 (
                     BifurcationType::Boundary,
                     Some(pairs(&d.point.spectrum.values)),

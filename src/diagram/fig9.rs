@@ -20,13 +20,14 @@ use super::fig7::{
 use super::fig8::figure8;
 use super::{Figure, PointData, YAxis, with_detections};
 use crate::continuation::Problem;
+use crate::continuation::control::run_under;
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::{cycle_start, eigenvector};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::spectrum::eigenvalues;
-use crate::continuation::{Point, Quiet, Settings, continue_branch};
+use crate::continuation::{Point, Quiet, Settings, continue_branch, solve_at};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
-use crate::model::{FullPolar, FullStationary, Params, Sign, StickSlip};
+use crate::model::{Form, FullPolar, FullStationary, Params, Sign, StickSlip};
 use nalgebra::{DVector, SVector};
 
 /// Compute Fig. 9 (with the zooms of Figs. 10–12 being views of the same data).
@@ -40,9 +41,33 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     fig.title = "Stick-slip Whirl Model, periodic branches".into();
     fig.y_label = "r (equilibria), max r (periodic) [m]".into();
 
-    add_p1(params, s, &mut fig)?;
-    add_p2(params, s, &mut fig)?;
-    add_p6(params, s, &mut fig)?;
+    // The chain from P1's Neimark–Sacker point and the one from E2's Hopf point need only
+    // Fig. 8: they are computed in parallel.
+    let control = crate::continuation::control::current();
+    let base = fig.bifurcations.len();
+    let base_branches = fig.branches.len();
+    let (from_p1, from_e2) = rayon::join(
+        || {
+            run_under(&control, || {
+                let mut f = fig.clone();
+                add_p1(params, s, &mut f)?;
+                add_p2(params, s, &mut f)?;
+                Ok::<_, DiagramError>(f)
+            })
+        },
+        || {
+            run_under(&control, || {
+                let mut f = fig.clone();
+                add_p6(params, s, &mut f)?;
+                Ok::<_, DiagramError>(f)
+            })
+        },
+    );
+    let (mut fig, from_e2) = (from_p1?, from_e2?);
+    fig.branches
+        .extend(from_e2.branches.into_iter().skip(base_branches));
+    fig.bifurcations
+        .extend(from_e2.bifurcations.into_iter().skip(base));
     fig.y_axis = YAxis::Radius;
     Ok(fig)
 }
@@ -93,90 +118,112 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     Ok(())
 }
 
-/// P6 from the Hopf point on E2 of `fig` (a Fig. 8), until it grazes the wall.
+/// P6 from the Hopf point on E2 of `fig` (a Fig. 8), through the wall into P5 and on to
+/// where P5 shrinks onto the junction f; with the period-doubled branches of its flips.
 pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
+    let Some((p6, b6)) = branch_p6(params, s, fig, false)? else {
+        return Ok(());
+    };
+    let y6 = |q: &Point| {
+        p6.measures(&q.u, q.lambda)
+            .map(|m| m.r_max)
+            .unwrap_or(f64::NAN)
+    };
+    periodic_bifurcations(&p6, &b6, "P6", y6, &mut fig.bifurcations);
+    let class = |p: &PointData| {
+        if p.events.iter().any(|e| e == "contact_start") {
+            "P5"
+        } else {
+            "P6"
+        }
+    };
+    fig.branches.extend(chain(&p6, &b6, class));
+    add_period_doubled(p6.make, &p6, &b6, class, &window(s), fig);
+    Ok(())
+}
+
+/// The shooting problem of P6 and its branch from the Hopf point on E2 of `fig` (a Fig. 8;
+/// `None` if E2 has no Hopf point), through the wall or, with `stop_at_wall`, until it
+/// reaches it.
+#[allow(clippy::type_complexity)]
+pub fn branch_p6(
+    params: &Params,
+    s: &PeriodicSettings,
+    fig: &Figure,
+    stop_at_wall: bool,
+) -> Result<
+    Option<(
+        Periodic<FullPolar, 5, impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + use<>>,
+        crate::continuation::Branch,
+    )>,
+    DiagramError,
+> {
     let fail = |message: String| DiagramError::Failed { figure: 9, message };
     let p = *params;
     let cont = window(s);
-    // P6: from the Hopf point on E2.
-    if let Some(h) = fig
+    let Some(h) = fig
         .bifurcations
         .iter()
         .find(|b| b.kind == super::BifurcationType::Hopf && b.branch.starts_with("E2"))
-        .cloned()
+    else {
+        return Ok(None);
+    };
+    let e2 = fig
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with("E2"))
+        .flat_map(|b| b.points.iter())
+        .min_by(|a, b| {
+            (a.omega - h.omega)
+                .abs()
+                .total_cmp(&(b.omega - h.omega).abs())
+        });
+    let frequency = h
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "frequency")
+        .map(|(_, v)| *v)
+        .unwrap_or(0.0);
+    let Some(e2) = e2 else {
+        return Ok(None);
+    };
     {
-        let e2 = fig
-            .branches
-            .iter()
-            .filter(|b| b.label.starts_with("E2"))
-            .flat_map(|b| b.points.iter())
-            .min_by(|a, b| {
-                (a.omega - h.omega)
-                    .abs()
-                    .total_cmp(&(b.omega - h.omega).abs())
-            });
-        let frequency = h
-            .details
-            .0
-            .iter()
-            .find(|(k, _)| k == "frequency")
-            .map(|(_, v)| *v)
-            .unwrap_or(0.0);
-        if let Some(e2) = e2 {
-            let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
-            let mode = Mode {
-                bit: Some(Friction::Slipping(Sign::Pos)),
-                wall: Some(Wall::Free),
-            };
-            let z_guess = SVector::<f64, 5>::from_iterator(e2.state.0.iter().map(|(_, v)| *v));
-            let problem = Equilibrium::new(polar, mode, &z_guess, h.omega);
-            let mut t = DVector::zeros(6);
-            t[5] = 1.0;
-            let at_h = continue_branch(
-                &problem,
-                &DVector::from_column_slice(z_guess.as_slice()),
-                h.omega,
-                &t,
-                &Settings {
-                    max_steps: 0,
-                    ..Settings::default()
-                },
-                &mut Quiet,
-            );
-            let x_h = at_h
-                .points
-                .first()
-                .ok_or_else(|| fail("E2 could not be re-solved at the Hopf point".into()))?
-                .u
-                .clone();
-            let zh = SVector::<f64, 5>::from_iterator(x_h.iter().copied());
-            let a = nalgebra::DMatrix::from_column_slice(
-                5,
-                5,
-                problem.field_jacobian(&zh, h.omega).as_slice(),
-            );
-            let (x0, k, t_period, dir) = cycle_start(&a, &x_h, frequency, 1e-3)
-                .ok_or_else(|| fail("no critical eigenvector at the Hopf point".into()))?;
-            let p6 = Periodic::new(polar, (k, x_h[k]), s.integration);
-            let u0 = DVector::from_iterator(6, x0.iter().copied().chain([t_period]));
-            let mut t0 = DVector::zeros(7);
-            t0.rows_mut(0, 5).copy_from(&dir);
-            let b6 = continue_branch(&p6, &u0, h.omega, &t0, &cont, &mut Quiet);
-            let y6 = |q: &Point| {
-                p6.measures(&q.u, q.lambda)
-                    .map(|m| m.r_max)
-                    .unwrap_or(f64::NAN)
-            };
-            periodic_bifurcations(&p6, &b6, "P6", y6, &mut fig.bifurcations);
-            fig.branches.extend(periodic_branch(
-                "P6",
-                "periodic, polar coordinates",
-                &b6,
-                periodic_points(&p6, &b6.points),
-            ));
-        }
+        let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
+        let mode = Mode {
+            bit: Some(Friction::Slipping(Sign::Pos)),
+            wall: Some(Wall::Free),
+        };
+        let z_guess = SVector::<f64, 5>::from_iterator(e2.state.0.iter().map(|(_, v)| *v));
+        let problem = Equilibrium::new(polar, mode, &z_guess, h.omega);
+        let x_h = solve_at(
+            &problem,
+            &DVector::from_column_slice(z_guess.as_slice()),
+            h.omega,
+            &Settings::default(),
+        )
+        .map_err(|e| {
+            fail(format!(
+                "E2 could not be re-solved at the Hopf point: {e:?}"
+            ))
+        })?
+        .u;
+        let zh = SVector::<f64, 5>::from_iterator(x_h.iter().copied());
+        let a = nalgebra::DMatrix::from_column_slice(
+            5,
+            5,
+            problem.field_jacobian(&zh, h.omega).as_slice(),
+        );
+        let (x0, k, t_period, dir) = cycle_start(&a, &x_h, frequency, 1e-3)
+            .ok_or_else(|| fail("no critical eigenvector at the Hopf point".into()))?;
+        let mut p6 = Periodic::new(polar, (k, x_h[k]), s.integration);
+        p6.stop_at_grazing = stop_at_wall;
+        let u0 = DVector::from_iterator(6, x0.iter().copied().chain([t_period]));
+        let mut t0 = DVector::zeros(7);
+        t0.rows_mut(0, 5).copy_from(&dir);
+        let b6 = continue_branch(&p6, &u0, h.omega, &t0, &cont, &mut Quiet);
+        Ok(Some((p6, b6)))
     }
-    Ok(())
 }
 
 /// P2 from the Neimark–Sacker point of P1 (in `fig`), in polar coordinates.
@@ -212,25 +259,13 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
     let p1 = Periodic::new(stationary, (5, 0.0), s.integration);
     let u = DVector::from_iterator(7, near.state.0.iter().map(|(_, v)| *v));
-    let mut t = DVector::zeros(8);
-    t[7] = 1.0;
-    let at = continue_branch(
-        &p1,
-        &u,
-        ns.omega,
-        &t,
-        &Settings {
-            max_steps: 0,
-            ..cont
-        },
-        &mut Quiet,
-    );
-    let x = at
-        .points
-        .first()
-        .ok_or_else(|| fail("P1 could not be re-solved at the Neimark-Sacker point".into()))?
-        .u
-        .clone();
+    let x = solve_at(&p1, &u, ns.omega, &cont)
+        .map_err(|e| {
+            fail(format!(
+                "P1 could not be re-solved at the Neimark-Sacker point: {e:?}"
+            ))
+        })?
+        .u;
     let phi = p1
         .stability_matrix(&x, ns.omega)
         .ok_or_else(|| fail("no monodromy matrix at the Neimark-Sacker point".into()))?;
@@ -260,29 +295,6 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             .unwrap_or(f64::NAN)
     };
     periodic_bifurcations(&p2, &b2, "P2", y2, &mut fig.bifurcations);
-    let mut joint: Option<PointData> = None;
-    // The located points of the structure changes are part of the branch: a piece between
-    // two changes close together may have no other point.
-    for (label, points) in by_event_structure(periodic_points(&p2, &with_detections(&b2))) {
-        let last = points.last().cloned();
-        let mut pieces = periodic_branch(&label, "periodic, polar coordinates", &b2, points);
-        // Consecutive pieces share their joining point so that they connect in the drawing
-        // (added after the split by stability, which it must not influence).
-        if let (Some(j), Some(first)) = (joint.take(), pieces.first_mut()) {
-            first.points.insert(0, j);
-        }
-        joint = last;
-        fig.branches.extend(pieces);
-    }
-    Ok(())
-}
-
-/// The paper's names for the pieces of the chain that starts at P1's Neimark–Sacker point,
-/// by event structure (Section 9.3): P2 combines stick-slip and whirl without touching the
-/// wall, P3 has contact and stick events, P4 contact without stick.
-///
-/// Where the chain comes back to a structure it had before, the piece is primed (P4, P4').
-fn by_event_structure(points: Vec<PointData>) -> Vec<(String, Vec<PointData>)> {
     let class = |p: &PointData| {
         let has = |e: &str| p.events.iter().any(|x| x == e);
         match (has("contact_start"), has("stick_start")) {
@@ -291,6 +303,170 @@ fn by_event_structure(points: Vec<PointData>) -> Vec<(String, Vec<PointData>)> {
             (true, false) => "P4",
         }
     };
+    fig.branches.extend(chain(&p2, &b2, class));
+    add_period_doubled(polar, &p2, &b2, class, &cont, fig);
+    Ok(())
+}
+
+/// Branch switching at the period doublings of `b`: at a flip point the monodromy matrix
+/// has the multiplier −1 with eigenvector v, and the doubled orbit is born there with
+/// period 2T, through z* + εv. The start is z* + εv′, with v′ = v moved along the flow
+/// direction f(z*) until it lies in the section (v′[k] = 0), period 2T; the initial
+/// tangent is v′, so the corrector fixes the new orbit's amplitude and ω follows. Each
+/// doubled branch is named after the piece it starts from: P4×2, P5×2, …, primed when a
+/// piece has several.
+fn add_period_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
+    make: M,
+    base: &Periodic<F, N, M>,
+    b: &crate::continuation::Branch,
+    class: impl Fn(&PointData) -> &'static str + Copy,
+    cont: &Settings,
+    fig: &mut Figure,
+) {
+    let flips = b
+        .detections
+        .iter()
+        .filter(|d| d.change == crate::continuation::Change::PeriodDoubling);
+    let mut named: Vec<String> = Vec::new();
+    for d in flips {
+        let Some(start) = doubled_start(base, &d.point) else {
+            continue;
+        };
+        let Some(here) = periodic_points(base, std::slice::from_ref(&d.point)).pop() else {
+            continue;
+        };
+        let piece = class(&here);
+        let doubled = Periodic::new(make, base.section, base.opts);
+        let settings = Settings {
+            max_steps: cont.max_steps.min(DOUBLED_STEPS),
+            ..*cont
+        };
+        let (u0, t0) = start;
+        let omega0 = d.point.lambda + DOUBLED_START * t0[N + 1];
+        let branch = continue_branch(&doubled, &u0, omega0, &t0, &settings, &mut Quiet);
+        if !truly_doubled(base, &branch) {
+            continue;
+        }
+        let name = format!("{piece}x2");
+        let primes = named.iter().filter(|n| **n == name).count();
+        named.push(name.clone());
+        let label = format!("{name}{}", "'".repeat(primes));
+        let y = |q: &Point| {
+            doubled
+                .measures(&q.u, q.lambda)
+                .map(|m| m.r_max)
+                .unwrap_or(f64::NAN)
+        };
+        periodic_bifurcations(&doubled, &branch, &label, y, &mut fig.bifurcations);
+        fig.branches.extend(periodic_branch(
+            &label,
+            "periodic, polar coordinates, period doubled",
+            &branch,
+            periodic_points(&doubled, &with_detections(&branch)),
+        ));
+    }
+}
+
+/// At most this many continuation steps of a doubled branch: enough to show where it goes
+/// (and its own bifurcations near the flip), not the whole cascade.
+const DOUBLED_STEPS: usize = 40;
+
+/// Whether a branch of the doubled problem is not just the period-1 orbit run twice: half
+/// way along it, the orbit must not close after half its period.
+fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    base: &Periodic<F, N, M>,
+    b: &crate::continuation::Branch,
+) -> bool {
+    let Some(q) = b.points.get(b.points.len() / 2) else {
+        return false;
+    };
+    let mut half = q.u.clone();
+    half[N] *= 0.5;
+    let gap = base.residual(&half, q.lambda).amax();
+    gap.is_finite() && gap > 1e-6
+}
+
+/// How far from the flip point the doubled orbit is started (in the state's units): small,
+/// because flips here sit close to folds and grazing points, where the period-1 branch
+/// curves within 1e-3 of the flip point and the corrector would fall back onto it.
+const DOUBLED_START: f64 = 1e-5;
+
+/// The start (u0, tangent) of the doubled orbit at a located flip point (see
+/// [`add_period_doubled`]); `None` without a real multiplier near −1.
+fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    base: &Periodic<F, N, M>,
+    at: &Point,
+) -> Option<(DVector<f64>, DVector<f64>)> {
+    let (k, _) = base.section;
+    let phi = base.stability_matrix(&at.u, at.lambda)?;
+    let mu = eigenvalues(&phi)
+        .ok()?
+        .into_iter()
+        .filter(|m| m.im.abs() < 1e-8 && (m.re + 1.0).abs() < 1e-3)
+        .min_by(|a, b| (a.re + 1.0).abs().total_cmp(&(b.re + 1.0).abs()))?;
+    let v = eigenvector(&phi, mu)?;
+    let v = DVector::from_iterator(N, v.iter().map(|c| c.re));
+    let z = SVector::<f64, N>::from_iterator(at.u.iter().take(N).copied());
+    let sys = (base.make)(at.lambda);
+    let f = sys.field(sys.initial_mode(&z), &z);
+    if f[k].abs() < 1e-12 {
+        return None;
+    }
+    let v = &v - DVector::from_column_slice(f.as_slice()) * (v[k] / f[k]);
+    // The period-1 orbit run twice solves the doubled problem too: keep the corrector off
+    // it by making the direction orthogonal to that branch's tangent (z′, 2T′, ω′), so
+    // that the corrector's hyperplane does not meet it near the flip point.
+    let base = DVector::from_iterator(
+        N + 2,
+        (0..N)
+            .map(|i| at.tangent[i])
+            .chain([2.0 * at.tangent[N], at.tangent[N + 1]]),
+    )
+    .normalize();
+    let t0 = DVector::from_iterator(N + 2, v.iter().copied().chain([0.0, 0.0]));
+    let t0 = (&t0 - &base * base.dot(&t0)).normalize();
+    let u0 = DVector::from_iterator(
+        N + 1,
+        (0..=N).map(|i| if i < N { z[i] } else { 2.0 * at.u[N] } + DOUBLED_START * t0[i]),
+    );
+    Some((u0, t0))
+}
+
+/// The branches of a chain of pieces of different event structure, named by `class` and
+/// split by stability. The located points of the structure changes are part of the
+/// branch: a piece between two changes close together may have no other point.
+fn chain<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    b: &crate::continuation::Branch,
+    class: impl Fn(&PointData) -> &'static str,
+) -> Vec<super::BranchData> {
+    let mut out = Vec::new();
+    let mut joint: Option<PointData> = None;
+    let points = periodic_points(problem, &with_detections(b));
+    for (label, points) in by_event_structure(points, class) {
+        let last = points.last().cloned();
+        let mut pieces = periodic_branch(&label, "periodic, polar coordinates", b, points);
+        // Consecutive pieces share their joining point so that they connect in the drawing
+        // (added after the split by stability, which it must not influence).
+        if let (Some(j), Some(first)) = (joint.take(), pieces.first_mut()) {
+            first.points.insert(0, j);
+        }
+        joint = last;
+        out.extend(pieces);
+    }
+    out
+}
+
+/// The paper's names for the pieces of a chain, by event structure (Section 9.3): from
+/// P1's Neimark–Sacker point, P2 combines stick-slip and whirl without touching the wall,
+/// P3 has contact and stick events, P4 contact without stick; from the Hopf point on E2,
+/// P6 has no contact and P5 has.
+///
+/// Where the chain comes back to a structure it had before, the piece is primed (P4, P4').
+fn by_event_structure(
+    points: Vec<PointData>,
+    class: impl Fn(&PointData) -> &'static str,
+) -> Vec<(String, Vec<PointData>)> {
     let mut out: Vec<(&'static str, Vec<PointData>)> = Vec::new();
     for p in points {
         let c = class(&p);

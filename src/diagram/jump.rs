@@ -37,10 +37,22 @@ pub struct JumpPath {
     pub crossings: Vec<JumpCrossing>,
 }
 
+/// The number of unstable values. Multipliers are those of autonomous periodic orbits, one
+/// of which is trivially 1 (the flow direction): it is left out — the one nearest 1 — since
+/// on the path it sits on the unit circle, and rounding (or a located point's slightly
+/// inaccurate monodromy) would make it "cross" at an end of the path.
 fn unstable(kind: SpectrumKind, v: &[Complex<f64>]) -> usize {
     match kind {
         SpectrumKind::Eigenvalues => unstable_count(v, 1e-10),
-        SpectrumKind::Multipliers => outside_unit_circle(v, 1e-10),
+        SpectrumKind::Multipliers => {
+            let trivial =
+                (0..v.len()).min_by(|&a, &b| (v[a] - 1.0).norm().total_cmp(&(v[b] - 1.0).norm()));
+            let rest: Vec<_> = (0..v.len())
+                .filter(|&i| Some(i) != trivial)
+                .map(|i| v[i])
+                .collect();
+            outside_unit_circle(&rest, 1e-10)
+        }
     }
 }
 

@@ -398,7 +398,7 @@ fn initial_step<F: Form<N>, const N: usize>(
 
 /// The earliest surface crossed within the step, as (index, θ of the bracketing interval's
 /// root on the dense output). Interior points θ = 1/3, 2/3 catch a surface that is
-/// crossed and re-crossed within one step.
+/// crossed and re-crossed within one step; [`hidden_dip`] one touched between them.
 fn first_crossing<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
@@ -421,23 +421,75 @@ fn first_crossing<F: Form<N>, const N: usize>(
             };
             sys.surface_value(mode, s, &z)
         };
-        let (mut a, mut va) = (0.0, watch.start[i]);
-        for &b in &NODES {
+        let mut samples = [(0.0, watch.start[i]); 4];
+        let (mut crossed, mut sampled) = (None, 0);
+        let (mut a, mut va) = samples[0];
+        for (j, &b) in NODES.iter().enumerate() {
             if best.is_some_and(|(_, tb)| tb <= a) {
                 break;
             }
+            sampled += 1;
             let vb = value(b);
+            samples[j + 1] = (b, vb);
             if va > 0.0 && vb <= 0.0 {
-                let root = bracket_root(&value, (a, va), (b, vb));
-                if best.is_none_or(|(_, tb)| root < tb) {
-                    best = Some((i, root));
-                }
+                crossed = Some(bracket_root(&value, (a, va), (b, vb)));
                 break;
             }
             (a, va) = (b, vb);
         }
+        if crossed.is_none() && sampled == NODES.len() && samples[0].1 > 0.0 {
+            crossed = hidden_dip(&value, &samples);
+        }
+        if let Some(root) = crossed
+            && best.is_none_or(|(_, tb)| root < tb)
+        {
+            best = Some((i, root));
+        }
     }
     best
+}
+
+/// A surface touched between the samples: the trajectory dips below it and comes back
+/// within a third of a step (a grazing contact, where the penetration lasts a time of order
+/// √depth). Where the smallest sample is not the step's end and is small against the
+/// variation around it, the minimum of the surface value on the dense output is found by
+/// golden-section search; if it is ≤ 0, the root before it is returned.
+///
+/// Missing such a dip is not a small error: the orbit then has no contact at all, and a
+/// periodic branch that grazes the wall would never see its event structure change.
+fn hidden_dip(value: &impl Fn(f64) -> f64, samples: &[(f64, f64); 4]) -> Option<f64> {
+    let j = (0..3).min_by(|&a, &b| samples[a].1.total_cmp(&samples[b].1))?;
+    if samples[3].1 <= samples[j].1 {
+        return None; // still falling at the end of the step: the next step sees it
+    }
+    let (lo, hi) = (samples[j.saturating_sub(1)], samples[j + 1]);
+    let spread = lo.1.max(hi.1) - samples[j].1;
+    if samples[j].1 > spread {
+        return None; // far from the surface for this step's curvature
+    }
+    if j == 0 && value(samples[1].0 / 64.0) >= samples[0].1 {
+        return None; // moving away from the surface from the start (e.g. just after an event on it)
+    }
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo.0, hi.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut vc, mut vd) = (value(c), value(d));
+    for _ in 0..60 {
+        if vc.min(vd) <= 0.0 || b - a < 1e-13 {
+            break;
+        }
+        if vc < vd {
+            (b, d, vd) = (d, c, vc);
+            c = b - g * (b - a);
+            vc = value(c);
+        } else {
+            (a, c, vc) = (c, d, vd);
+            d = a + g * (b - a);
+            vd = value(d);
+        }
+    }
+    let (tm, vm) = if vc <= vd { (c, vc) } else { (d, vd) };
+    (vm <= 0.0).then(|| bracket_root(value, lo, (tm, vm)))
 }
 
 /// Apply the transition at a located surface (or, with `first` = None, only the ones the
@@ -526,4 +578,40 @@ pub fn surface_gradient<F: Form<N>, const N: usize>(
         z,
     );
     g.transpose()
+}
+
+#[cfg(test)]
+mod hidden_dip_tests {
+    use super::hidden_dip;
+
+    fn samples(v: impl Fn(f64) -> f64) -> [(f64, f64); 4] {
+        [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|t| (t, v(t)))
+    }
+
+    #[test]
+    fn a_shallow_dip_between_the_samples_is_found_at_its_first_root() {
+        // (θ − 1/2)² − 1e-6: positive at every sample, below zero on 1/2 ± 1e-3.
+        let v = |t: f64| (t - 0.5) * (t - 0.5) - 1e-6;
+        let root = hidden_dip(&v, &samples(v)).expect("the dip");
+        assert!((root - (0.5 - 1e-3)).abs() < 1e-12, "{root}");
+    }
+
+    #[test]
+    fn a_dip_right_after_the_start_is_found() {
+        let v = |t: f64| (t - 0.1) * (t - 0.1) - 1e-4;
+        let root = hidden_dip(&v, &samples(v)).expect("the dip");
+        assert!((root - 0.09).abs() < 1e-12, "{root}");
+    }
+
+    #[test]
+    fn no_dip_when_the_minimum_stays_positive_or_the_start_is_left() {
+        let above = |t: f64| (t - 0.5) * (t - 0.5) + 1e-6;
+        assert_eq!(hidden_dip(&above, &samples(above)), None);
+        // Just after an event on the surface: the value starts at rounding level and grows.
+        let leaving = |t: f64| 1e-16 + t * t;
+        assert_eq!(hidden_dip(&leaving, &samples(leaving)), None);
+        // Still falling at the end of the step: the next step's business.
+        let falling = |t: f64| 1.0 - t;
+        assert_eq!(hidden_dip(&falling, &samples(falling)), None);
+    }
 }
