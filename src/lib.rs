@@ -6,6 +6,8 @@
 //! * [`model`]: parameters, force laws, vector fields of the smooth pieces.
 //! * [`dynamics`]: the Filippov system — modes, switching boundaries, sliding modes,
 //!   saltation matrices — and the project's own event-driven Runge–Kutta integrator.
+//! * [`sweep`]: quasi-static sweeps of ω and their hysteresis (above `dynamics` and
+//!   `diagram`, whose bifurcations the jumps are matched to).
 //! * [`plot`]: SVG figures.
 //! * [`cli`]: the command line.
 
@@ -17,3 +19,4 @@ pub mod dynamics;
 pub mod model;
 pub mod plot;
 pub mod session;
+pub mod sweep;

@@ -6,6 +6,7 @@
 mod analytics;
 mod diagram;
 mod simulate;
+mod sweep;
 
 use crate::session::{self, Session};
 use anyhow::Context;
@@ -15,6 +16,7 @@ use std::path::{Path, PathBuf};
 pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
 pub use diagram::{DiagramArgs, diagram};
 pub use simulate::{SimulateArgs, simulate};
+pub use sweep::{SweepArgs, sweep_command};
 
 /// stickwhirl — bifurcation analysis of the Stick-slip Whirl Model of drillstring dynamics
 /// (Leine, van Campen & Keultjes, J. Vib. Acoust. 2002).
@@ -41,6 +43,8 @@ pub enum Command {
     Analytics(AnalyticsArgs),
     /// Check every closed form against the continuation; non-zero exit on a failure.
     Check(CheckArgs),
+    /// Sweep ω quasi-statically up and down; classify each step, find and match the jumps.
+    Sweep(SweepArgs),
 }
 
 /// The session a command works on: the given file, else the shipped default, else the
@@ -64,6 +68,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Diagram(args)) => diagram(&session, &args),
         Some(Command::Analytics(args)) => analytics(&session, &args),
         Some(Command::Check(args)) => check_command(&session, &args),
+        Some(Command::Sweep(args)) => sweep_command(&session, &args),
         None => simulate::default_run(&session),
     }
 }

@@ -206,7 +206,12 @@ pub fn default_run(session: &Session) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn check_number(flag: &str, v: f64, ok: impl Fn(f64) -> bool, rule: &str) -> anyhow::Result<()> {
+pub(super) fn check_number(
+    flag: &str,
+    v: f64,
+    ok: impl Fn(f64) -> bool,
+    rule: &str,
+) -> anyhow::Result<()> {
     if !v.is_finite() || !ok(v) {
         bail!("{flag} = {v} is out of range: it must be a finite number {rule}");
     }
@@ -297,7 +302,11 @@ fn run_form<F: Form<N>, const N: usize>(
         form,
         policy: s.policy,
     };
-    let bar = progress_bar(s.progress);
+    let bar = progress_bar(
+        s.progress,
+        1000,
+        "{spinner} simulating [{bar:40}] {percent}% ({elapsed} elapsed, {eta} left)",
+    );
     let mut rec =
         Recorder::new(s.record).with_progress(|t| bar.set_position((t / s.t_end * 1000.0) as u64));
     let result = integrate(&sys, 0.0, z0, s.t_end, &s.options, &mut rec);
@@ -334,9 +343,10 @@ fn explain(e: IntegrationError, s: &RunSpec) -> anyhow::Error {
     anyhow::anyhow!("the simulation at omega = {} stopped: {e}{hint}", s.omega)
 }
 
-fn progress_bar(show: bool) -> ProgressBar {
+/// A progress bar on stderr (drawn only when stderr is a terminal), hidden when not `show`.
+pub(super) fn progress_bar(show: bool, len: u64, template: &str) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(
-        Some(1000),
+        Some(len),
         if show {
             ProgressDrawTarget::stderr()
         } else {
@@ -344,11 +354,9 @@ fn progress_bar(show: bool) -> ProgressBar {
         },
     );
     bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} simulating [{bar:40}] {percent}% ({elapsed} elapsed, {eta} left)",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
+        ProgressStyle::with_template(template)
+            .expect("valid template")
+            .progress_chars("=> "),
     );
     bar
 }

@@ -2,9 +2,11 @@
 //! font files are needed on a headless workstation).
 
 mod diagram;
+mod sweep;
 mod timeseries;
 
 pub use diagram::figure_svg;
+pub use sweep::sweep_svg;
 pub use timeseries::{SimulationTrace, simulation_svg};
 
 /// Why a figure could not be written.
