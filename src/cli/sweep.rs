@@ -2,10 +2,11 @@
 //! its steps and jumps printed, the jumps matched to Fig. 9's bifurcations, written as
 //! YAML and SVG.
 
-use super::simulate::{check_number, progress_bar};
+use super::simulate::{check_number, parse_initial, progress_bar};
 use crate::continuation::Control;
 use crate::diagram::{Figure, compute_figure};
 use crate::dynamics::Options;
+use crate::model::{Form, FullStationary};
 use crate::plot::sweep_svg;
 use crate::session::Session;
 use crate::sweep::{Direction, Sweep, SweepSettings, sweep};
@@ -52,6 +53,10 @@ pub struct SweepArgs {
     /// Lateral imperfection seeded at each step [m].
     #[arg(long, value_name = "EPS", default_value_t = SweepSettings::default().imperfection)]
     pub imperfection: f64,
+    /// Start state of each direction: `name=value` pairs of x, y, xdot, ydot, phi, phidot
+    /// (unnamed ones 0) or all six in order (default: rest, seeded).
+    #[arg(long, value_name = "STATE", allow_hyphen_values = true)]
+    pub initial: Option<String>,
     /// Which way to sweep.
     #[arg(long, value_enum, default_value = "both")]
     pub direction: DirectionArg,
@@ -91,7 +96,12 @@ impl SweepArgs {
             "in [1e-15, 1)",
         )?;
         check_number("--atol", self.atol, |v| v > 0.0, "> 0")?;
+        let initial = match &self.initial {
+            Some(text) => Some(parse_initial(text, &FullStationary::NAMES, [0.0; 6])?.into()),
+            None => None,
+        };
         let s = SweepSettings {
+            initial,
             from: self.from,
             to: self.to,
             step: self.step,

@@ -33,10 +33,10 @@ fn stable_runs(fig: &Figure, x0: f64, x1: f64) -> Vec<(String, Vec<(f64, f64)>)>
                 out.push((b.label.clone(), std::mem::take(&mut run)));
             }
         }
-        if !run.is_empty() {
-            out.push((b.label.clone(), run));
-        }
+        out.push((b.label.clone(), run));
     }
+    // A single point is the joint a piece of other stability shares: nothing to draw.
+    out.retain(|(_, run)| run.len() > 1);
     out
 }
 

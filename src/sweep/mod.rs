@@ -40,8 +40,8 @@
 //! 6. no stick, whirling, never in contact → `forward_whirl`.
 //!
 //! # Directions and parallelism
-//! The sweep up starts from rest (φ = φ̇ = 0, seeded) at the lower ω and climbs; the sweep
-//! down starts from rest at the upper ω and descends. The two are independent and run in
+//! The sweep up starts from rest (φ = φ̇ = 0, seeded; or from a given state) at the lower ω
+//! and climbs; the sweep down starts likewise at the upper ω and descends. The two are independent and run in
 //! parallel (rayon); steps within a direction are sequential. When the upper ω lies above
 //! the up-jump, the sweep down starts on the attractor the sweep up ends on (P1 is
 //! unstable there, so rest leads to the same whirl), and the pair is the rig's loop.
@@ -95,6 +95,10 @@ pub struct SweepSettings {
     /// Lateral imperfection ε seeded at each step [m] (see the module docs).
     pub imperfection: f64,
     pub direction: Direction,
+    /// The state (x, y, ẋ, ẏ, φ, φ̇) each direction starts from (default: rest, all zero;
+    /// seeded like every step).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<[f64; 6]>,
     /// Integrator settings (the variational equations are never carried).
     pub options: Options,
 }
@@ -113,6 +117,7 @@ impl Default for SweepSettings {
             transient: 150.0,
             imperfection: 0.01,
             direction: Direction::Both,
+            initial: None,
             options: Options {
                 variational: false,
                 ..Options::default()
@@ -142,6 +147,13 @@ impl SweepSettings {
             if !(v.is_finite() && v > 0.0) {
                 return bad(what, v, "> 0");
             }
+        }
+        if let Some(z) = self.initial
+            && !z.iter().all(|v| v.is_finite())
+        {
+            return Err(SweepError::BadSettings(format!(
+                "initial = {z:?} is not a finite state"
+            )));
         }
         if !(self.transient.is_finite() && self.transient >= 0.0) {
             return bad("transient", self.transient, ">= 0");

@@ -68,7 +68,7 @@ pub fn run_direction(
     on_step: &(dyn Fn(&StepResult) + Sync),
 ) -> Result<Vec<StepResult>, SweepError> {
     let th = Thresholds::for_clearance(params.clearance());
-    let mut z = State::zeros();
+    let mut z = s.initial.map_or_else(State::zeros, State::from);
     let mut out = Vec::new();
     for omega in omegas(s, direction) {
         let seeded = seed(&mut z, s.imperfection);

@@ -1,0 +1,274 @@
+//! The sweep against what cannot be wrong in the same way: the classes of solutions the
+//! continuation found (Fig. 9's P1, Fig. 8's E2 and E4, with their own states, spectra and
+//! event signatures), the closed-form bit torque of a slipping equilibrium, and the
+//! bifurcation points of the diagram, which the sweep's jumps must meet within a step.
+
+use std::sync::OnceLock;
+use std::sync::atomic::AtomicBool;
+use stickwhirl::continuation::Control;
+use stickwhirl::diagram::{BifurcationType, Figure, PointData, compute_figure};
+use stickwhirl::dynamics::{Filippov, Options};
+use stickwhirl::model::{FullStationary, Params};
+use stickwhirl::sweep::run::{State, measure};
+use stickwhirl::sweep::{
+    Direction, MotionClass, Recurrence, Sweep, SweepSettings, Thresholds, classify, sweep,
+};
+
+fn fig9() -> &'static Figure {
+    static FIG: OnceLock<Figure> = OnceLock::new();
+    FIG.get_or_init(|| {
+        compute_figure(9, &Params::leine2002(), 3.0, &Control::new()).expect("Fig. 9")
+    })
+}
+
+/// The point of branch `label` nearest to ω = `omega`.
+fn point(label: &str, omega: f64) -> &'static PointData {
+    fig9()
+        .branches
+        .iter()
+        .filter(|b| b.label == label)
+        .flat_map(|b| &b.points)
+        .min_by(|a, b| (a.omega - omega).abs().total_cmp(&(b.omega - omega).abs()))
+        .unwrap_or_else(|| panic!("branch {label} in Fig. 9"))
+}
+
+/// The state of a diagram point in stationary coordinates (polar states at α = 0).
+fn stationary(p: &PointData) -> State {
+    let v = |name: &str| {
+        p.state
+            .0
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
+            .unwrap_or_else(|| panic!("component {name} of {:?}", p.state))
+    };
+    if p.state.0.iter().any(|(n, _)| n == "x") {
+        State::from([v("x"), v("y"), v("xdot"), v("ydot"), v("phi"), v("phidot")])
+    } else {
+        let r = v("r");
+        State::from([r, 0.0, v("rdot"), r * v("Omega"), v("phi"), v("phidot")])
+    }
+}
+
+fn window(p: &PointData, dwell: f64) -> stickwhirl::sweep::Measures {
+    let params = Params::leine2002();
+    let sys = Filippov::exact(FullStationary {
+        params,
+        omega: p.omega,
+    });
+    let opts = Options {
+        variational: false,
+        ..Options::default()
+    };
+    let never = AtomicBool::new(false);
+    measure(&sys, stationary(p), 0.0, dwell, &opts, &never)
+        .expect("integrates")
+        .0
+}
+
+fn th() -> Thresholds {
+    Thresholds::for_clearance(Params::leine2002().clearance())
+}
+
+#[test]
+fn a_stick_slip_cycle_of_p1_is_stick_slip_with_period_one() {
+    let p = point("P1a", 1.5);
+    assert!(p.stable);
+    let period = p.period.expect("a periodic point");
+    let m = window(p, 12.0 * period);
+    assert_eq!(classify(&m, &th()), MotionClass::StickSlip, "{m:?}");
+    // Started on the cycle, it repeats on the section from the first return.
+    assert_eq!(m.recurrence, Recurrence::Periodic(1), "{m:?}");
+    // It sticks if and only if the continuation's event signature has a stick phase.
+    let sticks = p.events.iter().any(|e| e == "stick_start");
+    assert_eq!(m.stick_fraction > 0.0, sticks, "{m:?} vs {:?}", p.events);
+    // r = 0 is invariant and nothing seeds it here.
+    assert_eq!(m.r_max, 0.0);
+    // w_min is the diagram's min ϕ̇. The window takes it at three nodes per step, so it
+    // can only lie above the true minimum (beyond the shooting's and the integrator's
+    // 1e-8), by at most ½ |ẅ| (h/2)² ≈ ½ · 2 · 0.015² ≈ 2e-4 (steps of about 0.03 s near
+    // the minimum, |ẅ| ≲ k_φ/J · |w − ω| ≈ 2).
+    let above = m.w_min - p.w_min;
+    assert!((-1e-8..2e-4).contains(&above), "{} vs {}", m.w_min, p.w_min);
+}
+
+#[test]
+fn a_rolling_equilibrium_of_e4_is_steady_backward_rolling_whirl() {
+    let p = point("E4", 1.5);
+    assert!(p.stable);
+    let m = window(p, 100.0);
+    assert_eq!(
+        classify(&m, &th()),
+        MotionClass::BackwardRollingWhirl,
+        "{m:?}"
+    );
+    assert_eq!(m.recurrence, Recurrence::Steady);
+    assert_eq!(m.rolling_fraction, 1.0);
+    assert!(m.whirl_mean < 0.0, "backward");
+    // On the equilibrium r stays the continuation's r (to its Newton tolerance and the
+    // integrator's), and the rotor turns at ω: the bit slips with T_f = −T0 / (1 + δ ω).
+    let r = p.r.expect("an equilibrium");
+    assert!((m.r_mean - r).abs() < 1e-6 * r, "{} vs {r}", m.r_mean);
+    let v = Params::leine2002().values();
+    let t_f = -v.t0 / (1.0 + v.delta * p.omega);
+    assert!(
+        (m.torque_mean - t_f).abs() < 1e-8,
+        "{} vs {t_f}",
+        m.torque_mean
+    );
+}
+
+#[test]
+fn a_free_whirl_equilibrium_of_e2_is_forward_whirl() {
+    let p = point("E2b", 2.6);
+    assert!(p.stable);
+    let m = window(p, 100.0);
+    assert_eq!(classify(&m, &th()), MotionClass::ForwardWhirl, "{m:?}");
+    assert_eq!(m.recurrence, Recurrence::Steady);
+    assert_eq!(m.contact_fraction, 0.0);
+    assert!(m.whirl_mean > 0.0, "forward");
+}
+
+fn short(from: f64, to: f64, step: f64, d: Direction, initial: State) -> Sweep {
+    let s = SweepSettings {
+        from,
+        to,
+        step,
+        direction: d,
+        initial: Some(initial.into()),
+        ..SweepSettings::default()
+    };
+    let never = AtomicBool::new(false);
+    let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
+    out.match_to(&[fig9()]);
+    out
+}
+
+#[test]
+fn the_up_jump_leaves_p1_within_a_step_of_its_neimark_sacker_point() {
+    let ns = fig9()
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .expect("P1 has a Neimark-Sacker point");
+    let step = 0.05;
+    // The grid (from its lower end up) puts the point half a step from its neighbours.
+    let from = ns.omega - 4.5 * step;
+    let start = point("P1a", from);
+    let s = short(
+        from,
+        ns.omega + 2.5 * step,
+        step,
+        Direction::Up,
+        stationary(start),
+    );
+    let jump = s
+        .jumps
+        .iter()
+        .find(|j| j.from_class == MotionClass::StickSlip)
+        .unwrap_or_else(|| panic!("no jump out of stick-slip: {:#?}", s.steps));
+    assert!(
+        (jump.omega - ns.omega).abs() <= step,
+        "jump at {} vs Neimark-Sacker at {}",
+        jump.omega,
+        ns.omega
+    );
+    let matched = jump.bifurcation.as_ref().expect("matched");
+    assert_eq!(
+        (matched.label.as_str(), matched.omega),
+        (ns.label.as_str(), ns.omega)
+    );
+    // Before the jump every step is stick-slip, after it the rotor whirls.
+    for p in &s.steps {
+        let whirling = p.measures.r_max >= th().r_whirl;
+        assert_eq!(p.omega >= jump.omega, whirling, "step {p:?}");
+    }
+}
+
+#[test]
+fn the_down_jump_leaves_e4_within_a_step_of_the_point_d() {
+    let d = fig9()
+        .bifurcations
+        .iter()
+        .find(|b| b.branch.split('→').any(|n| n.trim() == "E4"))
+        .expect("E4 ends at a bifurcation");
+    let step = 0.05;
+    let start = point("E4", d.omega + 0.2);
+    // The grid (from its lower end up) puts d half a step from its neighbours.
+    let s = short(
+        d.omega - 1.5 * step,
+        start.omega,
+        step,
+        Direction::Down,
+        stationary(start),
+    );
+    let jumps: Vec<_> = s.jumps.iter().collect();
+    assert_eq!(jumps.len(), 1, "{jumps:#?}");
+    let jump = jumps[0];
+    assert_eq!(
+        (jump.from_class, jump.to_class),
+        (MotionClass::BackwardRollingWhirl, MotionClass::StickSlip)
+    );
+    assert!(
+        jump.omega < d.omega && d.omega < jump.omega_before,
+        "E4 is followed down to d and left after it: jump {jump:?}, d at {}",
+        d.omega
+    );
+    assert!((jump.omega - d.omega).abs() <= step);
+    assert_eq!(jump.bifurcation.as_ref().expect("matched").label, d.label);
+}
+
+#[test]
+fn a_sweep_round_trips_through_yaml() {
+    let start = point("E4", 1.0);
+    let s = short(0.9, 1.0, 0.05, Direction::Both, stationary(start));
+    assert_eq!(s.steps.len(), 6);
+    let text = yaml_serde::to_string(&s).unwrap();
+    assert!(text.contains("steps:") && text.contains("jumps:"));
+    let back: Sweep = yaml_serde::from_str(&text).unwrap();
+    assert_eq!(back, s);
+}
+
+#[test]
+fn bad_settings_are_refused_with_the_setting_named_and_cancel_stops() {
+    let never = AtomicBool::new(false);
+    let p = Params::leine2002();
+    for (s, name) in [
+        (
+            SweepSettings {
+                step: 0.0,
+                ..SweepSettings::default()
+            },
+            "step = 0",
+        ),
+        (
+            SweepSettings {
+                dwell: f64::NAN,
+                ..SweepSettings::default()
+            },
+            "dwell = NaN",
+        ),
+        (
+            SweepSettings {
+                from: -1.0,
+                ..SweepSettings::default()
+            },
+            "from = -1",
+        ),
+        (
+            SweepSettings {
+                initial: Some([f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0]),
+                ..SweepSettings::default()
+            },
+            "initial",
+        ),
+    ] {
+        let e = sweep(&p, &s, &never, &|_| {})
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains(name), "{e}");
+    }
+    let cancelled = AtomicBool::new(true);
+    let e = sweep(&p, &SweepSettings::default(), &cancelled, &|_| {});
+    assert!(matches!(e, Err(stickwhirl::sweep::SweepError::Cancelled)));
+}
