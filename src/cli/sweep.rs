@@ -34,6 +34,7 @@ pub enum DirectionArg {
 /// with `both` they run in parallel. The jumps (class changes) are matched to the
 /// bifurcations of Fig. 9 (which holds Fig. 8's equilibria), computed alongside.
 #[derive(Clone, Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct SweepArgs {
     /// Lower end of the ω range [rad/s].
     #[arg(long, value_name = "W0", default_value_t = SweepSettings::default().from)]
