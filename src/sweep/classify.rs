@@ -142,8 +142,8 @@ impl Thresholds {
 ///    `whirl_with_slip`; free → `forward_whirl`;
 /// 2. whirling (r_max at or above the threshold) and aperiodic on the section →
 ///    `quasi_periodic_or_chaotic`;
-/// 3. any stick, or a reversal of the rotor through w = 0 → `stick_slip` if the rotor
-///    stays below the whirl threshold, else `stick_slip_whirl`;
+/// 3. any stick, or a reversal of the rotor through w = 0 in a window without wall contact
+///    → `stick_slip` if the rotor stays below the whirl threshold, else `stick_slip_whirl`;
 /// 4. no stick and below the whirl threshold → `equilibrium` (concentric rotation, a
 ///    torsional transient dying out);
 /// 5. no stick, whirling, in contact: rolling for all of the contact time and whirling
@@ -152,9 +152,11 @@ impl Thresholds {
 pub fn classify(m: &Measures, th: &Thresholds) -> MotionClass {
     use MotionClass::*;
     let whirling = m.r_max >= th.r_whirl;
-    // The rotor comes to a standstill at the bit: a stick phase, or a reversal through w = 0.
-    let stick = m.stick_fraction > 0.0 || m.stick_events > 0 || m.reversal_events > 0;
     let contact = m.contact_fraction > 0.0 || m.contact_events > 0;
+    // The bit comes to a standstill: a stick phase, or — without wall contact — a reversal
+    // through w = 0. With contact, reversals are driven by the wall's friction torque
+    // F_bT R (the oscillatory whirl of P4), so there only a stick phase counts.
+    let stick = m.stick_fraction > 0.0 || m.stick_events > 0 || (m.reversal_events > 0 && !contact);
     // Rolling all the time it is in contact (to the rounding of summed step lengths).
     let rolling_only = contact && m.rolling_fraction >= m.contact_fraction * (1.0 - 1e-9);
     if m.recurrence == Recurrence::Steady {
@@ -289,6 +291,27 @@ mod tests {
             ..stick_slip.clone()
         };
         assert_eq!(classify(&reversing, &TH), StickSlip);
+        let reversing_whirl = Measures {
+            r_mean: 0.5,
+            r_max: 0.9,
+            ..reversing.clone()
+        };
+        assert_eq!(classify(&reversing_whirl, &TH), StickSlipWhirl);
+        // With wall contact, reversals without a stick phase are P4's oscillatory whirl.
+        let reversing_in_contact = Measures {
+            r_max: 1.3,
+            contact_fraction: 0.35,
+            contact_events: 10,
+            rolling_fraction: 0.13,
+            ..reversing_whirl.clone()
+        };
+        assert_eq!(classify(&reversing_in_contact, &TH), WhirlWithSlip);
+        let sticking_in_contact = Measures {
+            stick_fraction: 0.01,
+            stick_events: 3,
+            ..reversing_in_contact.clone()
+        };
+        assert_eq!(classify(&sticking_in_contact, &TH), StickSlipWhirl);
         let stick_slip_whirl = Measures {
             r_mean: 0.5,
             r_max: 0.9,

@@ -31,9 +31,11 @@
 //! 2. whirling and aperiodic on the section φ̇ = 0 (no period of up to 8 returns repeats
 //!    to 10⁻³ in the scaled rotation-invariant coordinates r, ṙ, rΩ, φ) →
 //!    `quasi_periodic_or_chaotic`;
-//! 3. the rotor comes to a standstill at the bit — a stick phase, or a reversal through
-//!    w = 0 (above ω ≈ 1.84 the stick-slip cycle P1 has no stick phase left, only a
-//!    backward slip) — `stick_slip` when not whirling, else `stick_slip_whirl`;
+//! 3. the bit comes to a standstill — a stick phase, or a reversal through w = 0 in a
+//!    window without wall contact (above ω ≈ 1.84 the stick-slip cycle P1 has no stick
+//!    phase left, only a backward slip; with contact, reversals are driven by the wall's
+//!    friction torque, P4's oscillatory whirl) — `stick_slip` when not whirling, else
+//!    `stick_slip_whirl`;
 //! 4. no stick, not whirling → `equilibrium`;
 //! 5. no stick, whirling, in contact: rolling all the contact time and whirling backward
 //!    (mean x ẏ − y ẋ < 0) → `backward_rolling_whirl`, else `whirl_with_slip`;
