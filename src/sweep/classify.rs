@@ -69,7 +69,7 @@ impl MotionClass {
 }
 
 /// How the window's motion recurs on the Poincaré section φ̇ = 0 (downward).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind", content = "returns")]
 pub enum Recurrence {
     /// No events and (r, w) constant to the tolerance: an equilibrium of the polar form.
@@ -79,6 +79,7 @@ pub enum Recurrence {
     /// Enough section points, and none of the periods up to [`MAX_PERIOD`] fits.
     Aperiodic,
     /// Too few section points to tell (fewer than the period test needs).
+    #[default]
     Undetermined,
 }
 
@@ -86,7 +87,8 @@ pub enum Recurrence {
 pub const MAX_PERIOD: usize = 8;
 
 /// The numbers a measured window leaves behind (the class is decided from these alone).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// The default is an empty window: all zero, recurrence undetermined.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Measures {
     /// Length of the window [s].
     pub duration: f64,
@@ -224,22 +226,11 @@ mod tests {
     fn base() -> Measures {
         Measures {
             duration: 100.0,
-            r_mean: 0.0,
-            r_min: 0.0,
-            r_max: 0.0,
             w_min: 1.0,
             w_max: 1.0,
             torque_mean: -0.15,
-            stick_fraction: 0.0,
-            contact_fraction: 0.0,
-            rolling_fraction: 0.0,
-            whirl_mean: 0.0,
-            stick_events: 0,
-            reversal_events: 0,
-            contact_events: 0,
-            rolling_events: 0,
-            events: 0,
             recurrence: Recurrence::Steady,
+            ..Measures::default()
         }
     }
 

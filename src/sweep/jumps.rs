@@ -101,7 +101,7 @@ pub fn match_jumps(jumps: &mut [Jump], figures: &[&Figure], step: f64) {
 mod tests {
     use super::*;
     use crate::diagram::{NamedValues, YAxis};
-    use crate::sweep::classify::{Measures, Recurrence};
+    use crate::sweep::classify::Measures;
 
     fn step(omega: f64, class: MotionClass) -> StepResult {
         StepResult {
@@ -110,25 +110,7 @@ mod tests {
             class,
             seeded: true,
             retried: false,
-            measures: Measures {
-                duration: 1.0,
-                r_mean: 0.0,
-                r_min: 0.0,
-                r_max: 0.0,
-                w_min: 0.0,
-                w_max: 0.0,
-                torque_mean: 0.0,
-                stick_fraction: 0.0,
-                contact_fraction: 0.0,
-                rolling_fraction: 0.0,
-                whirl_mean: 0.0,
-                stick_events: 0,
-                reversal_events: 0,
-                contact_events: 0,
-                rolling_events: 0,
-                events: 0,
-                recurrence: Recurrence::Undetermined,
-            },
+            measures: Measures::default(),
             end_state: [0.0; 6],
         }
     }
