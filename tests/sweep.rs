@@ -272,3 +272,32 @@ fn bad_settings_are_refused_with_the_setting_named_and_cancel_stops() {
     let e = sweep(&p, &SweepSettings::default(), &cancelled, &|_| {});
     assert!(matches!(e, Err(stickwhirl::sweep::SweepError::Cancelled)));
 }
+
+#[test]
+fn both_directions_are_the_two_single_sweeps_run_side_by_side() {
+    let start = point("E4", 1.0);
+    let both = short(0.9, 1.0, 0.05, Direction::Both, stationary(start));
+    let up = short(0.9, 1.0, 0.05, Direction::Up, stationary(start));
+    let down = short(0.9, 1.0, 0.05, Direction::Down, stationary(start));
+    let singles: Vec<_> = up.steps.iter().chain(&down.steps).collect();
+    assert_eq!(both.steps.iter().collect::<Vec<_>>(), singles);
+}
+
+#[test]
+fn a_failing_integration_stops_the_sweep_with_its_reason() {
+    let mut s = SweepSettings {
+        from: 1.0,
+        to: 1.1,
+        direction: Direction::Up,
+        ..SweepSettings::default()
+    };
+    s.options.max_steps = 10;
+    let never = AtomicBool::new(false);
+    match sweep(&Params::leine2002(), &s, &never, &|_| {}) {
+        Err(stickwhirl::sweep::SweepError::Integration { omega, error, .. }) => {
+            assert_eq!(omega, 1.0);
+            assert!(error.to_string().contains("more than 10 steps"), "{error}");
+        }
+        other => panic!("expected an integration error, got {other:?}"),
+    }
+}
