@@ -217,6 +217,19 @@ pub fn print(s: &Sweep, out: &mut impl Write) -> std::io::Result<()> {
             100.0 * m.rolling_fraction
         )?;
     }
+    let retried: Vec<String> = s
+        .steps
+        .iter()
+        .filter(|p| p.retried)
+        .map(|p| format!("{:?} {:.3}", p.direction, p.omega).to_lowercase())
+        .collect();
+    if !retried.is_empty() {
+        writeln!(
+            out,
+            "failed once and run again at 100× tighter tolerances: {}",
+            retried.join(", ")
+        )?;
+    }
     if s.jumps.is_empty() {
         writeln!(out, "jumps: none (one class throughout each direction)")?;
     } else {
