@@ -1,6 +1,6 @@
 # The set-up of Leine, van Campen & Keultjes (2002), "Stick-slip Whirl Interaction in
 # Drillstring Dynamics", J. Vib. Acoust. 124, 209-220: the parameter values of Appendix C.
-schema_version: 1
+schema_version: 2
 name: leine2002
 description: "Leine, van Campen & Keultjes (2002), Appendix C"
 params:
@@ -21,3 +21,5 @@ params:
   T0: 0.2       # bit friction torque level [N m]
   delta: 0.3    # friction curve decay [s]
 omega: 1.0      # rotary-table speed of the default simulation [rad/s]
+continuation:
+  omega_max: 6.0  # the branches are followed up to this rotary speed [rad/s]

@@ -1,6 +1,6 @@
 # A variant the paper discusses (Section 7.4): with mu_b omega m_f / c < 1 the slipping branch
 # e3 starts at f with a positive slope, as a stable branch, and turns back later.
-schema_version: 1
+schema_version: 2
 name: stable-e3
 description: "Appendix C with c = 3: mu_b omega m_f / c < 1 at f, so e3 starts stable with positive slope (Section 7.4)"
 params:
@@ -21,3 +21,5 @@ params:
   T0: 0.2       # bit friction torque level [N m]
   delta: 0.3    # friction curve decay [s]
 omega: 1.0      # rotary-table speed of the default simulation [rad/s]
+continuation:
+  omega_max: 6.0  # the branches are followed up to this rotary speed [rad/s]

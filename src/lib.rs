@@ -17,3 +17,4 @@ pub mod dynamics;
 pub mod model;
 pub mod plot;
 pub mod session;
+pub mod tui;

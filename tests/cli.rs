@@ -186,13 +186,19 @@ fn help_documents_the_verb() {
 }
 
 #[test]
-fn no_command_runs_the_default_simulation() {
+fn no_command_outside_a_terminal_prints_a_summary_and_exits() {
+    // `output()` gives the binary pipes, not a terminal: the notebook must not open (and
+    // wait for keys), but say what the session is and how to open it.
     let (ok, out, err) = stickwhirl(&[]);
     assert!(ok, "{err}");
     assert!(
-        out.contains("running the default simulation") && out.contains("simulated the Full model"),
+        out.contains("session `leine2002`")
+            && out.contains("stored figures: none")
+            && out.contains("Not a terminal"),
         "{out}"
     );
+    let (ok, _, err) = stickwhirl(&["--session", "no/such/file.yaml"]);
+    assert!(!ok && err.contains("no/such/file.yaml"), "{err}");
 }
 
 #[test]

@@ -10,6 +10,7 @@ mod simulate;
 use crate::session::{self, Session};
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
@@ -19,7 +20,8 @@ pub use simulate::{SimulateArgs, simulate};
 /// stickwhirl — bifurcation analysis of the Stick-slip Whirl Model of drillstring dynamics
 /// (Leine, van Campen & Keultjes, J. Vib. Acoust. 2002).
 ///
-/// Without a command, runs a default simulation of the paper's set-up and says what it did.
+/// Without a command, opens the lab notebook (a terminal UI) on the session; when not run
+/// in a terminal it prints a summary of the session instead.
 #[derive(Debug, Parser)]
 #[command(name = "stickwhirl", version, about, long_about)]
 pub struct Cli {
@@ -58,12 +60,62 @@ pub fn session(path: Option<&Path>) -> anyhow::Result<Session> {
 
 /// Entry point of the binary.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    let Some(command) = cli.command else {
+        return notebook(cli.session);
+    };
     let session = session(cli.session.as_deref())?;
-    match cli.command {
-        Some(Command::Simulate(args)) => simulate(&session, &args),
-        Some(Command::Diagram(args)) => diagram(&session, &args),
-        Some(Command::Analytics(args)) => analytics(&session, &args),
-        Some(Command::Check(args)) => check_command(&session, &args),
-        None => simulate::default_run(&session),
+    match command {
+        Command::Simulate(args) => simulate(&session, &args),
+        Command::Diagram(args) => diagram(&session, &args),
+        Command::Analytics(args) => analytics(&session, &args),
+        Command::Check(args) => check_command(&session, &args),
     }
+}
+
+/// No command: the notebook in a terminal; in a pipe or CI (no terminal on stdin and
+/// stdout), a summary and how to get the notebook, so nothing waits for keys forever. In
+/// the notebook a file that fails to load is reported on screen, not here.
+fn notebook(path: Option<PathBuf>) -> anyhow::Result<()> {
+    use std::io::IsTerminal;
+    let path = path.or_else(|| {
+        let d = PathBuf::from(session::DEFAULT_SESSION);
+        d.exists().then_some(d)
+    });
+    if std::io::stdin().is_terminal() && std::io::stdout().is_terminal() {
+        return crate::tui::run(path);
+    }
+    let session = &session(path.as_deref())?;
+    let mut out = std::io::stdout();
+    let figures: Vec<String> = session.figures.keys().map(|k| k.to_string()).collect();
+    let _ = writeln!(
+        out,
+        "stickwhirl: session `{}` ({}){}",
+        session.name,
+        path.as_deref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| "built in".into()),
+        if session.description.is_empty() {
+            String::new()
+        } else {
+            format!(": {}", session.description)
+        }
+    );
+    let _ = writeln!(
+        out,
+        "  omega = {} rad/s, continuation up to omega_max = {} rad/s; stored figures: {}; {} notes, {} bookmarks",
+        session.omega,
+        session.continuation.omega_max,
+        if figures.is_empty() {
+            "none".to_string()
+        } else {
+            figures.join(", ")
+        },
+        session.notes.len(),
+        session.bookmarks.len()
+    );
+    let _ = writeln!(
+        out,
+        "Not a terminal, so the notebook is not opened. Run `stickwhirl [--session FILE]` in a terminal for the notebook (? shows its keys); `stickwhirl --help` lists the commands (simulate, diagram, analytics, check)."
+    );
+    Ok(())
 }

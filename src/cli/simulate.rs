@@ -178,34 +178,6 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
     dispatch(&session.params, &spec)
 }
 
-/// `cargo run --release` without a command: the full model at the session's ω from a small
-/// lateral imperfection, a summary only.
-pub fn default_run(session: &Session) -> anyhow::Result<()> {
-    say!(
-        "stickwhirl: no command given; running the default simulation of the session `{}`.",
-        session.name
-    );
-    let spec = RunSpec {
-        model: ModelKind::Full,
-        coords: None,
-        policy: Policy::Exact,
-        omega: session.omega,
-        t_end: 200.0,
-        initial: None,
-        options: Options::default(),
-        record: Record::Nothing,
-        csv: None,
-        events: None,
-        svg: None,
-        progress: true,
-    };
-    dispatch(&session.params, &spec)?;
-    say!(
-        "\nTry `stickwhirl simulate --help` for the command line; `stickwhirl --help` lists the commands."
-    );
-    Ok(())
-}
-
 fn check_number(flag: &str, v: f64, ok: impl Fn(f64) -> bool, rule: &str) -> anyhow::Result<()> {
     if !v.is_finite() || !ok(v) {
         bail!("{flag} = {v} is out of range: it must be a finite number {rule}");

@@ -1,20 +1,40 @@
-//! Session files: the YAML record of a piece of work (parameters now; branches, notes and
-//! view state as the notebook grows). Versioned by `schema_version`; read in two phases —
-//! the raw YAML is parsed with line numbers in its errors, then validated into [`Params`] —
-//! so that a bad file says which field on which line is wrong.
+//! Session files: the YAML record of a piece of work — parameters, continuation settings,
+//! the computed figures, the notebook (notes, bookmarks) and where the user was looking.
+//!
+//! Versioned by `schema_version`; read in two phases — the raw YAML is parsed with line
+//! numbers in its errors, then validated ([`Params`], ω, the settings, the figure keys) —
+//! so that a bad file says which field on which line is wrong. Version-1 files (parameters
+//! only) are migrated on reading; other versions are refused, never guessed at.
+//!
+//! Saving is atomic ([`write_atomically`]); [`autosave`] keeps unsaved work in a sibling
+//! file so a crash or a dropped SSH connection loses nothing.
 
+pub mod autosave;
+mod notebook;
+
+pub use notebook::{Bookmark, Note, PointRef, Projection, Settings, ViewState, now_utc};
+
+use crate::diagram::Figure;
 use crate::model::Params;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The schema version this build reads and writes.
-pub const SCHEMA_VERSION: u32 = 1;
+/// The schema version this build writes.
+pub const SCHEMA_VERSION: u32 = 2;
+
+/// Older versions this build reads (and migrates).
+pub const READS_VERSIONS: [u32; 2] = [1, 2];
 
 /// The shipped default session (the paper's set-up), relative to the repository root.
 pub const DEFAULT_SESSION: &str = "sessions/leine2002.yaml";
 
+/// Files larger than this are refused before parsing (a session with every figure of the
+/// paper is a few MB).
+pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+
 /// A session file's contents.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Session {
     pub schema_version: u32,
@@ -27,6 +47,38 @@ pub struct Session {
     pub params: Params,
     /// The rotary-table speed ω [rad/s] a simulation uses unless told otherwise.
     pub omega: f64,
+    /// Continuation settings the notebook exposes.
+    #[serde(default)]
+    pub continuation: Settings,
+    /// Computed figures by number (6–9; Figs. 10–12 are zoom windows of 9, derived).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub figures: BTreeMap<u32, Figure>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<Note>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bookmarks: Vec<Bookmark>,
+    /// Where the user was looking when the session was saved.
+    #[serde(default)]
+    pub view: ViewState,
+}
+
+impl PartialEq for Session {
+    /// Figures hold floating-point data without `PartialEq`; two sessions are equal when
+    /// everything else is and their figures serialise to the same YAML.
+    fn eq(&self, o: &Session) -> bool {
+        let figs = |s: &Session| yaml_serde::to_string(&s.figures).unwrap_or_default();
+        self.schema_version == o.schema_version
+            && self.name == o.name
+            && self.description == o.description
+            && self.params == o.params
+            && self.omega == o.omega
+            && self.continuation == o.continuation
+            && self.notes == o.notes
+            && self.bookmarks == o.bookmarks
+            && self.view == o.view
+            && self.figures.keys().eq(o.figures.keys())
+            && figs(self) == figs(o)
+    }
 }
 
 impl Session {
@@ -38,6 +90,31 @@ impl Session {
             description: "Leine, van Campen & Keultjes (2002), Appendix C".into(),
             params: Params::leine2002(),
             omega: 1.0,
+            continuation: Settings::default(),
+            figures: BTreeMap::new(),
+            notes: Vec::new(),
+            bookmarks: Vec::new(),
+            view: ViewState::default(),
+        }
+    }
+
+    /// The session as YAML text (what [`save`] writes).
+    pub fn to_yaml(&self) -> Result<String, SessionError> {
+        yaml_serde::to_string(self).map_err(|e| SessionError::Invalid {
+            path: PathBuf::new(),
+            line: None,
+            message: format!("cannot serialise the session: {e}"),
+        })
+    }
+
+    /// Figure `number` if it is stored: 6–9 directly, 10–12 as zoom windows of 9.
+    pub fn figure(&self, number: u32) -> Option<Figure> {
+        match number {
+            10..=12 => self
+                .figures
+                .get(&9)
+                .map(|f| crate::diagram::fig9::zoom(f.clone(), number)),
+            n => self.figures.get(&n).cloned(),
         }
     }
 }
@@ -57,60 +134,116 @@ pub enum SessionError {
         message: String,
     },
     #[error(
-        "{path}: schema_version {found} is not supported (this build reads version {SCHEMA_VERSION})"
+        "{path}: schema_version {found} is not supported (this build reads versions 1 and {SCHEMA_VERSION})"
     )]
-    Version { path: PathBuf, found: u32 },
+    Version { path: PathBuf, found: u64 },
 }
 
 /// Just the version field, read before the rest so that a file from another version gets
 /// a version error rather than a confusing field error.
 #[derive(Deserialize)]
 struct VersionOnly {
-    schema_version: Option<u32>,
+    schema_version: Option<u64>,
 }
 
-/// Read a session from YAML text; `path` names the source in errors.
+/// Read a session from YAML text; `path` names the source in errors. A version-1 text is
+/// migrated: it comes back as version 2 with default settings and an empty notebook.
 pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
-    let invalid = |e: yaml_serde::Error| SessionError::Invalid {
+    let invalid_at = |line: Option<usize>, message: String| SessionError::Invalid {
         path: path.to_owned(),
-        line: e.location().map(|l| l.line()),
-        message: e.to_string(),
+        line,
+        message,
     };
+    let invalid = |e: yaml_serde::Error| invalid_at(e.location().map(|l| l.line()), e.to_string());
+    if text.trim().is_empty() {
+        return Err(invalid_at(None, "the file is empty".into()));
+    }
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
     match version.schema_version {
-        Some(SCHEMA_VERSION) => {}
+        Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => {}
         Some(found) => {
             return Err(SessionError::Version {
                 path: path.to_owned(),
                 found,
             });
         }
-        None => {
-            return Err(SessionError::Invalid {
-                path: path.to_owned(),
-                line: None,
-                message: "missing field `schema_version`".into(),
-            });
+        None => return Err(invalid_at(None, "missing field `schema_version`".into())),
+    }
+    let mut session: Session = yaml_serde::from_str(text).map_err(invalid)?;
+    session.schema_version = SCHEMA_VERSION;
+    validate(&session).map_err(|m| invalid_at(None, m))?;
+    Ok(session)
+}
+
+/// The rules serde cannot state: finite numbers in range, figure keys that match.
+fn validate(s: &Session) -> Result<(), String> {
+    if !(s.omega.is_finite() && s.omega >= 0.0) {
+        return Err(format!("omega = {} must be a finite number >= 0", s.omega));
+    }
+    s.continuation.validate()?;
+    for (&n, fig) in &s.figures {
+        if !(6..=9).contains(&n) {
+            return Err(format!(
+                "figures: key {n} is not a stored figure; figures 6 to 9 are stored (10-12 are zooms of 9)"
+            ));
+        }
+        if fig.figure != n {
+            return Err(format!(
+                "figures: the figure under key {n} says it is figure {}",
+                fig.figure
+            ));
+        }
+        if let Some(bad) = fig
+            .branches
+            .iter()
+            .flat_map(|b| b.points.iter().map(move |p| (b, p)))
+            .find(|(_, p)| !p.omega.is_finite())
+        {
+            return Err(format!(
+                "figures: figure {n}, branch {}: omega = {} is not a finite number",
+                bad.0.label, bad.1.omega
+            ));
         }
     }
-    let session: Session = yaml_serde::from_str(text).map_err(invalid)?;
-    if !(session.omega.is_finite() && session.omega >= 0.0) {
-        return Err(SessionError::Invalid {
-            path: path.to_owned(),
-            line: None,
-            message: format!("omega = {} must be a finite number >= 0", session.omega),
-        });
+    s.view.validate()?;
+    for n in &s.notes {
+        n.validate()?;
     }
-    Ok(session)
+    Ok(())
 }
 
 /// Read a session file.
 pub fn load(path: &Path) -> Result<Session, SessionError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SessionError::Io {
+    let io = |source| SessionError::Io {
         path: path.to_owned(),
         source,
+    };
+    let len = std::fs::metadata(path).map_err(io)?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(SessionError::Invalid {
+            path: path.to_owned(),
+            line: None,
+            message: format!(
+                "the file is {len} bytes; sessions larger than {MAX_FILE_BYTES} bytes are refused"
+            ),
+        });
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    let text = String::from_utf8(bytes).map_err(|e| SessionError::Invalid {
+        path: path.to_owned(),
+        line: None,
+        message: format!("the file is not UTF-8 text: {e}"),
     })?;
     parse(&text, path)
+}
+
+/// Write the session to `path` atomically.
+pub fn save(session: &Session, path: &Path) -> Result<(), SessionError> {
+    let text = session.to_yaml()?;
+    write_atomically(path, text.as_bytes()).map_err(|source| SessionError::Io {
+        path: path.to_owned(),
+        source,
+    })
 }
 
 /// Write a file atomically: a temporary sibling is written and synced, then renamed over

@@ -1,0 +1,221 @@
+//! Messages and keys. A key press becomes an [`Action`] through one table ([`KEYS`]),
+//! which also writes the help screen, so the help can never list a key that does nothing.
+//! Everything else that changes the state — a finished computation, a loaded file, a
+//! clock tick — is a [`Msg`] too, so `update` is the only place the state changes.
+
+use super::simulate::SimTrace;
+use crate::diagram::Figure;
+use crate::session::Session;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use std::path::PathBuf;
+
+/// A command the user gives in the diagram.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    Quit,
+    Help,
+    Left,
+    Right,
+    /// Ten points along the branch.
+    LeftFast,
+    RightFast,
+    PrevBranch,
+    NextBranch,
+    NextBifurcation,
+    PrevBifurcation,
+    ZoomIn,
+    ZoomOut,
+    PanLeft,
+    PanRight,
+    PanUp,
+    PanDown,
+    ResetView,
+    /// Show figure n (6–12).
+    Figure(u32),
+    Projection,
+    Recompute,
+    /// Esc: cancel the computation, close the simulation.
+    Cancel,
+    AddNote,
+    Bookmark,
+    Notebook,
+    Save,
+    SaveAs,
+    Open,
+    Export,
+    ExportAll,
+    Params,
+    Simulate,
+}
+
+impl Action {
+    /// What the action does, for the help screen.
+    pub fn description(self) -> String {
+        match self {
+            Action::Quit => "quit (asks if unsaved)".into(),
+            Action::Help => "this help".into(),
+            Action::Left => "previous point of the branch".into(),
+            Action::Right => "next point of the branch".into(),
+            Action::LeftFast => "ten points back".into(),
+            Action::RightFast => "ten points on".into(),
+            Action::PrevBranch => "previous branch (nearest ω)".into(),
+            Action::NextBranch => "next branch (nearest ω)".into(),
+            Action::NextBifurcation => "next bifurcation (in ω)".into(),
+            Action::PrevBifurcation => "previous bifurcation".into(),
+            Action::ZoomIn => "zoom in about the cursor".into(),
+            Action::ZoomOut => "zoom out".into(),
+            Action::PanLeft => "pan left".into(),
+            Action::PanRight => "pan right".into(),
+            Action::PanUp => "pan up".into(),
+            Action::PanDown => "pan down".into(),
+            Action::ResetView => "reset zoom and pan".into(),
+            Action::Figure(n) if n >= 10 => "Figs. 10–12 (zooms of Fig. 9)".into(),
+            Action::Figure(n) => format!("show Fig. {n}"),
+            Action::Projection => "projection: r, w_min, T, φ".into(),
+            Action::Recompute => "recompute figure (background)".into(),
+            Action::Cancel => "cancel computation / close sim".into(),
+            Action::AddNote => "add a note (at the cursor)".into(),
+            Action::Bookmark => "bookmark the cursor point".into(),
+            Action::Notebook => "notes & bookmarks, Enter jumps".into(),
+            Action::Save => "save the session".into(),
+            Action::SaveAs => "save the session as…".into(),
+            Action::Open => "open a session file".into(),
+            Action::Export => "export the view as SVG".into(),
+            Action::ExportAll => "export all figures as SVG".into(),
+            Action::Params => "edit parameters, recompute".into(),
+            Action::Simulate => "simulate from the cursor point".into(),
+        }
+    }
+}
+
+/// The keys of the diagram, as shown in the help, and their actions.
+pub const KEYS: &[(&str, Action)] = &[
+    ("?", Action::Help),
+    ("q", Action::Quit),
+    ("← h", Action::Left),
+    ("→ l", Action::Right),
+    ("PgUp", Action::LeftFast),
+    ("PgDn", Action::RightFast),
+    ("[ ↑ k", Action::PrevBranch),
+    ("] ↓ j", Action::NextBranch),
+    ("n", Action::NextBifurcation),
+    ("N", Action::PrevBifurcation),
+    ("+ =", Action::ZoomIn),
+    ("-", Action::ZoomOut),
+    ("S-← H", Action::PanLeft),
+    ("S-→ L", Action::PanRight),
+    ("S-↑ K", Action::PanUp),
+    ("S-↓ J", Action::PanDown),
+    ("0", Action::ResetView),
+    ("1", Action::Figure(6)),
+    ("2", Action::Figure(7)),
+    ("3", Action::Figure(8)),
+    ("4", Action::Figure(9)),
+    ("5 6 7", Action::Figure(10)),
+    ("v", Action::Projection),
+    ("r", Action::Recompute),
+    ("Esc", Action::Cancel),
+    ("a", Action::AddNote),
+    ("b", Action::Bookmark),
+    ("Tab", Action::Notebook),
+    ("s", Action::Save),
+    ("w", Action::SaveAs),
+    ("o", Action::Open),
+    ("e", Action::Export),
+    ("E", Action::ExportAll),
+    ("p", Action::Params),
+    ("t", Action::Simulate),
+];
+
+/// The action of a key in the diagram.
+pub fn action_for(key: KeyEvent) -> Option<Action> {
+    let shift = key.modifiers.contains(KeyModifiers::SHIFT);
+    if key.modifiers.contains(KeyModifiers::CONTROL) {
+        return matches!(key.code, KeyCode::Char('c')).then_some(Action::Quit);
+    }
+    Some(match key.code {
+        KeyCode::Left if shift => Action::PanLeft,
+        KeyCode::Right if shift => Action::PanRight,
+        KeyCode::Up if shift => Action::PanUp,
+        KeyCode::Down if shift => Action::PanDown,
+        KeyCode::Left => Action::Left,
+        KeyCode::Right => Action::Right,
+        KeyCode::Up => Action::PrevBranch,
+        KeyCode::Down => Action::NextBranch,
+        KeyCode::PageUp => Action::LeftFast,
+        KeyCode::PageDown => Action::RightFast,
+        KeyCode::Esc => Action::Cancel,
+        KeyCode::Tab => Action::Notebook,
+        KeyCode::Char(c) => match c {
+            '?' => Action::Help,
+            'q' => Action::Quit,
+            'h' => Action::Left,
+            'l' => Action::Right,
+            'k' | '[' => Action::PrevBranch,
+            'j' | ']' => Action::NextBranch,
+            'H' => Action::PanLeft,
+            'L' => Action::PanRight,
+            'K' => Action::PanUp,
+            'J' => Action::PanDown,
+            'n' => Action::NextBifurcation,
+            'N' => Action::PrevBifurcation,
+            '+' | '=' => Action::ZoomIn,
+            '-' | '_' => Action::ZoomOut,
+            '0' => Action::ResetView,
+            '1'..='7' => Action::Figure(5 + c as u32 - '0' as u32),
+            'v' => Action::Projection,
+            'r' => Action::Recompute,
+            'a' => Action::AddNote,
+            'b' => Action::Bookmark,
+            's' => Action::Save,
+            'w' => Action::SaveAs,
+            'o' => Action::Open,
+            'e' => Action::Export,
+            'E' => Action::ExportAll,
+            'p' => Action::Params,
+            't' => Action::Simulate,
+            _ => return None,
+        },
+        _ => return None,
+    })
+}
+
+/// Everything that changes the state.
+#[derive(Debug)]
+pub enum Msg {
+    Key(KeyEvent),
+    /// The worker started a computation.
+    Started(super::app::Job),
+    /// The worker's progress count of continuation points.
+    Progress(usize),
+    /// A computation finished (or failed, or was cancelled).
+    Computed {
+        figure: u32,
+        result: Result<Figure, String>,
+        points: usize,
+        seconds: f64,
+    },
+    Simulated(Result<SimTrace, String>),
+    Saved(Result<PathBuf, String>),
+    Opened {
+        path: PathBuf,
+        result: Result<Session, String>,
+        newer_autosave: Option<PathBuf>,
+    },
+    Recovered(Result<Session, String>),
+    Exported(Result<String, String>),
+    Autosaved(Result<PathBuf, String>),
+}
+
+/// What `update` asks the runtime to do (input/output and threads).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Effect {
+    Save(PathBuf),
+    Open(PathBuf),
+    Recover(PathBuf),
+    ExportView(PathBuf),
+    ExportAll(PathBuf),
+    Compute(u32),
+    CancelJob,
+    Simulate,
+}

@@ -1,0 +1,303 @@
+//! The notebook's state: one plain struct that the pure `update` changes and the pure
+//! `view` draws. Nothing here does input/output; opening a file is done by the runtime,
+//! which hands the result to [`App::with_session`] or [`App::with_load_error`].
+
+use super::projection::project;
+use super::simulate::SimTrace;
+use super::theme::Theme;
+use crate::diagram::Figure;
+use crate::model::Params;
+use crate::session::{PointRef, Projection, Session};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// What the keyboard is talking to.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Mode {
+    Normal,
+    Help,
+    /// A one-line text prompt (note text, a path).
+    Prompt(Prompt),
+    Params(ParamEditor),
+    /// `q` with unsaved changes.
+    ConfirmQuit,
+    /// An autosave newer than the file was found on open.
+    Recover(PathBuf),
+    /// The notes and bookmarks list has the keys; the index is the selection.
+    Notebook(usize),
+    /// A message the user must acknowledge (a load error: file, line, reason).
+    Message(String),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PromptKind {
+    Note,
+    SaveAs,
+    Open,
+    Export,
+    ExportAll,
+}
+
+impl PromptKind {
+    pub fn title(self) -> &'static str {
+        match self {
+            PromptKind::Note => "note (Enter adds, Esc cancels)",
+            PromptKind::SaveAs => "save session as",
+            PromptKind::Open => "open session file",
+            PromptKind::Export => "export the current view as SVG to",
+            PromptKind::ExportAll => "export every figure as SVG into folder",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prompt {
+    pub kind: PromptKind,
+    pub input: String,
+}
+
+/// The parameter editor: the fields of Appendix C and ω_max, each validated as typed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamEditor {
+    /// The parameters being edited (every accepted field already applied).
+    pub params: Params,
+    pub omega_max: f64,
+    pub selected: usize,
+    /// The text of the selected field.
+    pub input: String,
+    /// Why the input is refused, if it is.
+    pub error: Option<String>,
+}
+
+/// The field names the editor lists: the parameters, then the continuation's ω_max.
+pub fn editor_fields() -> Vec<&'static str> {
+    let mut v: Vec<&'static str> = Params::leine2002()
+        .values()
+        .fields()
+        .iter()
+        .map(|f| f.0)
+        .collect();
+    v.push(OMEGA_MAX);
+    v
+}
+
+pub const OMEGA_MAX: &str = "omega_max";
+
+impl ParamEditor {
+    pub fn new(params: Params, omega_max: f64) -> ParamEditor {
+        let mut e = ParamEditor {
+            params,
+            omega_max,
+            selected: 0,
+            input: String::new(),
+            error: None,
+        };
+        e.input = e.value_text(0);
+        e
+    }
+
+    pub fn value(&self, i: usize) -> f64 {
+        let fields = self.params.values().fields();
+        fields.get(i).map(|f| f.1).unwrap_or(self.omega_max)
+    }
+
+    pub fn value_text(&self, i: usize) -> String {
+        format!("{}", self.value(i))
+    }
+}
+
+/// The point under the cursor: indices into the displayed (projected) figure, and the
+/// bifurcation when the cursor was put there by `n`/`N`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Cursor {
+    pub branch: usize,
+    pub point: usize,
+    pub bifurcation: Option<usize>,
+}
+
+/// A computation in the worker thread, as the view sees it.
+#[derive(Clone, Debug)]
+pub struct Job {
+    pub what: String,
+    pub figure: u32,
+    pub points: usize,
+    /// Continuation points expected (from the last run, else a typical count).
+    pub expected: usize,
+    pub started: Instant,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    Info,
+    Error,
+}
+
+/// The whole state.
+pub struct App {
+    pub session: Session,
+    /// Where `s` saves; none after a failed open (the file that failed is never written).
+    pub path: Option<PathBuf>,
+    /// Files that failed to load in this run: never written by a save.
+    pub refused: Vec<PathBuf>,
+    /// Unsaved user work (notes, bookmarks, parameters); computed figures do not count.
+    pub dirty: bool,
+    /// Bumped on every change of the session, so the autosave knows what it has written.
+    pub revision: u64,
+    /// The figure shown (6–12) and what its vertical axis shows.
+    pub figure: u32,
+    pub projection: Projection,
+    /// The displayed figure (the stored one, projected); none while it is being computed.
+    pub shown: Option<Figure>,
+    /// The window [ω0, ω1, y0, y1] zoomed to; none: the whole figure.
+    pub zoom: Option<[f64; 4]>,
+    pub cursor: Option<Cursor>,
+    pub mode: Mode,
+    pub status: (Level, String),
+    pub job: Option<Job>,
+    /// The last simulation from the cursor, shown in the side pane until dismissed.
+    pub simulation: Option<SimTrace>,
+    pub show_simulation: bool,
+    pub theme: Theme,
+    pub quit: bool,
+    /// Continuation points of the last completed run of each figure (for the gauge).
+    pub last_points: std::collections::BTreeMap<u32, usize>,
+}
+
+impl App {
+    /// The notebook on a loaded session.
+    pub fn with_session(session: Session, path: Option<PathBuf>, theme: Theme) -> App {
+        let mut app = App {
+            figure: session.view.figure,
+            projection: session.view.projection,
+            zoom: session.view.zoom,
+            session,
+            path,
+            refused: Vec::new(),
+            dirty: false,
+            revision: 0,
+            shown: None,
+            cursor: None,
+            mode: Mode::Normal,
+            status: (Level::Info, "? shows every key".into()),
+            job: None,
+            simulation: None,
+            show_simulation: false,
+            theme,
+            quit: false,
+            last_points: Default::default(),
+        };
+        app.refresh_figure();
+        if let Some(c) = app.session.view.cursor.clone() {
+            app.place_cursor(&c);
+        }
+        app
+    }
+
+    /// The notebook after the file at `path` failed to load: the paper's set-up, no path
+    /// to save to, and the error on screen.
+    pub fn with_load_error(path: PathBuf, message: String, theme: Theme) -> App {
+        let mut app = App::with_session(Session::leine2002(), None, theme);
+        app.refused.push(path);
+        app.mode = Mode::Message(format!(
+            "{message}\n\nThe file is left as it is. The paper's set-up is open instead; \
+             s asks where to save it."
+        ));
+        app.status = (Level::Error, message);
+        app
+    }
+
+    pub fn info(&mut self, s: impl Into<String>) {
+        self.status = (Level::Info, s.into());
+    }
+
+    pub fn error(&mut self, s: impl Into<String>) {
+        self.status = (Level::Error, s.into());
+    }
+
+    /// Record a change of the session (notes, parameters, …).
+    pub fn touch(&mut self) {
+        self.dirty = true;
+        self.revision += 1;
+    }
+
+    /// The stored figure number that figure `n` is drawn from (10–12 are zooms of 9).
+    pub fn base_figure(n: u32) -> u32 {
+        if n >= 10 { 9 } else { n }
+    }
+
+    /// Re-derive the displayed figure from the session after the figure, the projection or
+    /// the stored figures changed; the cursor is kept on its point where it can be.
+    pub fn refresh_figure(&mut self) {
+        let keep = self.cursor_ref();
+        self.shown = self
+            .session
+            .figure(self.figure)
+            .map(|f| project(&f, self.projection));
+        self.cursor = None;
+        match keep {
+            Some(r) if self.place_cursor(&r) => {}
+            _ => self.cursor_home(),
+        }
+    }
+
+    /// Put the cursor on the first point of the first branch.
+    pub fn cursor_home(&mut self) {
+        self.cursor = self
+            .shown
+            .as_ref()
+            .and_then(|f| f.branches.iter().position(|b| !b.points.is_empty()))
+            .map(|branch| Cursor {
+                branch,
+                point: 0,
+                bifurcation: None,
+            });
+    }
+
+    /// The cursor as a reference that survives recomputation and saving.
+    pub fn cursor_ref(&self) -> Option<PointRef> {
+        let (fig, c) = (self.shown.as_ref()?, self.cursor?);
+        let b = fig.branches.get(c.branch)?;
+        let p = b.points.get(c.point)?;
+        Some(PointRef {
+            figure: self.figure,
+            branch: b.label.clone(),
+            index: c.point,
+            omega: p.omega,
+        })
+    }
+
+    /// Move the cursor to a referenced point of the displayed figure: the branch by label,
+    /// the point by index if it still has that ω, else the point nearest in ω.
+    pub fn place_cursor(&mut self, r: &PointRef) -> bool {
+        let Some(fig) = self.shown.as_ref() else {
+            return false;
+        };
+        let Some(branch) = fig.branches.iter().position(|b| b.label == r.branch) else {
+            return false;
+        };
+        let pts = &fig.branches[branch].points;
+        let point = match pts.get(r.index) {
+            Some(p) if (p.omega - r.omega).abs() <= 1e-12 * r.omega.abs().max(1.0) => r.index,
+            _ => match super::navigate::nearest_in_omega(pts, r.omega) {
+                Some(i) => i,
+                None => return false,
+            },
+        };
+        self.cursor = Some(Cursor {
+            branch,
+            point,
+            bifurcation: None,
+        });
+        true
+    }
+
+    /// The session as it is to be saved: the view state written into it.
+    pub fn session_to_save(&self) -> Session {
+        let mut s = self.session.clone();
+        s.view.figure = self.figure;
+        s.view.projection = self.projection;
+        s.view.zoom = self.zoom;
+        s.view.cursor = self.cursor_ref();
+        s
+    }
+}

@@ -1,0 +1,224 @@
+//! The runtime side of the Elm loop: performs the [`Effect`]s that `update` asks for —
+//! file input/output and the worker — and turns their outcomes into messages. Also the
+//! start-up: opening the session named on the command line, or showing why it could not.
+
+use super::action::{Effect, Msg};
+use super::app::{App, Job, Mode};
+use super::simulate::SimRequest;
+use super::theme::Theme;
+use super::update::update;
+use super::worker::Worker;
+use crate::session::{self, autosave};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The notebook on `path` (none: the built-in paper set-up), and what it asks for first
+/// (the missing figure). An autosave newer than the file is offered for recovery.
+pub fn startup(path: Option<PathBuf>, theme: Theme) -> (App, Vec<Effect>) {
+    let mut app = match path {
+        None => App::with_session(session::Session::leine2002(), None, theme),
+        Some(p) => match session::load(&p) {
+            Ok(s) => {
+                let newer = newer_autosave(&p);
+                let mut app = App::with_session(s, Some(p), theme);
+                if let Some(a) = newer {
+                    app.mode = Mode::Recover(a);
+                }
+                app
+            }
+            Err(e) => App::with_load_error(p, e.to_string(), theme),
+        },
+    };
+    let effects = super::update::missing_figure(&mut app);
+    (app, effects)
+}
+
+fn newer_autosave(p: &Path) -> Option<PathBuf> {
+    if autosave::is_autosave(p) {
+        None
+    } else {
+        autosave::newer(p)
+    }
+}
+
+/// Apply a message and everything that follows from it.
+pub fn dispatch(app: &mut App, worker: &mut Worker, msg: Msg) {
+    let mut queue = VecDeque::from([msg]);
+    while let Some(m) = queue.pop_front() {
+        for e in update(app, m) {
+            queue.extend(perform(app, worker, e));
+        }
+    }
+}
+
+/// Perform one effect.
+pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
+    match e {
+        Effect::Save(path) => Some(Msg::Saved(save(app, &path))),
+        Effect::Open(path) => {
+            let result = session::load(&path).map_err(|e| e.to_string());
+            let newer_autosave = result.as_ref().ok().and_then(|_| newer_autosave(&path));
+            Some(Msg::Opened {
+                path,
+                result,
+                newer_autosave,
+            })
+        }
+        Effect::Recover(auto) => Some(Msg::Recovered(
+            session::load(&auto).map_err(|e| e.to_string()),
+        )),
+        Effect::ExportView(path) => Some(Msg::Exported(export_view(app, &path))),
+        Effect::ExportAll(dir) => Some(Msg::Exported(export_all(app, &dir))),
+        Effect::Compute(figure) => {
+            worker.compute(
+                figure,
+                app.session.params,
+                app.session.continuation.omega_max,
+            );
+            Some(Msg::Started(Job {
+                what: format!("computing Fig. {figure}"),
+                figure,
+                points: 0,
+                expected: app
+                    .last_points
+                    .get(&figure)
+                    .copied()
+                    .unwrap_or(typical_points(figure)),
+                started: Instant::now(),
+            }))
+        }
+        Effect::CancelJob => {
+            worker.cancel();
+            None
+        }
+        Effect::Simulate => {
+            let req = sim_request(app)?;
+            let what = format!(
+                "simulating from {} at ω = {:.4}",
+                req.branch, req.point.omega
+            );
+            worker.simulate(req);
+            Some(Msg::Started(Job {
+                what,
+                figure: app.figure,
+                points: 0,
+                expected: 0,
+                started: Instant::now(),
+            }))
+        }
+    }
+}
+
+/// Continuation points a figure takes with the default settings (for the gauge before
+/// the first run; measured with the paper's set-up).
+fn typical_points(figure: u32) -> usize {
+    match figure {
+        6 => 400,
+        7 => 1500,
+        8 => 800,
+        _ => 6000,
+    }
+}
+
+fn sim_request(app: &App) -> Option<SimRequest> {
+    let (fig, c) = (app.shown.as_ref()?, app.cursor?);
+    let b = fig.branches.get(c.branch)?;
+    // The projected figure keeps the state; the original point is the one simulated.
+    let original = app.session.figure(app.figure)?;
+    let point = original
+        .branches
+        .iter()
+        .find(|o| o.label == b.label)
+        .and_then(|o| o.points.get(c.point))
+        .cloned()?;
+    Some(SimRequest {
+        figure: app.figure,
+        params: app.session.params,
+        point,
+        kind: b.kind,
+        branch: b.label.clone(),
+    })
+}
+
+fn save(app: &App, path: &Path) -> Result<PathBuf, String> {
+    session::save(&app.session_to_save(), path).map_err(|e| e.to_string())?;
+    autosave::remove(path);
+    if let Some(old) = &app.path {
+        autosave::remove(old);
+    }
+    Ok(path.to_owned())
+}
+
+/// The shipped sessions (`sessions/*.yaml` of this source tree) are templates: a save asks
+/// for a new name, so they stay small and hand-readable.
+pub fn is_shipped(path: &Path) -> bool {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions");
+    let (Ok(p), Ok(d)) = (path.canonicalize(), dir.canonicalize()) else {
+        return false;
+    };
+    p.parent() == Some(d.as_path()) && !autosave::is_autosave(&p)
+}
+
+/// The view as SVG: the figure in its projection, in the window shown.
+fn export_view(app: &App, path: &Path) -> Result<String, String> {
+    let Some(shown) = app.shown.as_ref() else {
+        return Err(format!(
+            "Fig. {} is not computed yet; r computes it",
+            app.figure
+        ));
+    };
+    let mut fig = shown.clone();
+    if app.zoom.is_some() || app.projection != session::Projection::Figure {
+        fig.window = Some(super::update::window(app));
+    }
+    create_parent(path)?;
+    crate::plot::figure_svg(&fig, path).map_err(|e| e.to_string())?;
+    Ok(format!("wrote {}", path.display()))
+}
+
+fn create_parent(path: &Path) -> Result<(), String> {
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(d) => std::fs::create_dir_all(d)
+            .map_err(|e| format!("cannot create folder {}: {e}", d.display())),
+        None => Ok(()),
+    }
+}
+
+/// Every stored figure (and the zooms 10–12 when 9 is stored) as `figN.svg` in `dir`, each
+/// the same drawing as `stickwhirl diagram --figure N --svg`.
+fn export_all(app: &App, dir: &Path) -> Result<String, String> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("cannot create folder {}: {e}", dir.display()))?;
+    let (mut wrote, mut missing) = (Vec::new(), Vec::new());
+    for n in 6..=12 {
+        match app.session.figure(n) {
+            Some(f) => {
+                crate::plot::figure_svg(&f, &dir.join(format!("fig{n}.svg")))
+                    .map_err(|e| e.to_string())?;
+                wrote.push(n.to_string());
+            }
+            None => missing.push(n.to_string()),
+        }
+    }
+    if wrote.is_empty() {
+        return Err("no figure is computed yet; r computes the one shown".into());
+    }
+    let mut s = format!("wrote Figs. {} into {}", wrote.join(", "), dir.display());
+    if !missing.is_empty() {
+        s += &format!(" (not computed: {})", missing.join(", "));
+    }
+    Ok(s)
+}
+
+/// Write the autosave if the session changed since the last one.
+pub fn autosave_if_due(app: &App, written: &mut u64) -> Option<Msg> {
+    if !app.dirty || app.revision == *written {
+        return None;
+    }
+    let path = app.path.as_ref()?;
+    *written = app.revision;
+    Some(Msg::Autosaved(
+        autosave::write(&app.session_to_save(), path).map_err(|e| e.to_string()),
+    ))
+}

@@ -1,0 +1,74 @@
+//! The terminal: set up (alternate screen, raw mode, a panic hook that restores the
+//! terminal — all by `ratatui::try_init`), the event loop, and restoring on every exit.
+//!
+//! The loop draws one frame, then waits up to 100 ms for a key; whatever queued up
+//! meanwhile (keys, worker messages, progress) is applied before the next frame, so a
+//! burst of messages costs one redraw.
+
+use super::action::Msg;
+use super::app::App;
+use super::effects::{autosave_if_due, dispatch, perform};
+use super::worker::Worker;
+use ratatui::crossterm::event::{self, Event};
+use std::time::{Duration, Instant};
+
+/// How long unsaved changes wait before they are autosaved.
+const AUTOSAVE_AFTER: Duration = Duration::from_secs(2);
+
+/// Run the notebook until the user quits.
+pub fn run(mut app: App, first: Vec<super::action::Effect>) -> anyhow::Result<()> {
+    let mut terminal = ratatui::try_init()?;
+    let result = event_loop(&mut terminal, &mut app, first);
+    ratatui::restore();
+    result
+}
+
+fn event_loop(
+    terminal: &mut ratatui::DefaultTerminal,
+    app: &mut App,
+    first: Vec<super::action::Effect>,
+) -> anyhow::Result<()> {
+    let mut worker = Worker::new();
+    let mut autosaved = 0u64;
+    let mut changed_at: Option<Instant> = None;
+    let mut last_revision = app.revision;
+    terminal.draw(|f| super::view::draw(f, app))?;
+    for e in first {
+        if let Some(m) = perform(app, &mut worker, e) {
+            dispatch(app, &mut worker, m);
+        }
+    }
+    loop {
+        terminal.draw(|f| super::view::draw(f, app))?;
+        if app.quit {
+            worker.cancel();
+            return Ok(());
+        }
+        if event::poll(Duration::from_millis(100))? {
+            loop {
+                if let Event::Key(k) = event::read()? {
+                    dispatch(app, &mut worker, Msg::Key(k));
+                }
+                if app.quit || !event::poll(Duration::ZERO)? {
+                    break;
+                }
+            }
+        }
+        for m in worker.drain() {
+            dispatch(app, &mut worker, m);
+        }
+        if let Some(n) = worker.progress() {
+            dispatch(app, &mut worker, Msg::Progress(n));
+        }
+        if app.revision != last_revision {
+            last_revision = app.revision;
+            changed_at = Some(Instant::now());
+        }
+        if changed_at.is_some_and(|t| t.elapsed() >= AUTOSAVE_AFTER) {
+            changed_at = None;
+            if let Some(m) = autosave_if_due(app, &mut autosaved) {
+                dispatch(app, &mut worker, m);
+            }
+        }
+    }
+}

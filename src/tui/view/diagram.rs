@@ -1,0 +1,138 @@
+//! The diagram pane: the figure in its projection, in the window shown, with tick values
+//! on both axes, branch labels, bifurcation markers (◆ discontinuous, ● smooth) labelled as
+//! in the paper, and the cursor.
+
+use super::num;
+use super::shapes::BranchLine;
+use crate::tui::app::App;
+use crate::tui::navigate::y_of;
+use crate::tui::update::window;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::canvas::Canvas;
+use ratatui::widgets::{Block, Paragraph, Wrap};
+
+/// Width of the y tick labels.
+const GUTTER: u16 = 8;
+
+pub fn render(frame: &mut Frame, area: Rect, app: &App) {
+    let th = app.theme;
+    let Some(fig) = app.shown.as_ref() else {
+        let what = match &app.job {
+            Some(j) => format!("{}… the gauge below shows progress; Esc cancels.", j.what),
+            None => format!("Fig. {} is not computed: r computes it.", app.figure),
+        };
+        let block =
+            Block::bordered().title(Span::styled(format!(" Fig. {} ", app.figure), th.title()));
+        frame.render_widget(
+            Paragraph::new(what).wrap(Wrap { trim: true }).block(block),
+            area,
+        );
+        return;
+    };
+    let title = format!(" Fig. {} — {} ", fig.figure, fig.title);
+    let block = Block::bordered()
+        .title(Span::styled(title, th.title()))
+        .title_bottom(Line::from(format!(" {} ↑  ω → ", fig.y_label)).right_aligned());
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    if fig.branches.is_empty() {
+        frame.render_widget(
+            Paragraph::new(
+                "No solution of this figure has this measure; v changes the projection.",
+            )
+            .wrap(Wrap { trim: true }),
+            inner,
+        );
+        return;
+    }
+    let [plot_row, x_ticks] =
+        Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
+    let [y_ticks, plot] =
+        Layout::horizontal([Constraint::Length(GUTTER), Constraint::Min(1)]).areas(plot_row);
+    let w = window(app);
+    ticks(frame, y_ticks, x_ticks, plot, w);
+    let cursor = app.cursor.and_then(|c| {
+        let p = fig.branches.get(c.branch)?.points.get(c.point)?;
+        Some((p.omega, y_of(fig, p)))
+    });
+    let canvas = Canvas::default()
+        .marker(Marker::Braille)
+        .x_bounds([w[0], w[1]])
+        .y_bounds([w[2], w[3]])
+        .paint(|ctx| {
+            for (k, b) in fig.branches.iter().enumerate() {
+                ctx.draw(&BranchLine {
+                    branch: b,
+                    axis: fig.y_axis,
+                    color: th.branch(k),
+                });
+            }
+            ctx.layer();
+            let inside = |x: f64, y: f64| x >= w[0] && x <= w[1] && y >= w[2] && y <= w[3];
+            for (k, b) in fig.branches.iter().enumerate() {
+                let visible: Vec<_> = b
+                    .points
+                    .iter()
+                    .filter(|p| inside(p.omega, y_of(fig, p)))
+                    .collect();
+                if let Some(mid) = visible.get(visible.len() / 2) {
+                    ctx.print(
+                        mid.omega,
+                        y_of(fig, mid),
+                        Span::styled(b.label.clone(), th.fg(th.branch(k))),
+                    );
+                }
+            }
+            for bif in fig.bifurcations.iter().filter(|b| inside(b.omega, b.y)) {
+                let mark = if bif.discontinuous { "◆" } else { "●" };
+                ctx.print(bif.omega, bif.y, Span::raw(format!("{mark}{}", bif.label)));
+            }
+            if let Some((x, y)) = cursor.filter(|&(x, y)| inside(x, y)) {
+                ctx.print(x, y, Span::styled("✚", th.highlight()));
+            }
+        });
+    frame.render_widget(canvas, plot);
+}
+
+/// Tick values: three on the y axis, three on ω.
+fn ticks(frame: &mut Frame, y_area: Rect, x_area: Rect, plot: Rect, w: [f64; 4]) {
+    let h = y_area.height;
+    let buf = frame.buffer_mut();
+    if h >= 1 {
+        let rows = [(0, w[3]), (h / 2, 0.5 * (w[2] + w[3])), (h - 1, w[2])];
+        for (row, v) in rows {
+            let s = format!("{:>width$}", short(v), width = (GUTTER - 1) as usize);
+            buf.set_string(
+                y_area.x,
+                y_area.y + row,
+                s,
+                ratatui::style::Style::default(),
+            );
+        }
+    }
+    let (left, mid, right) = (short(w[0]), short(0.5 * (w[0] + w[1])), short(w[1]));
+    let y = x_area.y;
+    buf.set_string(plot.x, y, &left, ratatui::style::Style::default());
+    let mx = plot.x + plot.width / 2;
+    buf.set_string(
+        mx.saturating_sub(mid.len() as u16 / 2),
+        y,
+        &mid,
+        ratatui::style::Style::default(),
+    );
+    let rx = (plot.x + plot.width).saturating_sub(right.len() as u16);
+    buf.set_string(rx, y, &right, ratatui::style::Style::default());
+}
+
+/// A tick value in at most 7 characters.
+fn short(v: f64) -> String {
+    let s = format!("{v:.3}");
+    if s.len() <= 7 {
+        s
+    } else {
+        num(v).chars().take(7).collect()
+    }
+}

@@ -1,0 +1,113 @@
+//! The pure view: `draw(frame, &app)` lays out the panes and each pane is a function of
+//! the state. At 80×24 the diagram takes the left and the inspector 34 columns on the
+//! right; wider terminals give the inspector 38 % of the width.
+
+mod diagram;
+mod inspector;
+mod popup;
+mod shapes;
+mod sim;
+mod status;
+
+use super::app::{App, Mode};
+use crate::diagram::BifurcationType;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+
+/// Draw one frame.
+pub fn draw(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    let [title, main, status_row, hints] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(3),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    status::title(frame, title, app);
+    let side_width = if area.width >= 110 {
+        area.width * 38 / 100
+    } else {
+        34.min(area.width / 2)
+    };
+    let [left, right] =
+        Layout::horizontal([Constraint::Min(20), Constraint::Length(side_width)]).areas(main);
+    diagram::render(frame, left, app);
+    if app.show_simulation
+        && let Some(tr) = &app.simulation
+    {
+        sim::render(frame, right, app, tr);
+    } else {
+        inspector::render(frame, right, app);
+    }
+    status::status(frame, status_row, app);
+    status::hints(frame, hints, app);
+    match &app.mode {
+        Mode::Normal => {}
+        Mode::Help => popup::help(frame, area, app),
+        Mode::Prompt(p) => popup::prompt(frame, area, app, p),
+        Mode::Params(e) => popup::params(frame, area, app, e),
+        Mode::ConfirmQuit => popup::message(
+            frame,
+            area,
+            app,
+            "unsaved changes",
+            "The session has unsaved changes.\n\ns  save and quit\ny  quit without saving (they stay in the autosave)\nn  stay",
+        ),
+        Mode::Recover(p) => popup::message(
+            frame,
+            area,
+            app,
+            "autosave found",
+            &format!(
+                "An autosave newer than the session file exists:\n{}\n\ny  recover it (then s saves it)\nn  keep the file as it is",
+                p.display()
+            ),
+        ),
+        Mode::Message(m) => {
+            popup::message(frame, area, app, "error", &format!("{m}\n\nEnter closes"))
+        }
+        Mode::Notebook(sel) => popup::notebook(frame, area, app, *sel),
+    }
+}
+
+/// The paper's name of a bifurcation type.
+pub fn kind_name(k: BifurcationType) -> &'static str {
+    match k {
+        BifurcationType::Pitchfork => "pitchfork",
+        BifurcationType::Hopf => "Hopf",
+        BifurcationType::Fold => "fold",
+        BifurcationType::Flip => "flip",
+        BifurcationType::NeimarkSacker => "Neimark-Sacker",
+        BifurcationType::DiscontinuousFold => "discontinuous fold",
+        BifurcationType::DiscontinuousFlip => "discontinuous flip",
+        BifurcationType::DiscontinuousHopf => "discontinuous Hopf",
+        BifurcationType::DiscontinuousNeimarkSacker => "discontinuous Neimark-Sacker",
+        BifurcationType::DiscontinuousCombined => "combined discontinuous",
+        BifurcationType::Boundary => "boundary point",
+    }
+}
+
+/// A centred rectangle of at most `w`×`h` in `area`.
+pub fn centred(area: Rect, w: u16, h: u16) -> Rect {
+    let (w, h) = (w.min(area.width), h.min(area.height));
+    Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    }
+}
+
+/// A number for a narrow pane: 5 significant digits, scientific when tiny or huge.
+pub fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.5}")
+    }
+}

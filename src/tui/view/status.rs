@@ -1,0 +1,63 @@
+//! The title bar (session, file, unsaved mark, figure, projection), the status line (the
+//! last message, or the progress gauge while the worker computes) and the key hints.
+
+use crate::tui::app::{App, Level};
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Gauge, Paragraph};
+
+pub fn title(frame: &mut Frame, area: Rect, app: &App) {
+    let th = app.theme;
+    let file = app
+        .path
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "(not saved to a file)".into());
+    let dirty = if app.dirty { " [modified]" } else { "" };
+    let line = Line::from(vec![
+        Span::styled(format!("stickwhirl · {}", app.session.name), th.title()),
+        Span::raw(format!(
+            "{dirty} · {file} · Fig. {} · y: {}",
+            app.figure,
+            crate::tui::projection::short(app.projection)
+        )),
+    ]);
+    frame.render_widget(Paragraph::new(line), area);
+}
+
+pub fn status(frame: &mut Frame, area: Rect, app: &App) {
+    let th = app.theme;
+    if let Some(j) = &app.job {
+        let secs = j.started.elapsed().as_secs_f64();
+        let ratio = if j.expected == 0 {
+            0.0
+        } else {
+            (j.points as f64 / j.expected as f64).min(0.99)
+        };
+        let label = if j.expected == 0 {
+            format!("{} {secs:.1} s — Esc cancels", j.what)
+        } else {
+            format!("{}: {} points, {secs:.1} s — Esc cancels", j.what, j.points)
+        };
+        let gauge = Gauge::default()
+            .gauge_style(th.highlight())
+            .ratio(ratio)
+            .label(label);
+        frame.render_widget(gauge, area);
+        return;
+    }
+    let style = match app.status.0 {
+        Level::Info => Default::default(),
+        Level::Error => th.error(),
+    };
+    frame.render_widget(
+        Paragraph::new(Span::styled(app.status.1.clone(), style)),
+        area,
+    );
+}
+
+pub fn hints(frame: &mut Frame, area: Rect, app: &App) {
+    let text = "?help q quit ←→ point [] branch n/N bif 1-7 fig v proj r run a note b mark Tab notes s save e svg p params t sim";
+    frame.render_widget(Paragraph::new(Span::styled(text, app.theme.dim())), area);
+}

@@ -1,0 +1,97 @@
+//! The worker thread: one computation at a time (a figure or a simulation), off the UI
+//! thread so the interface never freezes. A figure runs under a
+//! [`Control`](crate::continuation::Control): the UI thread reads its point count for the
+//! gauge and cancels it with `Esc`. Results come back as messages on a channel.
+
+use super::action::Msg;
+use super::simulate::{SimRequest, simulate};
+use crate::continuation::Control;
+use crate::diagram::{DiagramError, compute_figure};
+use crate::model::Params;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::Instant;
+
+pub struct Worker {
+    control: Option<Control>,
+    tx: Sender<Msg>,
+    rx: Receiver<Msg>,
+}
+
+impl Default for Worker {
+    fn default() -> Self {
+        Worker::new()
+    }
+}
+
+impl Worker {
+    pub fn new() -> Worker {
+        let (tx, rx) = channel();
+        Worker {
+            control: None,
+            tx,
+            rx,
+        }
+    }
+
+    /// Compute figure `figure` in the background.
+    pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) {
+        let control = Control::new();
+        self.control = Some(control.clone());
+        let tx = self.tx.clone();
+        std::thread::spawn(move || {
+            let started = Instant::now();
+            let result = compute_figure(figure, &params, omega_max, &control);
+            let result = result.map_err(|e| match e {
+                DiagramError::Cancelled => "cancelled; the stored figure is unchanged".into(),
+                e => e.to_string(),
+            });
+            let _ = tx.send(Msg::Computed {
+                figure,
+                result,
+                points: control.points(),
+                seconds: started.elapsed().as_secs_f64(),
+            });
+        });
+    }
+
+    /// Simulate in the background.
+    pub fn simulate(&mut self, req: SimRequest) {
+        self.control = None;
+        let tx = self.tx.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(Msg::Simulated(simulate(&req)));
+        });
+    }
+
+    pub fn cancel(&self) {
+        if let Some(c) = &self.control {
+            c.cancel();
+        }
+    }
+
+    /// The running figure's count of continuation points.
+    pub fn progress(&self) -> Option<usize> {
+        self.control.as_ref().map(Control::points)
+    }
+
+    /// Messages that have arrived.
+    pub fn drain(&mut self) -> Vec<Msg> {
+        let msgs: Vec<Msg> = self.rx.try_iter().collect();
+        if msgs
+            .iter()
+            .any(|m| matches!(m, Msg::Computed { .. } | Msg::Simulated(_)))
+        {
+            self.control = None;
+        }
+        msgs
+    }
+
+    /// Wait for the next message (tests and benchmarks).
+    pub fn wait(&mut self, timeout: std::time::Duration) -> Option<Msg> {
+        let m = self.rx.recv_timeout(timeout).ok();
+        if matches!(m, Some(Msg::Computed { .. } | Msg::Simulated(_))) {
+            self.control = None;
+        }
+        m
+    }
+}
