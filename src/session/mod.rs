@@ -158,6 +158,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
     if text.trim().is_empty() {
         return Err(invalid_at(None, "the file is empty".into()));
     }
+    check_nesting(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
     match version.schema_version {
         Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => {}
@@ -173,6 +174,54 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
     session.schema_version = SCHEMA_VERSION;
     validate(&session).map_err(|m| invalid_at(None, m))?;
     Ok(session)
+}
+
+/// Deepest nesting of flow collections (`[`, `{`) and of indentation a session may have;
+/// a session with every figure needs about ten levels.
+pub const MAX_NESTING: usize = 64;
+const MAX_INDENT: usize = 256;
+
+/// Refuse pathological nesting before the parser sees it: the parser's time grows with
+/// the square of the depth (100 000 brackets take minutes), so a hostile file would hang
+/// the notebook. Quoted strings and comments are skipped.
+fn check_nesting(text: &str) -> Result<(), (usize, String)> {
+    let mut depth = 0usize;
+    for (i, line) in text.lines().enumerate() {
+        let indent = line.len() - line.trim_start_matches(' ').len();
+        if indent > MAX_INDENT {
+            return Err((
+                i + 1,
+                format!("indented {indent} columns; more than {MAX_INDENT} is refused"),
+            ));
+        }
+        let (mut single, mut double, mut prev) = (false, false, ' ');
+        let mut chars = line.chars();
+        while let Some(c) = chars.next() {
+            match c {
+                '\\' if double => {
+                    chars.next();
+                }
+                '"' if !single => double = !double,
+                '\'' if !double => single = !single,
+                '#' if !single && !double && prev.is_whitespace() => break,
+                '[' | '{' if !single && !double => {
+                    depth += 1;
+                    if depth > MAX_NESTING {
+                        return Err((
+                            i + 1,
+                            format!(
+                                "collections nested deeper than {MAX_NESTING} levels are refused"
+                            ),
+                        ));
+                    }
+                }
+                ']' | '}' if !single && !double => depth = depth.saturating_sub(1),
+                _ => {}
+            }
+            prev = c;
+        }
+    }
+    Ok(())
 }
 
 /// The rules serde cannot state: finite numbers in range, figure keys that match.

@@ -165,9 +165,6 @@ fn bifurcation_lines(bif: &Bifurcation, app: &App) -> Vec<Line<'static>> {
             b.join(",")
         )));
     }
-    for (k, x) in &bif.details.0 {
-        v.push(Line::from(format!("{k} = {}", num(*x))));
-    }
     if let Some(path) = &bif.jump_path {
         if path.crossings.is_empty() {
             v.push(Line::from("jump path: no crossing"));
@@ -187,6 +184,9 @@ fn bifurcation_lines(bif: &Bifurcation, app: &App) -> Vec<Line<'static>> {
     };
     side("before (×)", &bif.before, &mut v);
     side("after (+)", &bif.after, &mut v);
+    for (k, x) in &bif.details.0 {
+        v.push(Line::from(format!("{k} = {}", num(*x))));
+    }
     if bif.before.is_none() && bif.after.is_none() {
         // A smooth bifurcation: the spectrum of its point.
         if let Some(p) = point_at(app) {

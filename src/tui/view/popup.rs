@@ -78,7 +78,7 @@ pub fn params(frame: &mut Frame, area: Rect, app: &App, e: &ParamEditor) {
         Some(err) => Line::from(Span::styled(format!("refused: {err}"), th.error())),
         None => Line::from(Span::styled("ok", th.dim())),
     });
-    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), inner);
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
 
 pub fn notebook(frame: &mut Frame, area: Rect, app: &App, sel: usize) {

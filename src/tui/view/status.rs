@@ -58,6 +58,10 @@ pub fn status(frame: &mut Frame, area: Rect, app: &App) {
 }
 
 pub fn hints(frame: &mut Frame, area: Rect, app: &App) {
-    let text = "?help q quit ←→ point [] branch n/N bif 1-7 fig v proj r run a note b mark Tab notes s save e svg p params t sim";
+    let text = if area.width >= 110 {
+        "? help · q quit · ←→ point · [] branch · n/N bifurcation · 1-7 figure · v projection · r recompute · a note · b bookmark · Tab notebook · s save · e/E svg · p parameters · t simulate"
+    } else {
+        "?help q quit ←→ [] n/N move 1-7 fig r run a note b mark Tab s save e svg p t"
+    };
     frame.render_widget(Paragraph::new(Span::styled(text, app.theme.dim())), area);
 }

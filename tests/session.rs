@@ -1,0 +1,212 @@
+//! Session files: a round-trip property, migration of version 1, and hostile input —
+//! malformed, truncated, wrong-version, deeply nested, huge or NaN numbers, unknown keys —
+//! each refused with a clear error and the file left as it was.
+
+use proptest::prelude::*;
+use std::path::Path;
+use stickwhirl::continuation::Control;
+use stickwhirl::diagram::compute_figure;
+use stickwhirl::model::Params;
+use stickwhirl::session::{
+    self, Bookmark, Note, PointRef, Projection, Session, Settings, ViewState,
+};
+
+fn shipped(name: &str) -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("sessions")
+            .join(name),
+    )
+    .unwrap()
+}
+
+fn point() -> impl Strategy<Value = PointRef> {
+    (6u32..=12, "[a-zA-Z0-9]{1,4}", 0usize..500, 0.0f64..6.0).prop_map(
+        |(figure, branch, index, omega)| PointRef {
+            figure,
+            branch,
+            index,
+            omega,
+        },
+    )
+}
+
+fn note() -> impl Strategy<Value = Note> {
+    ("[ -~]{0,40}", proptest::option::of(point())).prop_map(|(text, point)| Note {
+        time: "2026-12-12T21:05:29Z".into(),
+        text,
+        point,
+    })
+}
+
+prop_compose! {
+    fn arb_session()(
+        name in "[ -~]{1,20}",
+        description in "[ -~\n]{0,60}",
+        c in 0.0f64..10.0,
+        mu_b in 0.0f64..1.0,
+        omega in 0.0f64..10.0,
+        omega_max in 0.1f64..20.0,
+        notes in proptest::collection::vec(note(), 0..4),
+        marks in proptest::collection::vec(point(), 0..3),
+        figure in 6u32..=12,
+        proj in 0usize..5,
+        zoom in proptest::option::of((0.0f64..1.0, 1.0f64..2.0, -1.0f64..0.0, 0.0f64..1.0)),
+        cursor in proptest::option::of(point()),
+    ) -> Session {
+        let mut s = Session::leine2002();
+        s.name = name;
+        s.description = description;
+        s.params = Params::leine2002().with("c", c).unwrap().with("mu_b", mu_b).unwrap();
+        s.omega = omega;
+        s.continuation = Settings { omega_max };
+        s.notes = notes;
+        s.bookmarks = marks.into_iter().map(|point| Bookmark { time: "2026-12-12T21:05:29Z".into(), point }).collect();
+        s.view = ViewState {
+            figure,
+            projection: Projection::ALL[proj],
+            zoom: zoom.map(|(a, b, c, d)| [a, b, c, d + 1e-3]),
+            cursor,
+        };
+        s
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn a_session_survives_a_yaml_round_trip(s in arb_session()) {
+        let text = s.to_yaml().unwrap();
+        let back = session::parse(&text, Path::new("x.yaml")).unwrap();
+        prop_assert_eq!(&back, &s);
+        prop_assert_eq!(back.to_yaml().unwrap(), text);
+    }
+}
+
+#[test]
+fn a_session_with_a_stored_figure_round_trips_through_a_file() {
+    let mut s = Session::leine2002();
+    s.figures.insert(
+        6,
+        compute_figure(6, &s.params, 6.0, &Control::new()).unwrap(),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.yaml");
+    session::save(&s, &path).unwrap();
+    let back = session::load(&path).unwrap();
+    assert_eq!(back, s);
+    assert!(back.figure(6).is_some() && back.figure(10).is_none());
+}
+
+#[test]
+fn the_shipped_sessions_load_and_hold_no_figures() {
+    for name in ["leine2002.yaml", "stable-e3.yaml"] {
+        let s = session::parse(&shipped(name), Path::new(name)).unwrap();
+        assert!(s.figures.is_empty() && s.notes.is_empty(), "{name}");
+        assert_eq!(s.continuation.omega_max, 6.0);
+    }
+}
+
+#[test]
+fn a_version_1_file_is_migrated() {
+    let v1 = shipped("leine2002.yaml")
+        .replace("schema_version: 2", "schema_version: 1")
+        .replace("continuation:\n", "")
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("omega_max"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let s = session::parse(&v1, Path::new("old.yaml")).unwrap();
+    assert_eq!(s.schema_version, 2);
+    assert_eq!(s, Session::leine2002());
+}
+
+fn refused(text: &str) -> String {
+    // Through a file, so that "no lost file" is checked too.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("hostile.yaml");
+    std::fs::write(&path, text).unwrap();
+    let e = session::load(&path).expect_err("refused").to_string();
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        text,
+        "file unchanged"
+    );
+    assert!(e.contains("hostile.yaml"), "the error names the file: {e}");
+    e
+}
+
+#[test]
+fn hostile_yaml_is_refused_with_a_clear_error() {
+    let good = shipped("leine2002.yaml");
+    // Malformed and truncated.
+    let e = refused("schema_version: 2\nname: [x\n");
+    assert!(e.contains("line"), "{e}");
+    let e = refused(&good[..good.len() / 2]);
+    assert!(e.contains("missing field") || e.contains("line"), "{e}");
+    assert!(refused("").contains("empty"));
+    // Wrong versions.
+    let e = refused(&good.replace("schema_version: 2", "schema_version: 3"));
+    assert!(e.contains("schema_version 3 is not supported"), "{e}");
+    let e = refused(&good.replace("schema_version: 2", "schema_version: 99999999999999999999"));
+    assert!(e.contains("schema_version"), "{e}");
+    let e = refused(&good.replace("schema_version: 2", "schema_version: two"));
+    assert!(e.contains("schema_version") && e.contains("line"), "{e}");
+    let e = refused(&good.replace("schema_version: 2\n", ""));
+    assert!(e.contains("missing field `schema_version`"), "{e}");
+    // Deep nesting: a stack-safe refusal, not a crash.
+    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    let e = refused(&format!("schema_version: 2\nname: {deep}\n"));
+    assert!(
+        e.contains("line 2") && e.contains("nested deeper than 64"),
+        "{e}"
+    );
+    let e = refused(&format!("{deep}\n"));
+    assert!(e.contains("line 1") && e.contains("nested deeper"), "{e}");
+    let e = refused(&format!("{good}notes:\n{}- x\n", " ".repeat(1000)));
+    assert!(e.contains("indented 1000 columns"), "{e}");
+    // Huge numbers and NaN.
+    let e = refused(&good.replace("  k_b: 50.0", "  k_b: 1e999"));
+    assert!(e.contains("k_b") && e.contains("line 14"), "{e}");
+    let e = refused(&good.replace("  k_b: 50.0", "  k_b: 1.0e308000"));
+    assert!(e.contains("k_b") && e.contains("line 14"), "{e}");
+    let e = refused(&good.replace("  mu_b: 0.5", "  mu_b: .nan"));
+    assert!(e.contains("`mu_b`"), "{e}");
+    let e = refused(&good.replace("omega_max: 6.0", "omega_max: .inf"));
+    assert!(e.contains("continuation.omega_max = inf"), "{e}");
+    let e = refused(&good.replace("omega: 1.0 ", "omega: -1 "));
+    assert!(e.contains("omega = -1"), "{e}");
+    // Unknown keys, at the top and inside.
+    let e = refused(&format!("{good}colour: red\n"));
+    assert!(e.contains("unknown field `colour`"), "{e}");
+    let e = refused(&good.replace("omega_max: 6.0", "omega_max: 6.0\n  tolerance: 1"));
+    assert!(e.contains("unknown field `tolerance`"), "{e}");
+    // Bad notebook entries.
+    let e = refused(&format!("{good}view:\n  figure: 13\n"));
+    assert!(e.contains("view.figure = 13"), "{e}");
+    let e = refused(&format!("{good}figures:\n  5: null\n"));
+    assert!(e.contains("figures"), "{e}");
+    // Not text.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("binary.yaml");
+    std::fs::write(&path, [0xff, 0xfe, 0x00, 0x41]).unwrap();
+    assert!(
+        session::load(&path)
+            .unwrap_err()
+            .to_string()
+            .contains("not UTF-8")
+    );
+}
+
+#[test]
+fn a_save_is_atomic_and_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.yaml");
+    session::save(&Session::leine2002(), &path).unwrap();
+    session::save(&Session::leine2002(), &path).unwrap();
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, vec![std::ffi::OsString::from("s.yaml")]);
+}

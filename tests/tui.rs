@@ -1,0 +1,511 @@
+//! The notebook without a terminal: key sequences drive the state through the real
+//! `update` and runtime (`dispatch`), and `TestBackend` renders the views for snapshots.
+
+use insta::assert_snapshot;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use stickwhirl::continuation::Control;
+use stickwhirl::diagram::{Figure, compute_figure};
+use stickwhirl::model::Params;
+use stickwhirl::session::{self, Projection, Session};
+use stickwhirl::tui::action::{Effect, Msg};
+use stickwhirl::tui::app::{App, Mode};
+use stickwhirl::tui::effects::{autosave_if_due, dispatch, startup};
+use stickwhirl::tui::theme::{Depth, Theme};
+use stickwhirl::tui::worker::Worker;
+
+const PLAIN: Theme = Theme { depth: Depth::None };
+
+fn figure(n: u32) -> Figure {
+    static FIGS: OnceLock<Vec<(u32, Figure)>> = OnceLock::new();
+    let figs = FIGS.get_or_init(|| {
+        [6, 8]
+            .iter()
+            .map(|&n| {
+                let f = compute_figure(n, &Params::leine2002(), 6.0, &Control::new()).unwrap();
+                (n, f)
+            })
+            .collect()
+    });
+    figs.iter().find(|f| f.0 == n).unwrap().1.clone()
+}
+
+/// The paper's session with Figs. 6 and 8 stored.
+fn session() -> Session {
+    let mut s = Session::leine2002();
+    s.figures.insert(6, figure(6));
+    s.figures.insert(8, figure(8));
+    s
+}
+
+fn app() -> App {
+    App::with_session(session(), None, PLAIN)
+}
+
+fn key(c: char) -> Msg {
+    Msg::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE))
+}
+
+fn code(c: KeyCode) -> Msg {
+    Msg::Key(KeyEvent::new(c, KeyModifiers::NONE))
+}
+
+fn press(app: &mut App, w: &mut Worker, keys: &str) {
+    for c in keys.chars() {
+        dispatch(app, w, key(c));
+    }
+}
+
+fn screen(app: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| stickwhirl::tui::view::draw(f, app)).unwrap();
+    let buf = t.backend().buffer().clone();
+    let mut s = String::new();
+    for y in 0..h {
+        for x in 0..w {
+            s.push_str(buf[(x, y)].symbol());
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn tmpdir() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+#[test]
+fn n_puts_the_cursor_on_the_next_bifurcation_and_the_inspector_shows_its_spectra() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "n");
+    let fig = a.shown.clone().unwrap();
+    let c = a.cursor.unwrap();
+    let bi = c.bifurcation.expect("on a bifurcation");
+    let first = fig
+        .bifurcations
+        .iter()
+        .map(|b| b.omega)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(fig.bifurcations[bi].omega, first);
+    // The next one in ω, and back.
+    press(&mut a, &mut w, "n");
+    let second = a.cursor.unwrap().bifurcation.unwrap();
+    assert!(fig.bifurcations[second].omega >= first);
+    press(&mut a, &mut w, "N");
+    assert_eq!(a.cursor.unwrap().bifurcation, Some(bi));
+    // A discontinuous one: the inspector lists the values before and after and the q of
+    // the crossing along the jump path.
+    let disc = fig
+        .bifurcations
+        .iter()
+        .position(|b| b.discontinuous && b.before.is_some())
+        .unwrap();
+    while a.cursor.unwrap().bifurcation != Some(disc) {
+        press(&mut a, &mut w, "n");
+    }
+    let s = screen(&a, 120, 40);
+    let bif = &fig.bifurcations[disc];
+    assert!(s.contains(&format!(" {} ", bif.label)), "{s}");
+    assert!(s.contains("before (×):") && s.contains("after (+):"), "{s}");
+    let cross = &bif.jump_path.as_ref().unwrap().crossings[0];
+    assert!(s.contains(&format!("crosses at q = {:.4}", cross.q)), "{s}");
+    // Moving along the branch leaves the bifurcation.
+    press(&mut a, &mut w, "l");
+    assert_eq!(a.cursor.unwrap().bifurcation, None);
+}
+
+#[test]
+fn arrows_and_brackets_move_along_and_across_branches() {
+    let (mut a, mut w) = (app(), Worker::new());
+    let c0 = a.cursor.unwrap();
+    press(&mut a, &mut w, "lll");
+    assert_eq!(a.cursor.unwrap().point, c0.point + 3);
+    dispatch(&mut a, &mut w, code(KeyCode::Left));
+    assert_eq!(a.cursor.unwrap().point, c0.point + 2);
+    press(&mut a, &mut w, "h".repeat(10).as_str());
+    assert_eq!(a.cursor.unwrap().point, 0, "stops at the branch end");
+    press(&mut a, &mut w, "]");
+    assert_eq!(
+        a.cursor.unwrap().branch,
+        (c0.branch + 1) % a.shown.as_ref().unwrap().branches.len()
+    );
+    press(&mut a, &mut w, "[");
+    assert_eq!(a.cursor.unwrap().branch, c0.branch);
+}
+
+#[test]
+fn zoom_pan_reset_and_figure_switching() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "+");
+    let z = a.zoom.unwrap();
+    press(&mut a, &mut w, "L");
+    let p = a.zoom.unwrap();
+    assert!(p[0] > z[0] && (p[1] - p[0] - (z[1] - z[0])).abs() < 1e-12);
+    dispatch(
+        &mut a,
+        &mut w,
+        Msg::Key(KeyEvent::new(KeyCode::Up, KeyModifiers::SHIFT)),
+    );
+    assert!(a.zoom.unwrap()[2] > p[2]);
+    press(&mut a, &mut w, "0");
+    assert_eq!(a.zoom, None);
+    press(&mut a, &mut w, "3");
+    assert_eq!(a.figure, 8);
+    assert_eq!(a.shown.as_ref().unwrap().figure, 8);
+    // Fig. 7 is not stored: switching asks the worker; the first frame says so at once.
+    press(&mut a, &mut w, "2");
+    assert_eq!(a.figure, 7);
+    assert!(a.job.is_some() && a.shown.is_none());
+    assert!(screen(&a, 80, 24).contains("computing Fig. 7"));
+    press(&mut a, &mut w, "1");
+    assert_eq!(a.figure, 6);
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.job.is_none());
+}
+
+#[test]
+fn projections_cycle_and_the_period_drops_equilibria() {
+    let (mut a, mut w) = (app(), Worker::new());
+    let n = a.shown.as_ref().unwrap().branches.len();
+    press(&mut a, &mut w, "v");
+    assert_eq!(a.projection, Projection::Radius);
+    assert_eq!(a.shown.as_ref().unwrap().branches.len(), n);
+    press(&mut a, &mut w, "vv");
+    assert_eq!(a.projection, Projection::Period);
+    assert!(
+        a.shown.as_ref().unwrap().branches.is_empty(),
+        "Fig. 6 has only equilibria"
+    );
+    assert!(screen(&a, 80, 24).contains("No solution of this figure"));
+    press(&mut a, &mut w, "vv");
+    assert_eq!(a.projection, Projection::Figure);
+}
+
+#[test]
+fn a_note_is_attached_to_the_point_under_the_cursor_and_a_bookmark_jumps_back() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "nl");
+    let here = a.cursor_ref().unwrap();
+    press(&mut a, &mut w, "a");
+    assert!(matches!(a.mode, Mode::Prompt(_)));
+    press(&mut a, &mut w, "e2 turns here");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    let note = a.session.notes.last().unwrap();
+    assert_eq!(note.text, "e2 turns here");
+    assert_eq!(note.point.as_ref(), Some(&here));
+    assert!(note.time.ends_with('Z') && a.dirty);
+    press(&mut a, &mut w, "b");
+    assert_eq!(a.session.bookmarks[0].point, here);
+    // Go elsewhere, then back through the notebook list (its second entry, the bookmark).
+    press(&mut a, &mut w, "3]");
+    assert_ne!(a.cursor_ref(), Some(here.clone()));
+    dispatch(&mut a, &mut w, code(KeyCode::Tab));
+    assert!(matches!(a.mode, Mode::Notebook(0)));
+    assert!(screen(&a, 100, 30).contains("e2 turns here"));
+    press(&mut a, &mut w, "j");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert_eq!(a.figure, 6);
+    assert_eq!(a.cursor_ref(), Some(here));
+}
+
+#[test]
+fn the_parameter_editor_refuses_bad_values_with_the_reason_and_applies_good_ones() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "p");
+    let Mode::Params(e) = &a.mode else { panic!() };
+    assert_eq!(e.input, "1", "m of Appendix C");
+    dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    press(&mut a, &mut w, "-2");
+    let Mode::Params(e) = &a.mode else { panic!() };
+    assert_eq!(e.error.as_deref(), Some("parameter `m` = -2 must be > 0"));
+    assert!(screen(&a, 80, 24).contains("refused: parameter `m` = -2 must be > 0"));
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    let Mode::Params(e) = &a.mode else { panic!() };
+    assert_eq!((e.selected, e.params.m), (0, 1.0), "refused: not applied");
+    for _ in 0..2 {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    press(&mut a, &mut w, "x");
+    let Mode::Params(e) = &a.mode else { panic!() };
+    assert_eq!(e.error.as_deref(), Some("`x` is not a number"));
+    dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    dispatch(&mut a, &mut w, code(KeyCode::Down));
+    // c = 3: the stable-e3 variant.
+    for _ in 0..3 {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    press(&mut a, &mut w, "3");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    assert_eq!(a.mode, Mode::Normal);
+    assert_eq!(a.session.params.c, 3.0);
+    assert!(
+        a.dirty && a.session.figures.is_empty(),
+        "old figures dropped"
+    );
+    assert!(a.job.is_some(), "the shown figure is recomputed");
+    let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.session.figures.contains_key(&6) && a.shown.is_some());
+}
+
+#[test]
+fn recompute_reports_progress_and_esc_cancels() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "4");
+    assert_eq!(a.job.as_ref().unwrap().figure, 9);
+    press(&mut a, &mut w, "r");
+    assert!(a.status.1.contains("a computation is running"));
+    assert!(screen(&a, 80, 24).contains("Esc cancels"));
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.job.is_none());
+    assert!(a.status.1.contains("cancelled"), "{}", a.status.1);
+    assert!(!a.session.figures.contains_key(&9));
+    // Recompute a stored figure: it is replaced when done.
+    press(&mut a, &mut w, "1r");
+    let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.status.1.contains("Fig. 6 computed"), "{}", a.status.1);
+}
+
+#[test]
+fn t_simulates_from_the_cursor_and_esc_closes_the_pane() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "nt");
+    let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    let tr = a.simulation.as_ref().expect("simulated");
+    assert!(tr.t.len() > 100 && a.show_simulation, "{:?}", a.status);
+    assert!(screen(&a, 80, 24).contains("t: "));
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    assert!(!a.show_simulation);
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "q");
+    assert!(a.quit, "nothing to save: quits");
+    let mut a = app();
+    press(&mut a, &mut w, "bq");
+    assert_eq!(a.mode, Mode::ConfirmQuit);
+    assert!(screen(&a, 80, 24).contains("unsaved changes"));
+    press(&mut a, &mut w, "n");
+    assert!(!a.quit && a.mode == Mode::Normal);
+    press(&mut a, &mut w, "qy");
+    assert!(a.quit);
+}
+
+#[test]
+fn save_writes_figures_notes_and_view_and_the_saved_session_reopens_the_same() {
+    let dir = tmpdir();
+    let path = dir.path().join("mine.yaml");
+    let (mut a, mut w) = (
+        App::with_session(session(), Some(path.clone()), PLAIN),
+        Worker::new(),
+    );
+    press(&mut a, &mut w, "nnaboom");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    let cursor = a.cursor_ref();
+    press(&mut a, &mut w, "s");
+    assert!(
+        !a.dirty && a.status.1.starts_with("saved"),
+        "{:?}",
+        a.status
+    );
+    let back = session::load(&path).unwrap();
+    assert_eq!(back.notes[0].text, "boom");
+    assert_eq!(back.view.cursor, cursor);
+    assert!(back.figures.contains_key(&6) && back.figures.contains_key(&8));
+    let (b, first) = startup(Some(path), PLAIN);
+    assert!(first.is_empty(), "stored figures open at once");
+    assert_eq!(b.cursor_ref(), cursor);
+    assert_eq!(b.session.notes, a.session.notes);
+}
+
+#[test]
+fn a_file_that_fails_to_load_is_shown_with_line_and_reason_and_never_overwritten() {
+    let dir = tmpdir();
+    let bad = dir.path().join("bad.yaml");
+    let text = "schema_version: 2\nname: x\nparams:\n  m: [1\n";
+    std::fs::write(&bad, text).unwrap();
+    let (mut a, first) = startup(Some(bad.clone()), PLAIN);
+    let Mode::Message(m) = &a.mode else {
+        panic!("{:?}", a.mode)
+    };
+    assert!(m.contains("bad.yaml") && m.contains("line"), "{m}");
+    assert!(screen(&a, 80, 24).contains("bad.yaml"));
+    let mut w = Worker::new();
+    for e in first {
+        assert_eq!(e, Effect::Compute(6));
+    }
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    // s has no file to write to: it asks, and refuses the file that failed.
+    press(&mut a, &mut w, "bs");
+    let Mode::Prompt(_) = &a.mode else {
+        panic!("{:?}", a.mode)
+    };
+    for _ in 0..200 {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    press(&mut a, &mut w, bad.to_str().unwrap());
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(a.status.1.contains("is not overwritten"), "{:?}", a.status);
+    assert_eq!(std::fs::read_to_string(&bad).unwrap(), text);
+    // Opening it from a working session keeps the session open.
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "o");
+    press(&mut a, &mut w, bad.to_str().unwrap());
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(matches!(&a.mode, Mode::Message(m) if m.contains("line")));
+    assert!(
+        a.session.figures.contains_key(&6),
+        "the old session is still open"
+    );
+    assert_eq!(std::fs::read_to_string(&bad).unwrap(), text);
+}
+
+#[test]
+fn the_autosave_is_offered_for_recovery_on_open() {
+    let dir = tmpdir();
+    let path = dir.path().join("work.yaml");
+    session::save(&Session::leine2002(), &path).unwrap();
+    let (mut a, mut w) = (
+        App::with_session(session(), Some(path.clone()), PLAIN),
+        Worker::new(),
+    );
+    press(&mut a, &mut w, "aunsaved idea");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    let mut written = 0;
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let m = autosave_if_due(&a, &mut written).expect("due");
+    dispatch(&mut a, &mut w, m);
+    let auto = session::autosave::path_for(&path);
+    assert_eq!(auto, dir.path().join("work.autosave.yaml"));
+    assert!(autosave_if_due(&a, &mut written).is_none(), "nothing new");
+    // A crash: the next open finds the autosave newer than the file.
+    let (mut b, _) = startup(Some(path.clone()), PLAIN);
+    assert_eq!(b.mode, Mode::Recover(auto.clone()));
+    assert!(screen(&b, 80, 24).contains("autosave"));
+    press(&mut b, &mut w, "y");
+    assert_eq!(b.session.notes[0].text, "unsaved idea");
+    assert!(b.dirty && b.path.as_deref() == Some(path.as_path()));
+    press(&mut b, &mut w, "s");
+    assert!(!auto.exists(), "a save removes the autosave");
+    assert_eq!(session::load(&path).unwrap().notes[0].text, "unsaved idea");
+}
+
+#[test]
+fn e_exports_the_view_and_capital_e_every_figure() {
+    let dir = tmpdir();
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "e");
+    let Mode::Prompt(p) = &a.mode else { panic!() };
+    assert_eq!(p.input, "leine2002-fig6.svg", "a sensible default");
+    for _ in 0..p.input.len() {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    let svg = dir.path().join("view.svg");
+    press(&mut a, &mut w, svg.to_str().unwrap());
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(a.status.1.contains("wrote") && a.status.1.contains("view.svg"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("Fig. 6"));
+    press(&mut a, &mut w, "E");
+    let Mode::Prompt(_) = &a.mode else { panic!() };
+    for _ in 0..100 {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    let out = dir.path().join("all");
+    press(&mut a, &mut w, out.to_str().unwrap());
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(out.join("fig6.svg").exists() && out.join("fig8.svg").exists());
+    assert!(
+        a.status.1.contains("not computed: 7, 9, 10, 11, 12"),
+        "{}",
+        a.status.1
+    );
+}
+
+#[test]
+fn colours_degrade_with_the_terminal_and_no_color_turns_them_off() {
+    assert_eq!(
+        Theme::from_env(true, "truecolor", "xterm-256color").depth,
+        Depth::None
+    );
+    assert_eq!(
+        Theme::from_env(false, "truecolor", "xterm").depth,
+        Depth::TrueColor
+    );
+    assert_eq!(
+        Theme::from_env(false, "", "xterm-256color").depth,
+        Depth::Ansi256
+    );
+    assert_eq!(Theme::from_env(false, "", "xterm").depth, Depth::Ansi16);
+    use ratatui::style::Color;
+    assert!(matches!(
+        Theme {
+            depth: Depth::Ansi256
+        }
+        .branch(0),
+        Color::Indexed(_)
+    ));
+    assert_eq!(
+        Theme {
+            depth: Depth::Ansi16
+        }
+        .branch(0),
+        Color::Blue
+    );
+    assert_eq!(PLAIN.branch(0), Color::Reset);
+}
+
+#[test]
+fn the_help_lists_every_key() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "?");
+    let s = screen(&a, 80, 24);
+    for (k, _) in stickwhirl::tui::action::KEYS {
+        assert!(s.contains(k), "{k} missing:\n{s}");
+    }
+    press(&mut a, &mut w, "x");
+    assert_eq!(a.mode, Mode::Normal);
+}
+
+// Snapshots of each main view at 80×24 and a large size.
+
+fn snap(name: &str, a: &App) {
+    assert_snapshot!(format!("{name}_80x24"), screen(a, 80, 24));
+    assert_snapshot!(format!("{name}_160x48"), screen(a, 160, 48));
+}
+
+#[test]
+fn snapshots() {
+    let (mut a, mut w) = (app(), Worker::new());
+    snap("diagram_fig6", &a);
+    press(&mut a, &mut w, "nnn");
+    snap("bifurcation_fig6", &a);
+    press(&mut a, &mut w, "3n");
+    snap("diagram_fig8", &a);
+    press(&mut a, &mut w, "?");
+    snap("help", &a);
+    press(&mut a, &mut w, "xp");
+    snap("params", &a);
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    a.session.notes.push(stickwhirl::session::Note {
+        time: "2026-01-01T00:00:00Z".into(),
+        text: "a note".into(),
+        point: a.cursor_ref(),
+    });
+    dispatch(&mut a, &mut w, code(KeyCode::Tab));
+    snap("notebook", &a);
+}
+
+fn _unused(_: &Path, _: PathBuf) {}
