@@ -1,0 +1,165 @@
+//! End to end: the real binary in a pseudo-terminal (pure Rust: portable-pty for the
+//! terminal, vt100 to read the screen), on a copy of the default session in a temporary
+//! folder. Open, jump to a bifurcation, open the help, export an SVG, add a note, save,
+//! quit; reopen the saved session and find the note — asserting on the screen and the files.
+
+use portable_pty::{CommandBuilder, PtySize, native_pty_system};
+use std::io::{Read, Write};
+use std::path::Path;
+use std::sync::mpsc::{Receiver, channel};
+use std::time::{Duration, Instant};
+
+struct Tui {
+    parser: vt100::Parser,
+    rx: Receiver<Vec<u8>>,
+    writer: Box<dyn Write + Send>,
+    child: Box<dyn portable_pty::Child + Send + Sync>,
+}
+
+impl Tui {
+    fn start(dir: &Path, session: &Path) -> Tui {
+        let pair = native_pty_system()
+            .openpty(PtySize {
+                rows: 24,
+                cols: 80,
+                pixel_width: 0,
+                pixel_height: 0,
+            })
+            .expect("a pseudo-terminal");
+        let mut cmd = CommandBuilder::new(env!("CARGO_BIN_EXE_stickwhirl"));
+        cmd.arg("--session");
+        cmd.arg(session);
+        cmd.cwd(dir);
+        cmd.env("TERM", "xterm-256color");
+        cmd.env("NO_COLOR", "1");
+        let child = pair.slave.spawn_command(cmd).expect("the binary starts");
+        drop(pair.slave);
+        let mut reader = pair.master.try_clone_reader().unwrap();
+        let writer = pair.master.take_writer().unwrap();
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            let _master = pair.master;
+            let mut buf = [0u8; 8192];
+            while let Ok(n) = reader.read(&mut buf) {
+                if n == 0 || tx.send(buf[..n].to_vec()).is_err() {
+                    break;
+                }
+            }
+        });
+        Tui {
+            parser: vt100::Parser::new(
+                std::num::NonZeroU16::new(24).unwrap(),
+                std::num::NonZeroU16::new(80).unwrap(),
+                0,
+            ),
+            rx,
+            writer,
+            child,
+        }
+    }
+
+    fn screen(&self) -> String {
+        self.parser.screen().contents()
+    }
+
+    /// Read output until the screen contains `text`.
+    fn wait_for(&mut self, text: &str) {
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while !self.screen().contains(text) {
+            let left = deadline.saturating_duration_since(Instant::now());
+            assert!(
+                !left.is_zero(),
+                "waiting for {text:?}; the screen:\n{}",
+                self.screen()
+            );
+            if let Ok(bytes) = self.rx.recv_timeout(left.min(Duration::from_millis(200))) {
+                self.parser.process(&bytes);
+            }
+        }
+    }
+
+    fn keys(&mut self, s: &str) {
+        self.writer.write_all(s.as_bytes()).unwrap();
+        self.writer.flush().unwrap();
+    }
+
+    fn wait_exit(&mut self) -> bool {
+        let deadline = Instant::now() + Duration::from_secs(20);
+        loop {
+            while let Ok(bytes) = self.rx.try_recv() {
+                self.parser.process(&bytes);
+            }
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status.success();
+            }
+            assert!(
+                Instant::now() < deadline,
+                "did not exit:\n{}",
+                self.screen()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+#[test]
+fn a_session_in_the_notebook_end_to_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let session = dir.path().join("paper.yaml");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
+        &session,
+    )
+    .unwrap();
+
+    let mut t = Tui::start(dir.path(), &session);
+    // Fig. 6 is not stored in the shipped session: computed in the background.
+    t.wait_for("Fig. 6 computed");
+    t.wait_for("point 1/");
+    t.keys("n");
+    t.wait_for("bifurcation");
+    t.keys("?");
+    t.wait_for("keys — any key closes");
+    assert!(t.screen().contains("next bifurcation"));
+    t.keys("x");
+    t.keys("e");
+    t.wait_for("export the current view as SVG to");
+    t.wait_for("paper-fig6.svg");
+    t.keys("\r");
+    t.wait_for("wrote paper-fig6.svg");
+    let svg = std::fs::read_to_string(dir.path().join("paper-fig6.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("Fig. 6"));
+    t.keys("a");
+    t.wait_for("note (Enter adds");
+    t.keys("seen over ssh\r");
+    t.wait_for("note added at");
+    t.wait_for("[modified]");
+    t.keys("s");
+    t.wait_for("saved");
+    t.keys("q");
+    assert!(t.wait_exit(), "exit status 0");
+
+    let text = std::fs::read_to_string(&session).unwrap();
+    assert!(
+        text.contains("seen over ssh") && text.contains("figures:"),
+        "{text}"
+    );
+    assert!(!session::autosave_exists(&session));
+
+    // Reopen: the figure comes from the file and the note is in the notebook.
+    let mut t = Tui::start(dir.path(), &session);
+    t.wait_for("point ");
+    assert!(!t.screen().contains("computing"), "{}", t.screen());
+    t.keys("\t");
+    t.wait_for("seen over ssh");
+    t.keys("\r");
+    t.wait_for("(Fig. 6)");
+    t.keys("q");
+    assert!(t.wait_exit());
+}
+
+mod session {
+    pub fn autosave_exists(p: &std::path::Path) -> bool {
+        stickwhirl::session::autosave::path_for(p).exists()
+    }
+}
