@@ -14,6 +14,7 @@ struct Tui {
     rx: Receiver<Vec<u8>>,
     writer: Box<dyn Write + Send>,
     child: Box<dyn portable_pty::Child + Send + Sync>,
+    master: Box<dyn portable_pty::MasterPty + Send>,
 }
 
 impl Tui {
@@ -37,8 +38,8 @@ impl Tui {
         let mut reader = pair.master.try_clone_reader().unwrap();
         let writer = pair.master.take_writer().unwrap();
         let (tx, rx) = channel();
+        let master = pair.master;
         std::thread::spawn(move || {
-            let _master = pair.master;
             let mut buf = [0u8; 8192];
             while let Ok(n) = reader.read(&mut buf) {
                 if n == 0 || tx.send(buf[..n].to_vec()).is_err() {
@@ -55,7 +56,22 @@ impl Tui {
             rx,
             writer,
             child,
+            master,
         }
+    }
+
+    /// Resize the terminal (the binary gets SIGWINCH and must redraw at the new size).
+    fn resize(&mut self, rows: u16, cols: u16) {
+        self.master
+            .resize(PtySize {
+                rows,
+                cols,
+                pixel_width: 0,
+                pixel_height: 0,
+            })
+            .unwrap();
+        let nz = |v| std::num::NonZeroU16::new(v).unwrap();
+        self.parser.set_size(nz(rows), nz(cols));
     }
 
     fn screen(&self) -> String {
@@ -120,7 +136,7 @@ fn a_session_in_the_notebook_end_to_end() {
     t.wait_for("bifurcation");
     t.keys("?");
     t.wait_for("keys — any key closes");
-    assert!(t.screen().contains("next bifurcation"));
+    t.wait_for("next bifurcation");
     t.keys("x");
     t.keys("e");
     t.wait_for("export the current view as SVG to");
@@ -154,6 +170,9 @@ fn a_session_in_the_notebook_end_to_end() {
     t.wait_for("seen over ssh");
     t.keys("\r");
     t.wait_for("(Fig. 6)");
+    // A bigger terminal: the layout adapts (the long key hints appear).
+    t.resize(40, 140);
+    t.wait_for("n/N bifurcation");
     t.keys("q");
     assert!(t.wait_exit());
 }

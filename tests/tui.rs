@@ -506,6 +506,11 @@ fn snapshots() {
     });
     dispatch(&mut a, &mut w, code(KeyCode::Tab));
     snap("notebook", &a);
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    press(&mut a, &mut w, "1nt");
+    let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    snap("simulation", &a);
 }
 
 fn _unused(_: &Path, _: PathBuf) {}

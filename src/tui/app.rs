@@ -83,6 +83,30 @@ pub fn editor_fields() -> Vec<&'static str> {
 
 pub const OMEGA_MAX: &str = "omega_max";
 
+/// What a field of the editor is (Appendix C), shown beside its value.
+pub fn field_doc(name: &str) -> &'static str {
+    match name {
+        "m" => "rotor mass [kg]",
+        "c" => "lateral damping [N s/m]",
+        "k" => "bending stiffness [N/m]",
+        "m_f" => "added fluid mass [kg]",
+        "D" => "fluid damping [N s/m]",
+        "R" => "rotor radius [m]",
+        "R_b" => "borehole radius [m] (> R)",
+        "k_b" => "wall stiffness [N/m]",
+        "c_b" => "wall damping [N s/m]",
+        "mu_b" => "wall friction coefficient",
+        "B1" => "nonlinear fluid stiffness",
+        "B2" => "nonlinear fluid damping",
+        "J" => "rotor inertia [kg m²]",
+        "k_phi" => "torsional stiffness [N m]",
+        "T0" => "bit friction torque [N m]",
+        "delta" => "friction curve decay [s]",
+        OMEGA_MAX => "continue up to ω [rad/s]",
+        _ => "",
+    }
+}
+
 impl ParamEditor {
     pub fn new(params: Params, omega_max: f64) -> ParamEditor {
         let mut e = ParamEditor {

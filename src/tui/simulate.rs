@@ -20,6 +20,9 @@ pub struct SimTrace {
     pub r: Vec<f64>,
     pub phi: Vec<f64>,
     pub clearance: f64,
+    /// The phase portrait: (φ, ϕ̇) where the model has torsion, else (r, ṙ) of the whirl.
+    pub portrait: Vec<(f64, f64)>,
+    pub portrait_axes: (&'static str, &'static str),
 }
 
 /// What a simulation needs from the point, copied out for the worker thread.
@@ -86,6 +89,19 @@ fn run<F: Form<N>, const N: usize>(form: F, req: &SimRequest) -> Result<SimTrace
         )
     })?;
     let f = &sys.form;
+    let t: Vec<f64> = rec.samples.iter().map(|(t, _)| *t).collect();
+    let w: Vec<f64> = rec.samples.iter().map(|(_, z)| f.rotor_speed(z)).collect();
+    let r: Vec<f64> = rec.samples.iter().map(|(_, z)| f.radius(z)).collect();
+    let phi: Vec<f64> = rec.samples.iter().map(|(_, z)| f.twist(z)).collect();
+    let torsion = F::NAMES.contains(&"phi");
+    let (portrait, portrait_axes) = if torsion {
+        (
+            phi.iter().copied().zip(w.iter().copied()).collect(),
+            ("φ", "ϕ̇"),
+        )
+    } else {
+        (rate(&t, &r), ("r", "ṙ"))
+    };
     Ok(SimTrace {
         title: format!(
             "{} ω = {:.4}{}, t ≤ {t_end:.0} s",
@@ -93,12 +109,22 @@ fn run<F: Form<N>, const N: usize>(form: F, req: &SimRequest) -> Result<SimTrace
             req.point.omega,
             if perturbed { ", pushed 1e-3" } else { "" }
         ),
-        t: rec.samples.iter().map(|(t, _)| *t).collect(),
-        w: rec.samples.iter().map(|(_, z)| f.rotor_speed(z)).collect(),
-        r: rec.samples.iter().map(|(_, z)| f.radius(z)).collect(),
-        phi: rec.samples.iter().map(|(_, z)| f.twist(z)).collect(),
+        t,
+        w,
+        r,
+        phi,
         clearance: f.params().clearance(),
+        portrait,
+        portrait_axes,
     })
+}
+
+/// (x, ẋ) by central differences of samples (the forms carry ṙ only in polar coordinates).
+fn rate(t: &[f64], x: &[f64]) -> Vec<(f64, f64)> {
+    (1..x.len().saturating_sub(1))
+        .filter(|&i| t[i + 1] > t[i - 1])
+        .map(|i| (x[i], (x[i + 1] - x[i - 1]) / (t[i + 1] - t[i - 1])))
+        .collect()
 }
 
 fn names(req: &SimRequest) -> String {

@@ -3,7 +3,7 @@
 
 use super::centred;
 use crate::tui::action::KEYS;
-use crate::tui::app::{App, ParamEditor, Prompt, editor_fields};
+use crate::tui::app::{App, ParamEditor, Prompt, editor_fields, field_doc};
 use crate::tui::update::{notebook_len, notebook_point};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -67,10 +67,14 @@ pub fn params(frame: &mut Frame, area: Rect, app: &App, e: &ParamEditor) {
             if i == e.selected {
                 Line::from(vec![
                     Span::styled(format!("{f:>10} "), th.highlight()),
-                    Span::raw(format!(" {}▏", e.input)),
+                    Span::raw(format!(" {:<14}", format!("{}▏", e.input))),
+                    Span::styled(field_doc(f), th.dim()),
                 ])
             } else {
-                Line::from(format!("{f:>10}   {}", e.value_text(i)))
+                Line::from(vec![
+                    Span::raw(format!("{f:>10}   {:<14}", e.value_text(i))),
+                    Span::styled(field_doc(f), th.dim()),
+                ])
             }
         })
         .collect();

@@ -1,5 +1,6 @@
-//! The simulation pane (`t`): the time history of w and r, and the phase portrait (φ, ϕ̇),
-//! the analogue of the paper's Fig. 7a. Esc returns to the inspector.
+//! The simulation pane (`t`): the time history of w and r, and the phase portrait — (φ, ϕ̇)
+//! as in the paper's Fig. 7a where the model has torsion, (r, ṙ) for the Whirl Model.
+//! Esc returns to the inspector.
 
 use crate::tui::app::App;
 use crate::tui::simulate::SimTrace;
@@ -58,16 +59,16 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, tr: &SimTrace) {
     .x_axis(axis("t", bounds(&tr.t)))
     .y_axis(axis("w, r", bounds(&both)));
     frame.render_widget(history, top);
-    let phase: Vec<(f64, f64)> = tr.phi.iter().copied().zip(tr.w.iter().copied()).collect();
+    let (xs, ys): (Vec<f64>, Vec<f64>) = tr.portrait.iter().copied().unzip();
+    let (xl, yl) = tr.portrait_axes;
     let portrait = Chart::new(vec![
         Dataset::default()
-            .name("(φ, ϕ̇)")
             .marker(Marker::Braille)
             .graph_type(GraphType::Line)
             .style(th.fg(th.branch(2)))
-            .data(&phase),
+            .data(&tr.portrait),
     ])
-    .x_axis(axis("φ", bounds(&tr.phi)))
-    .y_axis(axis("ϕ̇", bounds(&tr.w)));
+    .x_axis(axis(xl, bounds(&xs)))
+    .y_axis(axis(yl, bounds(&ys)));
     frame.render_widget(portrait, bottom);
 }
