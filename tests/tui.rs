@@ -152,6 +152,20 @@ fn zoom_pan_reset_and_figure_switching() {
     assert!(a.zoom.unwrap()[2] > p[2]);
     press(&mut a, &mut w, "0");
     assert_eq!(a.zoom, None);
+    // Zoomed in, the view follows the cursor to a bifurcation outside it.
+    press(&mut a, &mut w, "++++");
+    let before = a.zoom.unwrap();
+    press(&mut a, &mut w, "nnn");
+    let z = a.zoom.unwrap();
+    let f = a.shown.as_ref().unwrap();
+    let c = a.cursor.unwrap();
+    let p = &f.branches[c.branch].points[c.point];
+    assert!(p.omega >= z[0] && p.omega <= z[1], "{z:?} {}", p.omega);
+    assert!(
+        ((z[1] - z[0]) - (before[1] - before[0])).abs() < 1e-9,
+        "same size"
+    );
+    press(&mut a, &mut w, "0");
     press(&mut a, &mut w, "3");
     assert_eq!(a.figure, 8);
     assert_eq!(a.shown.as_ref().unwrap().figure, 8);

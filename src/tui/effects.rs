@@ -114,10 +114,10 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
 /// the first run; measured with the paper's set-up).
 fn typical_points(figure: u32) -> usize {
     match figure {
-        6 => 400,
-        7 => 1500,
-        8 => 800,
-        _ => 6000,
+        6 => 350,
+        7 => 160,
+        8 => 680,
+        _ => 880,
     }
 }
 

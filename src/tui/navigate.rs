@@ -45,7 +45,13 @@ pub fn full_window(fig: &Figure) -> [f64; 4] {
     }
     let pad = |a: f64, b: f64| ((b - a) * 0.05).max(1e-6);
     let (px, py) = (pad(x0, x1), pad(y0, y1));
-    let data = [x0 - px, x1 + px, y0 - py, y1 + py];
+    // ω ≥ 0 in every figure: no negative rotary speeds in the padding.
+    let left = if x0 >= 0.0 {
+        (x0 - px).max(0.0)
+    } else {
+        x0 - px
+    };
+    let data = [left, x1 + px, y0 - py, y1 + py];
     match fig.window {
         Some(w) => {
             let mut out = data;

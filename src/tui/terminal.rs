@@ -18,9 +18,24 @@ const AUTOSAVE_AFTER: Duration = Duration::from_secs(2);
 /// Run the notebook until the user quits.
 pub fn run(mut app: App, first: Vec<super::action::Effect>) -> anyhow::Result<()> {
     let mut terminal = ratatui::try_init()?;
+    main_thread_panics_restore();
     let result = event_loop(&mut terminal, &mut app, first);
     ratatui::restore();
     result
+}
+
+/// `ratatui::try_init` installs a panic hook that restores the terminal — on a panic of
+/// any thread. A panic in the worker must not tear the terminal from under the running UI:
+/// the worker catches it and reports it as a failed computation, so only a panic of the UI
+/// thread goes to the restoring hook.
+fn main_thread_panics_restore() {
+    let ui = std::thread::current().id();
+    let restoring = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if std::thread::current().id() == ui {
+            restoring(info);
+        }
+    }));
 }
 
 fn event_loop(

@@ -210,14 +210,6 @@ fn key(app: &mut App, k: KeyEvent) -> Vec<Effect> {
 /// One user action in the diagram.
 pub fn action(app: &mut App, a: Action) -> Vec<Effect> {
     match a {
-        Action::Quit => {
-            if app.dirty {
-                app.mode = Mode::ConfirmQuit;
-            } else {
-                app.quit = true;
-            }
-        }
-        Action::Help => app.mode = Mode::Help,
         Action::Left => step(app, -1),
         Action::Right => step(app, 1),
         Action::LeftFast => step(app, -10),
@@ -226,6 +218,49 @@ pub fn action(app: &mut App, a: Action) -> Vec<Effect> {
         Action::NextBranch => change_branch(app, 1),
         Action::NextBifurcation => jump_bifurcation(app, true),
         Action::PrevBifurcation => jump_bifurcation(app, false),
+        _ => return other_action(app, a),
+    }
+    follow(app);
+    vec![]
+}
+
+/// Keep the cursor in view: a window (a zoom, or the paper's window of Figs. 10–12) that
+/// the cursor has left is moved, at the same size, to centre it.
+fn follow(app: &mut App) {
+    let (Some(fig), Some(c)) = (app.shown.as_ref(), app.cursor) else {
+        return;
+    };
+    if app.zoom.is_none() && fig.window.is_none() {
+        return;
+    }
+    let p = &fig.branches[c.branch].points[c.point];
+    let (x, y) = (p.omega, navigate::y_of(fig, p));
+    let w = window(app);
+    if !(x.is_finite() && y.is_finite()) || (x >= w[0] && x <= w[1] && y >= w[2] && y <= w[3]) {
+        return;
+    }
+    let (hx, hy) = (0.5 * (w[1] - w[0]), 0.5 * (w[3] - w[2]));
+    app.zoom = Some([x - hx, x + hx, y - hy, y + hy]);
+}
+
+fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
+    match a {
+        Action::Left
+        | Action::Right
+        | Action::LeftFast
+        | Action::RightFast
+        | Action::PrevBranch
+        | Action::NextBranch
+        | Action::NextBifurcation
+        | Action::PrevBifurcation => {}
+        Action::Quit => {
+            if app.dirty {
+                app.mode = Mode::ConfirmQuit;
+            } else {
+                app.quit = true;
+            }
+        }
+        Action::Help => app.mode = Mode::Help,
         Action::ZoomIn => zoom(app, 0.5),
         Action::ZoomOut => zoom(app, 2.0),
         Action::PanLeft => pan(app, -0.25, 0.0),
@@ -572,6 +607,7 @@ pub fn jump_to_entry(app: &mut App, i: usize) -> Vec<Effect> {
         effects = missing_figure(app);
     }
     if app.place_cursor(&r) {
+        follow(app);
         app.info(format!(
             "at {} ω = {:.5} (Fig. {})",
             r.branch, r.omega, r.figure

@@ -17,6 +17,19 @@ pub struct Worker {
     rx: Receiver<Msg>,
 }
 
+/// Run `f`, turning a panic into an error message (so a numerical bug shows as a failed
+/// computation instead of a gauge that never finishes).
+fn caught<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|p| {
+        let what = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        format!("the computation failed with an internal error: {what}")
+    })
+}
+
 impl Default for Worker {
     fn default() -> Self {
         Worker::new()
@@ -40,11 +53,15 @@ impl Worker {
         let tx = self.tx.clone();
         std::thread::spawn(move || {
             let started = Instant::now();
-            let result = compute_figure(figure, &params, omega_max, &control);
-            let result = result.map_err(|e| match e {
-                DiagramError::Cancelled => "cancelled; the stored figure is unchanged".into(),
-                e => e.to_string(),
-            });
+            let result =
+                caught(|| compute_figure(figure, &params, omega_max, &control)).and_then(|r| {
+                    r.map_err(|e| match e {
+                        DiagramError::Cancelled => {
+                            "cancelled; the stored figure is unchanged".into()
+                        }
+                        e => e.to_string(),
+                    })
+                });
             let _ = tx.send(Msg::Computed {
                 figure,
                 result,
@@ -59,7 +76,7 @@ impl Worker {
         self.control = None;
         let tx = self.tx.clone();
         std::thread::spawn(move || {
-            let _ = tx.send(Msg::Simulated(simulate(&req)));
+            let _ = tx.send(Msg::Simulated(caught(|| simulate(&req)).and_then(|r| r)));
         });
     }
 
@@ -93,5 +110,21 @@ impl Worker {
             self.control = None;
         }
         m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_panic_in_the_worker_becomes_an_error_message() {
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let r: Result<(), String> = super::caught(|| panic!("singular matrix"));
+        std::panic::set_hook(hook);
+        assert_eq!(
+            r.unwrap_err(),
+            "the computation failed with an internal error: singular matrix"
+        );
+        assert_eq!(super::caught(|| 2), Ok(2));
     }
 }
