@@ -5,7 +5,7 @@ use insta::assert_snapshot;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 use stickwhirl::continuation::Control;
 use stickwhirl::diagram::{Figure, compute_figure};
@@ -384,6 +384,38 @@ fn a_file_that_fails_to_load_is_shown_with_line_and_reason_and_never_overwritten
         "the old session is still open"
     );
     assert_eq!(std::fs::read_to_string(&bad).unwrap(), text);
+    // The error as the user sees it (a fixed path, so the snapshot is stable).
+    let shown = Path::new("sessions/broken.yaml");
+    let e = session::parse(text, shown).unwrap_err().to_string();
+    snap("load_error", &App::with_load_error(shown.into(), e, PLAIN));
+}
+
+#[test]
+fn opening_another_session_keeps_unsaved_work_in_the_autosave() {
+    let dir = tmpdir();
+    let (one, two) = (dir.path().join("one.yaml"), dir.path().join("two.yaml"));
+    session::save(&Session::leine2002(), &one).unwrap();
+    session::save(&session(), &two).unwrap();
+    let (mut a, mut w) = (
+        App::with_session(session(), Some(one.clone()), PLAIN),
+        Worker::new(),
+    );
+    press(&mut a, &mut w, "b");
+    press(&mut a, &mut w, "o");
+    let Mode::Prompt(p) = &a.mode else { panic!() };
+    assert!(
+        p.input.ends_with('/'),
+        "starts in the session's folder: {}",
+        p.input
+    );
+    press(&mut a, &mut w, "two.yaml");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert_eq!(a.path.as_deref(), Some(two.as_path()));
+    assert!(a.status.1.contains("unsaved changes of"), "{}", a.status.1);
+    let auto = session::load(&session::autosave::path_for(&one)).unwrap();
+    assert_eq!(auto.bookmarks.len(), 1);
+    let (b, _) = startup(Some(one), PLAIN);
+    assert!(matches!(b.mode, Mode::Recover(_)));
 }
 
 #[test]
@@ -526,5 +558,3 @@ fn snapshots() {
     dispatch(&mut a, &mut w, done);
     snap("simulation", &a);
 }
-
-fn _unused(_: &Path, _: PathBuf) {}

@@ -57,6 +57,12 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
     match e {
         Effect::Save(path) => Some(Msg::Saved(save(app, &path))),
         Effect::Open(path) => {
+            // The work of the session being left is kept in its autosave.
+            if app.dirty
+                && let Some(old) = &app.path
+            {
+                let _ = autosave::write(&app.session_to_save(), old);
+            }
             let result = session::load(&path).map_err(|e| e.to_string());
             let newer_autosave = result.as_ref().ok().and_then(|_| newer_autosave(&path));
             Some(Msg::Opened {

@@ -57,6 +57,10 @@ fn event_loop(
         terminal.draw(|f| super::view::draw(f, app))?;
         if app.quit {
             worker.cancel();
+            // Quitting without saving keeps the unsaved work in the autosave.
+            if let Some(m) = autosave_if_due(app, &mut autosaved) {
+                dispatch(app, &mut worker, m);
+            }
             return Ok(());
         }
         if event::poll(Duration::from_millis(100))? {
