@@ -269,6 +269,37 @@ fn the_parameter_editor_refuses_bad_values_with_the_reason_and_applies_good_ones
 }
 
 #[test]
+fn a_result_of_a_replaced_job_is_dropped() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "2");
+    let first = a.job.as_ref().unwrap().id;
+    // New parameters while Fig. 7 is computing: that job is cancelled and replaced.
+    press(&mut a, &mut w, "p");
+    dispatch(&mut a, &mut w, code(KeyCode::Down));
+    press(&mut a, &mut w, "5");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let second = a.job.as_ref().unwrap().id;
+    assert_ne!(first, second);
+    let old = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    assert!(matches!(old, Msg::Computed { id, .. } if id == first));
+    dispatch(&mut a, &mut w, old);
+    assert_eq!(
+        a.job.as_ref().map(|j| j.id),
+        Some(second),
+        "still waiting for the new one"
+    );
+    assert!(
+        !a.session.figures.contains_key(&7),
+        "the old parameters' figure is not stored"
+    );
+    let new = w.wait(std::time::Duration::from_secs(30)).unwrap();
+    dispatch(&mut a, &mut w, new);
+    assert!(a.job.is_none() && a.session.figures.contains_key(&7));
+    assert_eq!(a.session.params.c, 0.35);
+}
+
+#[test]
 fn recompute_reports_progress_and_esc_cancels() {
     let (mut a, mut w) = (app(), Worker::new());
     press(&mut a, &mut w, "4");

@@ -190,12 +190,14 @@ pub enum Msg {
     Progress(usize),
     /// A computation finished (or failed, or was cancelled).
     Computed {
+        /// The job (a result of a job that was replaced is dropped).
+        id: u64,
         figure: u32,
         result: Result<Figure, String>,
         points: usize,
         seconds: f64,
     },
-    Simulated(Result<SimTrace, String>),
+    Simulated(u64, Result<SimTrace, String>),
     Saved(Result<PathBuf, String>),
     Opened {
         path: PathBuf,

@@ -142,6 +142,8 @@ pub struct Cursor {
 /// A computation in the worker thread, as the view sees it.
 #[derive(Clone, Debug)]
 pub struct Job {
+    /// The worker's number of the job.
+    pub id: u64,
     pub what: String,
     pub figure: u32,
     pub points: usize,

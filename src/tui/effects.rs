@@ -77,12 +77,13 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
         Effect::ExportView(path) => Some(Msg::Exported(export_view(app, &path))),
         Effect::ExportAll(dir) => Some(Msg::Exported(export_all(app, &dir))),
         Effect::Compute(figure) => {
-            worker.compute(
+            let id = worker.compute(
                 figure,
                 app.session.params,
                 app.session.continuation.omega_max,
             );
             Some(Msg::Started(Job {
+                id,
                 what: format!("computing Fig. {figure}"),
                 figure,
                 points: 0,
@@ -104,8 +105,9 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 "simulating from {} at ω = {:.4}",
                 req.branch, req.point.omega
             );
-            worker.simulate(req);
+            let id = worker.simulate(req);
             Some(Msg::Started(Job {
+                id,
                 what,
                 figure: app.figure,
                 points: 0,

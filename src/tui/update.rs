@@ -28,11 +28,13 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             }
             vec![]
         }
+        Msg::Computed { id, .. } | Msg::Simulated(id, _) if !current(app, id) => vec![],
         Msg::Computed {
             figure,
             result,
             points,
             seconds,
+            ..
         } => {
             app.job = None;
             match result {
@@ -48,7 +50,7 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             }
             vec![]
         }
-        Msg::Simulated(r) => {
+        Msg::Simulated(_, r) => {
             app.job = None;
             match r {
                 Ok(trace) => {
@@ -98,6 +100,11 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             vec![]
         }
     }
+}
+
+/// Whether a worker result belongs to the job shown (not to one replaced since).
+fn current(app: &App, id: u64) -> bool {
+    app.job.as_ref().is_some_and(|j| j.id == id)
 }
 
 fn opened(
@@ -626,6 +633,9 @@ fn step(app: &mut App, by: isize) {
         return;
     };
     let n = fig.branches[c.branch].points.len();
+    if n == 0 {
+        return;
+    }
     c.point = (c.point as isize + by).clamp(0, n as isize - 1) as usize;
     c.bifurcation = None;
 }
@@ -644,7 +654,9 @@ fn change_branch(app: &mut App, by: isize) {
         }
     }
     let b = b as usize;
-    let point = navigate::nearest_in_omega(&fig.branches[b].points, omega).unwrap_or(0);
+    let Some(point) = navigate::nearest_in_omega(&fig.branches[b].points, omega) else {
+        return;
+    };
     app.cursor = Some(Cursor {
         branch: b,
         point,

@@ -13,6 +13,8 @@ use std::time::Instant;
 
 pub struct Worker {
     control: Option<Control>,
+    /// The number of the last job started.
+    current: u64,
     tx: Sender<Msg>,
     rx: Receiver<Msg>,
 }
@@ -41,13 +43,17 @@ impl Worker {
         let (tx, rx) = channel();
         Worker {
             control: None,
+            current: 0,
             tx,
             rx,
         }
     }
 
-    /// Compute figure `figure` in the background.
-    pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) {
+    /// Compute figure `figure` in the background; returns the job's number.
+    pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
+        self.cancel();
+        self.current += 1;
+        let id = self.current;
         let control = Control::new();
         self.control = Some(control.clone());
         let tx = self.tx.clone();
@@ -63,21 +69,35 @@ impl Worker {
                     })
                 });
             let _ = tx.send(Msg::Computed {
+                id,
                 figure,
                 result,
                 points: control.points(),
                 seconds: started.elapsed().as_secs_f64(),
             });
         });
+        id
     }
 
-    /// Simulate in the background.
-    pub fn simulate(&mut self, req: SimRequest) {
+    /// Simulate in the background; returns the job's number.
+    pub fn simulate(&mut self, req: SimRequest) -> u64 {
+        self.cancel();
+        self.current += 1;
+        let id = self.current;
         self.control = None;
         let tx = self.tx.clone();
         std::thread::spawn(move || {
-            let _ = tx.send(Msg::Simulated(caught(|| simulate(&req)).and_then(|r| r)));
+            let _ = tx.send(Msg::Simulated(
+                id,
+                caught(|| simulate(&req)).and_then(|r| r),
+            ));
         });
+        id
+    }
+
+    /// Whether a message ends the current job (then there is no progress to read).
+    fn ends_current(&self, m: &Msg) -> bool {
+        matches!(m, Msg::Computed { id, .. } | Msg::Simulated(id, _) if *id == self.current)
     }
 
     pub fn cancel(&self) {
@@ -94,10 +114,7 @@ impl Worker {
     /// Messages that have arrived.
     pub fn drain(&mut self) -> Vec<Msg> {
         let msgs: Vec<Msg> = self.rx.try_iter().collect();
-        if msgs
-            .iter()
-            .any(|m| matches!(m, Msg::Computed { .. } | Msg::Simulated(_)))
-        {
+        if msgs.iter().any(|m| self.ends_current(m)) {
             self.control = None;
         }
         msgs
@@ -106,7 +123,7 @@ impl Worker {
     /// Wait for the next message (tests and benchmarks).
     pub fn wait(&mut self, timeout: std::time::Duration) -> Option<Msg> {
         let m = self.rx.recv_timeout(timeout).ok();
-        if matches!(m, Some(Msg::Computed { .. } | Msg::Simulated(_))) {
+        if m.as_ref().is_some_and(|m| self.ends_current(m)) {
             self.control = None;
         }
         m
