@@ -22,7 +22,7 @@ const PLAIN: Theme = Theme { depth: Depth::None };
 fn figure(n: u32) -> Figure {
     static FIGS: OnceLock<Vec<(u32, Figure)>> = OnceLock::new();
     let figs = FIGS.get_or_init(|| {
-        [6, 8]
+        [6, 7, 8]
             .iter()
             .map(|&n| {
                 let f = compute_figure(n, &Params::leine2002(), 6.0, &Control::new()).unwrap();
@@ -115,6 +115,30 @@ fn n_puts_the_cursor_on_the_next_bifurcation_and_the_inspector_shows_its_spectra
     // Moving along the branch leaves the bifurcation.
     press(&mut a, &mut w, "l");
     assert_eq!(a.cursor.unwrap().bifurcation, None);
+}
+
+#[test]
+fn a_periodic_solution_shows_its_phases_and_floquet_multipliers_on_the_unit_circle() {
+    let mut s = session();
+    s.figures.insert(7, figure(7));
+    let (mut a, mut w) = (App::with_session(s, None, PLAIN), Worker::new());
+    press(&mut a, &mut w, "2");
+    let fig = a.shown.clone().unwrap();
+    let p1 = fig.branches.iter().position(|b| b.label == "p1").unwrap();
+    while a.cursor.unwrap().branch != p1 {
+        press(&mut a, &mut w, "]");
+    }
+    press(&mut a, &mut w, "l");
+    let sc = screen(&a, 100, 40);
+    assert!(
+        sc.contains("periodic, stable") || sc.contains("periodic, unstable"),
+        "{sc}"
+    );
+    assert!(sc.contains("phases: stick"), "{sc}");
+    assert!(
+        sc.contains("Floquet multipliers") && sc.contains("unit circle"),
+        "{sc}"
+    );
 }
 
 #[test]

@@ -104,6 +104,7 @@ fn point_lines(fig: &Figure, b: &BranchData, p: &PointData, app: &App) -> Vec<Li
         .collect();
     v.push(Line::from(format!("state: {}", state.join(" "))));
     if !p.events.is_empty() {
+        v.push(Line::from(format!("phases: {}", phases(&p.events))));
         v.push(Line::from(format!("events: {}", p.events.join(" → "))));
     }
     let (name, spec) = spectrum(p);
@@ -115,6 +116,29 @@ fn point_lines(fig: &Figure, b: &BranchData, p: &PointData, app: &App) -> Vec<Li
         v.extend(values(s, 6));
     }
     v
+}
+
+/// The phases of one period — stick of the bit, contact with the wall, pure rolling — by
+/// how often each starts.
+pub fn phases(events: &[String]) -> String {
+    let count = |e: &str| events.iter().filter(|x| *x == e).count();
+    let list: Vec<String> = [
+        ("stick", "stick_start"),
+        ("contact", "contact_start"),
+        ("rolling", "roll_start"),
+    ]
+    .iter()
+    .filter_map(|(name, start)| match count(start) {
+        0 => None,
+        1 => Some(name.to_string()),
+        n => Some(format!("{n}× {name}")),
+    })
+    .collect();
+    if list.is_empty() {
+        "no stick, contact or rolling phase".into()
+    } else {
+        list.join(", ")
+    }
 }
 
 fn spectrum(p: &PointData) -> (&'static str, Option<&[[f64; 2]]>) {
@@ -318,4 +342,28 @@ fn draw_plane(frame: &mut Frame, area: Rect, app: &App, plane: &Plane) {
             }
         });
     frame.render_widget(canvas, area);
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn phases_are_counted_from_the_events() {
+        let ev = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(super::phases(&ev(&["stick_start", "stick_end"])), "stick");
+        assert_eq!(
+            super::phases(&ev(&[
+                "contact_start",
+                "roll_start",
+                "roll_end",
+                "contact_end",
+                "contact_start",
+                "contact_end"
+            ])),
+            "2× contact, rolling"
+        );
+        assert_eq!(
+            super::phases(&ev(&["crossing"])),
+            "no stick, contact or rolling phase"
+        );
+    }
 }
