@@ -580,6 +580,39 @@ fn the_help_lists_every_key() {
     assert_eq!(a.mode, Mode::Normal);
 }
 
+#[test]
+fn every_view_draws_at_any_size_without_panicking() {
+    let (mut a, mut w) = (app(), Worker::new());
+    let sizes = [
+        (1, 1),
+        (10, 5),
+        (20, 8),
+        (40, 12),
+        (42, 13),
+        (60, 15),
+        (79, 23),
+        (300, 100),
+    ];
+    for keys in ["", "n", "?", "\x1bp", "\x1b\x1bv", "a"] {
+        for c in keys.chars() {
+            let m = if c == '\x1b' {
+                code(KeyCode::Esc)
+            } else {
+                key(c)
+            };
+            dispatch(&mut a, &mut w, m);
+        }
+        for (wd, h) in sizes {
+            screen(&a, wd, h);
+        }
+    }
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    dispatch(&mut a, &mut w, code(KeyCode::Tab));
+    for (wd, h) in sizes {
+        screen(&a, wd, h);
+    }
+}
+
 // Snapshots of each main view at 80×24 and a large size.
 
 fn snap(name: &str, a: &App) {

@@ -100,6 +100,9 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App) {
 /// Tick values: three on the y axis, three on ω.
 fn ticks(frame: &mut Frame, y_area: Rect, x_area: Rect, plot: Rect, w: [f64; 4]) {
     let h = y_area.height;
+    if h == 0 || x_area.height == 0 || plot.width < 24 {
+        return;
+    }
     let buf = frame.buffer_mut();
     if h >= 1 {
         let rows = [(0, w[3]), (h / 2, 0.5 * (w[2] + w[3])), (h - 1, w[2])];

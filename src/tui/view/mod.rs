@@ -14,9 +14,24 @@ use crate::diagram::BifurcationType;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 
+/// Below this size only a note on the size is drawn.
+pub const MIN_WIDTH: u16 = 40;
+pub const MIN_HEIGHT: u16 = 12;
+
 /// Draw one frame.
 pub fn draw(frame: &mut Frame, app: &App) {
     let area = frame.area();
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        let text = format!(
+            "The terminal is {}×{}; the notebook needs {MIN_WIDTH}×{MIN_HEIGHT} (80×24 shows everything).",
+            area.width, area.height
+        );
+        frame.render_widget(
+            ratatui::widgets::Paragraph::new(text).wrap(ratatui::widgets::Wrap { trim: true }),
+            area,
+        );
+        return;
+    }
     let [title, main, status_row, hints] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(3),

@@ -44,8 +44,12 @@ pub fn help(frame: &mut Frame, area: Rect, app: &App) {
 pub fn prompt(frame: &mut Frame, area: Rect, _app: &App, p: &Prompt) {
     let r = centred(area, 76, 5);
     let inner = frame_popup(frame, r, p.kind.title());
+    // The end of a long input stays visible.
+    let room = (inner.width as usize).saturating_sub(2);
+    let chars: Vec<char> = p.input.chars().collect();
+    let shown: String = chars[chars.len().saturating_sub(room)..].iter().collect();
     let text = vec![
-        Line::from(format!("{}▏", p.input)),
+        Line::from(format!("{shown}▏")),
         Line::from("Enter accepts · Esc cancels · Backspace deletes"),
     ];
     frame.render_widget(Paragraph::new(text), inner);
