@@ -646,3 +646,37 @@ fn snapshots() {
     dispatch(&mut a, &mut w, done);
     snap("simulation", &a);
 }
+
+// Any key sequence leaves a drawable state (keys that write files or start long jobs are
+// left out: files belong to the tests above, Fig. 9 takes seconds).
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    #[test]
+    fn random_keys_never_break_the_notebook(keys in proptest::collection::vec(0usize..40, 0..60)) {
+        const CHARS: &[char] = &[
+            'h', 'l', 'j', 'k', '[', ']', 'n', 'N', '+', '-', 'H', 'J', 'K', 'L', '0', '1', '3',
+            'v', 'a', 'b', 'p', '?', 'x', '9', '.', 'q', 'y',
+        ];
+        let (mut a, mut w) = (app(), Worker::new());
+        for k in keys {
+            let m = match k {
+                k if k < CHARS.len() => key(CHARS[k]),
+                27 => code(KeyCode::Esc),
+                28 => code(KeyCode::Enter),
+                29 => code(KeyCode::Tab),
+                30 => code(KeyCode::Backspace),
+                31 => code(KeyCode::Up),
+                32 => code(KeyCode::Down),
+                33 => code(KeyCode::PageUp),
+                34 => code(KeyCode::PageDown),
+                35 => Msg::Key(KeyEvent::new(KeyCode::Left, KeyModifiers::SHIFT)),
+                _ => code(KeyCode::Right),
+            };
+            if a.quit {
+                break;
+            }
+            dispatch(&mut a, &mut w, m);
+            screen(&a, 80, 24);
+        }
+    }
+}
