@@ -474,6 +474,18 @@ fn opening_another_session_keeps_unsaved_work_in_the_autosave() {
 }
 
 #[test]
+fn a_session_file_that_does_not_exist_yet_is_created_by_a_save() {
+    let dir = tmpdir();
+    let path = dir.path().join("new.yaml");
+    let (mut a, first) = startup(Some(path.clone()), PLAIN);
+    assert_eq!(first, vec![Effect::Compute(6)]);
+    assert!(a.status.1.contains("does not exist yet"), "{:?}", a.status);
+    let mut w = Worker::new();
+    press(&mut a, &mut w, "s");
+    assert_eq!(session::load(&path).unwrap().name, "leine2002");
+}
+
+#[test]
 fn the_autosave_is_offered_for_recovery_on_open() {
     let dir = tmpdir();
     let path = dir.path().join("work.yaml");

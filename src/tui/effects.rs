@@ -18,6 +18,15 @@ use std::time::Instant;
 pub fn startup(path: Option<PathBuf>, theme: Theme) -> (App, Vec<Effect>) {
     let mut app = match path {
         None => App::with_session(session::Session::leine2002(), None, theme),
+        // A new file: nothing to lose, so the paper's set-up is opened to be saved there.
+        Some(p) if !p.exists() => {
+            let mut app = App::with_session(session::Session::leine2002(), Some(p.clone()), theme);
+            app.info(format!(
+                "{} does not exist yet: the paper's set-up is open, s creates it",
+                p.display()
+            ));
+            app
+        }
         Some(p) => match session::load(&p) {
             Ok(s) => {
                 let newer = newer_autosave(&p);
