@@ -486,6 +486,37 @@ fn a_session_file_that_does_not_exist_yet_is_created_by_a_save() {
 }
 
 #[test]
+fn a_shipped_session_is_a_template_and_a_save_asks_for_a_new_name() {
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml");
+    let before = std::fs::read_to_string(&shipped).unwrap();
+    let (mut a, _) = startup(Some(shipped.clone()), PLAIN);
+    assert!(a.template);
+    let mut w = Worker::new();
+    press(&mut a, &mut w, "bs");
+    let Mode::Prompt(p) = &a.mode else {
+        panic!("{:?}", a.mode)
+    };
+    assert!(
+        p.input.ends_with("sessions/leine2002-notebook.yaml"),
+        "{}",
+        p.input
+    );
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    assert_eq!(std::fs::read_to_string(&shipped).unwrap(), before);
+}
+
+#[test]
+fn notes_are_stamped_with_the_runtime_clock() {
+    let (mut a, mut w) = (app(), Worker::new());
+    dispatch(&mut a, &mut w, Msg::Tick("2030-01-02T03:04:05Z".into()));
+    press(&mut a, &mut w, "ax");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    press(&mut a, &mut w, "b");
+    assert_eq!(a.session.notes[0].time, "2030-01-02T03:04:05Z");
+    assert_eq!(a.session.bookmarks[0].time, "2030-01-02T03:04:05Z");
+}
+
+#[test]
 fn the_autosave_is_offered_for_recovery_on_open() {
     let dir = tmpdir();
     let path = dir.path().join("work.yaml");

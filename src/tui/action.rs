@@ -184,6 +184,8 @@ pub fn action_for(key: KeyEvent) -> Option<Action> {
 #[derive(Debug)]
 pub enum Msg {
     Key(KeyEvent),
+    /// The clock (UTC, ISO 8601), sent by the runtime.
+    Tick(String),
     /// The worker started a computation.
     Started(super::app::Job),
     /// The worker's progress count of continuation points.
@@ -201,6 +203,8 @@ pub enum Msg {
     Saved(Result<PathBuf, String>),
     Opened {
         path: PathBuf,
+        /// The file is a shipped session.
+        template: bool,
         result: Result<Session, String>,
         newer_autosave: Option<PathBuf>,
     },

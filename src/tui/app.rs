@@ -163,8 +163,13 @@ pub struct App {
     pub session: Session,
     /// Where `s` saves; none after a failed open (the file that failed is never written).
     pub path: Option<PathBuf>,
-    /// Files that failed to load in this run: never written by a save.
+    /// Files that failed to load in this run: the runtime refuses to save over them.
     pub refused: Vec<PathBuf>,
+    /// The file is a shipped session (a template): `s` asks for a new name.
+    pub template: bool,
+    /// The time (UTC) as of the last tick, for the timestamps of notes; the runtime keeps
+    /// it current so that `update` reads no clock.
+    pub now: String,
     /// Unsaved user work (notes, bookmarks, parameters); computed figures do not count.
     pub dirty: bool,
     /// Bumped on every change of the session, so the autosave knows what it has written.
@@ -199,6 +204,8 @@ impl App {
             session,
             path,
             refused: Vec::new(),
+            template: false,
+            now: crate::session::now_utc(),
             dirty: false,
             revision: 0,
             shown: None,

@@ -30,7 +30,8 @@ pub fn startup(path: Option<PathBuf>, theme: Theme) -> (App, Vec<Effect>) {
         Some(p) => match session::load(&p) {
             Ok(s) => {
                 let newer = newer_autosave(&p);
-                let mut app = App::with_session(s, Some(p), theme);
+                let mut app = App::with_session(s, Some(p.clone()), theme);
+                app.template = is_shipped(&p);
                 if let Some(a) = newer {
                     app.mode = Mode::Recover(a);
                 }
@@ -64,6 +65,12 @@ pub fn dispatch(app: &mut App, worker: &mut Worker, msg: Msg) {
 /// Perform one effect.
 pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
     match e {
+        Effect::Save(path) if app.refused.iter().any(|r| same_file(r, &path)) => {
+            Some(Msg::Saved(Err(format!(
+                "{} failed to load; it is not overwritten. Choose another name (w)",
+                path.display()
+            ))))
+        }
         Effect::Save(path) => Some(Msg::Saved(save(app, &path))),
         Effect::Open(path) => {
             // The work of the session being left is kept in its autosave.
@@ -75,6 +82,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
             let result = session::load(&path).map_err(|e| e.to_string());
             let newer_autosave = result.as_ref().ok().and_then(|_| newer_autosave(&path));
             Some(Msg::Opened {
+                template: is_shipped(&path),
                 path,
                 result,
                 newer_autosave,
@@ -165,6 +173,13 @@ fn save(app: &App, path: &Path) -> Result<PathBuf, String> {
         autosave::remove(old);
     }
     Ok(path.to_owned())
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
 }
 
 /// The shipped sessions (`sessions/*.yaml` of this source tree) are templates: a save asks

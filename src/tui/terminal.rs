@@ -73,6 +73,7 @@ fn event_loop(
                 }
             }
         }
+        dispatch(app, &mut worker, Msg::Tick(crate::session::now_utc()));
         for m in worker.drain() {
             dispatch(app, &mut worker, m);
         }

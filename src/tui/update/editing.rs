@@ -4,23 +4,15 @@
 use super::super::action::Effect;
 use super::super::app::{App, Mode, OMEGA_MAX, ParamEditor, Prompt, PromptKind, editor_fields};
 use super::{missing_figure, prompt};
-use crate::session::{Note, now_utc};
+use crate::session::Note;
 use ratatui::crossterm::event::{KeyCode, KeyEvent};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-/// Where a save goes without asking: the session's file, unless it failed to load or is a
-/// shipped session (those stay small and hand-readable; the user names a copy).
+/// Where a save goes without asking: the session's file, unless it is a shipped session
+/// (those stay small and hand-readable; the user names a copy). A session whose file failed
+/// to load has no file here; the runtime also refuses any save over such a file.
 pub(super) fn save_target(app: &App) -> Option<PathBuf> {
-    let p = app.path.clone()?;
-    let refused = app.refused.iter().any(|r| same_file(r, &p));
-    (!refused && !crate::tui::effects::is_shipped(&p)).then_some(p)
-}
-
-pub(super) fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => a == b,
-    }
+    app.path.clone().filter(|_| !app.template)
 }
 
 pub(super) fn default_save_path(app: &App) -> String {
@@ -90,7 +82,7 @@ pub(super) fn submit(app: &mut App, p: Prompt) -> Vec<Effect> {
                 .map(|r| format!(" at {} ω = {:.5}", r.branch, r.omega))
                 .unwrap_or_default();
             app.session.notes.push(Note {
-                time: now_utc(),
+                time: app.now.clone(),
                 text,
                 point,
             });
@@ -99,13 +91,6 @@ pub(super) fn submit(app: &mut App, p: Prompt) -> Vec<Effect> {
             vec![]
         }
         PromptKind::SaveAs => {
-            if app.refused.iter().any(|r| same_file(r, &path)) {
-                app.error(format!(
-                    "{} failed to load; it is not overwritten. Choose another name",
-                    path.display()
-                ));
-                return vec![];
-            }
             vec![Effect::Save(path)]
         }
         PromptKind::Open => vec![Effect::Open(path)],

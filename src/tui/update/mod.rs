@@ -1,7 +1,8 @@
 //! The pure update: `update(&mut App, Msg) -> Vec<Effect>`. It changes the state and asks
 //! the runtime for input/output (save, open, export) and threads (compute, simulate) by
 //! returning [`Effect`]s, whose results come back as messages. Tests drive it with key
-//! sequences and check the state, with no terminal and no files.
+//! sequences and check the state. It reads no clock (the runtime sends `Msg::Tick`) and
+//! no file (which files are shipped sessions or failed to load, the runtime finds out).
 //!
 //! The handlers by concern: `cursor` (moving, zooming, keeping the cursor in view),
 //! `editing` (prompts, where a save goes, the parameter editor), `notebook` (the
@@ -16,7 +17,7 @@ pub use notebook::{jump_to_entry, notebook_len, notebook_point};
 
 use super::action::{Action, Effect, Msg, action_for};
 use super::app::{App, Mode, ParamEditor, Prompt, PromptKind};
-use crate::session::{Bookmark, Projection, now_utc};
+use crate::session::{Bookmark, Projection};
 use cursor::{change_branch, follow, jump_bifurcation, pan, step, zoom};
 use editing::{default_save_path, params_key, prompt_key, save};
 use notebook::notebook_key;
@@ -28,6 +29,10 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
     match msg {
         Msg::Key(k) if k.kind == KeyEventKind::Release => vec![],
         Msg::Key(k) => key(app, k),
+        Msg::Tick(now) => {
+            app.now = now;
+            vec![]
+        }
         Msg::Started(job) => {
             app.info(format!("{}… (Esc cancels)", job.what));
             app.job = Some(job);
@@ -95,13 +100,14 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
         }
         Msg::Opened {
             path,
+            template,
             result,
             newer_autosave,
-        } => opened(app, path, result, newer_autosave),
+        } => opened(app, path, template, result, newer_autosave),
         Msg::Recovered(Ok(s)) => {
-            let path = app.path.clone();
-            let theme = app.theme;
+            let (path, theme, template) = (app.path.clone(), app.theme, app.template);
             *app = App::with_session(s, path, theme);
+            app.template = template;
             app.touch();
             app.info("recovered the autosave; s saves it into the session file");
             missing_figure(app)
@@ -121,6 +127,7 @@ fn current(app: &App, id: u64) -> bool {
 fn opened(
     app: &mut App,
     path: PathBuf,
+    template: bool,
     result: Result<crate::session::Session, String>,
     newer: Option<PathBuf>,
 ) -> Vec<Effect> {
@@ -130,6 +137,7 @@ fn opened(
             let refused = std::mem::take(&mut app.refused);
             *app = App::with_session(s, Some(path.clone()), theme);
             app.refused = refused;
+            app.template = template;
             app.info(format!("opened {}", path.display()));
             if was_dirty && let Some(old) = old {
                 app.info(format!(
@@ -318,7 +326,7 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
                     point.branch, point.omega
                 ));
                 app.session.bookmarks.push(Bookmark {
-                    time: now_utc(),
+                    time: app.now.clone(),
                     point,
                 });
                 app.touch();
