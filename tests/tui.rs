@@ -328,6 +328,12 @@ fn recompute_reports_progress_and_esc_cancels() {
     let (mut a, mut w) = (app(), Worker::new());
     press(&mut a, &mut w, "4");
     assert_eq!(a.job.as_ref().unwrap().figure, 9);
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    let (points, seconds) = w.progress().expect("a job is running");
+    dispatch(&mut a, &mut w, Msg::Progress { points, seconds });
+    let j = a.job.as_ref().unwrap();
+    assert!(j.points == points && j.seconds > 0.0);
+    assert!(screen(&a, 80, 24).contains(&format!("computing Fig. 9: {points} points")));
     press(&mut a, &mut w, "r");
     assert!(a.status.1.contains("a computation is running"));
     assert!(screen(&a, 80, 24).contains("Esc cancels"));

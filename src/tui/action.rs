@@ -188,8 +188,11 @@ pub enum Msg {
     Tick(String),
     /// The worker started a computation.
     Started(super::app::Job),
-    /// The worker's progress count of continuation points.
-    Progress(usize),
+    /// The worker's progress: continuation points so far and seconds since the start.
+    Progress {
+        points: usize,
+        seconds: f64,
+    },
     /// A computation finished (or failed, or was cancelled).
     Computed {
         /// The job (a result of a job that was replaced is dropped).

@@ -9,7 +9,6 @@ use crate::diagram::Figure;
 use crate::model::Params;
 use crate::session::{PointRef, Projection, Session};
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// What the keyboard is talking to.
 #[derive(Clone, Debug, PartialEq)]
@@ -149,7 +148,8 @@ pub struct Job {
     pub points: usize,
     /// Continuation points expected (from the last run, else a typical count).
     pub expected: usize,
-    pub started: Instant,
+    /// Seconds since the start, as of the last progress message (the view reads no clock).
+    pub seconds: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

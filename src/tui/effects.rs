@@ -11,7 +11,6 @@ use super::worker::Worker;
 use crate::session::{self, autosave};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// The notebook on `path` (none: the built-in paper set-up), and what it asks for first
 /// (the missing figure). An autosave newer than the file is offered for recovery.
@@ -109,7 +108,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                     .get(&figure)
                     .copied()
                     .unwrap_or(typical_points(figure)),
-                started: Instant::now(),
+                seconds: 0.0,
             }))
         }
         Effect::CancelJob => {
@@ -129,7 +128,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 figure: app.figure,
                 points: 0,
                 expected: 0,
-                started: Instant::now(),
+                seconds: 0.0,
             }))
         }
     }

@@ -77,8 +77,8 @@ fn event_loop(
         for m in worker.drain() {
             dispatch(app, &mut worker, m);
         }
-        if let Some(n) = worker.progress() {
-            dispatch(app, &mut worker, Msg::Progress(n));
+        if let Some((points, seconds)) = worker.progress() {
+            dispatch(app, &mut worker, Msg::Progress { points, seconds });
         }
         if app.revision != last_revision {
             last_revision = app.revision;

@@ -15,6 +15,8 @@ pub struct Worker {
     control: Option<Control>,
     /// The number of the last job started.
     current: u64,
+    /// When the running job started (none: no job).
+    started: Option<Instant>,
     tx: Sender<Msg>,
     rx: Receiver<Msg>,
 }
@@ -44,6 +46,7 @@ impl Worker {
         Worker {
             control: None,
             current: 0,
+            started: None,
             tx,
             rx,
         }
@@ -53,6 +56,7 @@ impl Worker {
     pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
         self.cancel();
         self.current += 1;
+        self.started = Some(Instant::now());
         let id = self.current;
         let control = Control::new();
         self.control = Some(control.clone());
@@ -83,6 +87,7 @@ impl Worker {
     pub fn simulate(&mut self, req: SimRequest) -> u64 {
         self.cancel();
         self.current += 1;
+        self.started = Some(Instant::now());
         let id = self.current;
         self.control = None;
         let tx = self.tx.clone();
@@ -106,9 +111,12 @@ impl Worker {
         }
     }
 
-    /// The running figure's count of continuation points.
-    pub fn progress(&self) -> Option<usize> {
-        self.control.as_ref().map(Control::points)
+    /// The running job's count of continuation points (0 for a simulation) and seconds
+    /// since it started.
+    pub fn progress(&self) -> Option<(usize, f64)> {
+        let started = self.started?;
+        let points = self.control.as_ref().map(Control::points).unwrap_or(0);
+        Some((points, started.elapsed().as_secs_f64()))
     }
 
     /// Messages that have arrived.
@@ -116,6 +124,7 @@ impl Worker {
         let msgs: Vec<Msg> = self.rx.try_iter().collect();
         if msgs.iter().any(|m| self.ends_current(m)) {
             self.control = None;
+            self.started = None;
         }
         msgs
     }
@@ -125,6 +134,7 @@ impl Worker {
         let m = self.rx.recv_timeout(timeout).ok();
         if m.as_ref().is_some_and(|m| self.ends_current(m)) {
             self.control = None;
+            self.started = None;
         }
         m
     }

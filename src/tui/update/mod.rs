@@ -38,9 +38,10 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             app.job = Some(job);
             vec![]
         }
-        Msg::Progress(n) => {
+        Msg::Progress { points, seconds } => {
             if let Some(j) = app.job.as_mut() {
-                j.points = n;
+                j.points = points;
+                j.seconds = seconds;
             }
             vec![]
         }

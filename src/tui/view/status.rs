@@ -29,7 +29,7 @@ pub fn title(frame: &mut Frame, area: Rect, app: &App) {
 pub fn status(frame: &mut Frame, area: Rect, app: &App) {
     let th = app.theme;
     if let Some(j) = &app.job {
-        let secs = j.started.elapsed().as_secs_f64();
+        let secs = j.seconds;
         let ratio = if j.expected == 0 {
             0.0
         } else {
