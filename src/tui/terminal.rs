@@ -21,6 +21,14 @@ pub fn run(mut app: App, first: Vec<super::action::Effect>) -> anyhow::Result<()
     main_thread_panics_restore();
     let result = event_loop(&mut terminal, &mut app, first);
     ratatui::restore();
+    // The terminal went away (a dropped SSH connection ends reads with an error): the
+    // unsaved work goes to the autosave before the error is reported.
+    if result.is_err()
+        && app.dirty
+        && let Some(path) = &app.path
+    {
+        let _ = crate::session::autosave::write(&app.session_to_save(), path);
+    }
     result
 }
 
