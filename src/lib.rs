@@ -8,6 +8,7 @@
 //!   saltation matrices — and the project's own event-driven Runge–Kutta integrator.
 //! * [`plot`]: SVG figures.
 //! * [`cli`]: the command line.
+//! * [`tui`]: the lab notebook, a terminal UI over the library (nothing below it knows it).
 
 pub mod check;
 pub mod cli;
