@@ -10,6 +10,7 @@
 //!   `diagram`, whose bifurcations the jumps are matched to).
 //! * [`plot`]: SVG figures.
 //! * [`cli`]: the command line.
+//! * [`tui`]: the lab notebook, a terminal UI over the library (nothing below it knows it).
 
 pub mod check;
 pub mod cli;
@@ -20,3 +21,4 @@ pub mod model;
 pub mod plot;
 pub mod session;
 pub mod sweep;
+pub mod tui;

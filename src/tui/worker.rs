@@ -1,0 +1,157 @@
+//! The worker thread: one computation at a time (a figure or a simulation), off the UI
+//! thread so the interface never freezes. A figure runs under a
+//! [`Control`](crate::continuation::Control): the UI thread reads its point count for the
+//! gauge and cancels it with `Esc`. Results come back as messages on a channel.
+
+use super::action::Msg;
+use super::simulate::{SimRequest, simulate};
+use crate::continuation::Control;
+use crate::diagram::{DiagramError, compute_figure};
+use crate::model::Params;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::Instant;
+
+pub struct Worker {
+    control: Option<Control>,
+    /// The number of the last job started.
+    current: u64,
+    /// When the running job started (none: no job).
+    started: Option<Instant>,
+    tx: Sender<Msg>,
+    rx: Receiver<Msg>,
+}
+
+/// Run `f`, turning a panic into an error message (so a numerical bug shows as a failed
+/// computation instead of a gauge that never finishes).
+fn caught<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|p| {
+        let what = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        format!("the computation failed with an internal error: {what}")
+    })
+}
+
+impl Default for Worker {
+    fn default() -> Self {
+        Worker::new()
+    }
+}
+
+impl Worker {
+    pub fn new() -> Worker {
+        let (tx, rx) = channel();
+        Worker {
+            control: None,
+            current: 0,
+            started: None,
+            tx,
+            rx,
+        }
+    }
+
+    /// Compute figure `figure` in the background; returns the job's number.
+    pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
+        self.cancel();
+        self.current += 1;
+        self.started = Some(Instant::now());
+        let id = self.current;
+        let control = Control::new();
+        self.control = Some(control.clone());
+        let tx = self.tx.clone();
+        std::thread::spawn(move || {
+            let started = Instant::now();
+            let result =
+                caught(|| compute_figure(figure, &params, omega_max, &control)).and_then(|r| {
+                    r.map_err(|e| match e {
+                        DiagramError::Cancelled => {
+                            "cancelled; the stored figure is unchanged".into()
+                        }
+                        e => e.to_string(),
+                    })
+                });
+            let _ = tx.send(Msg::Computed {
+                id,
+                figure,
+                result,
+                points: control.points(),
+                seconds: started.elapsed().as_secs_f64(),
+            });
+        });
+        id
+    }
+
+    /// Simulate in the background; returns the job's number.
+    pub fn simulate(&mut self, req: SimRequest) -> u64 {
+        self.cancel();
+        self.current += 1;
+        self.started = Some(Instant::now());
+        let id = self.current;
+        self.control = None;
+        let tx = self.tx.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(Msg::Simulated(
+                id,
+                caught(|| simulate(&req)).and_then(|r| r),
+            ));
+        });
+        id
+    }
+
+    /// Whether a message ends the current job (then there is no progress to read).
+    fn ends_current(&self, m: &Msg) -> bool {
+        matches!(m, Msg::Computed { id, .. } | Msg::Simulated(id, _) if *id == self.current)
+    }
+
+    pub fn cancel(&self) {
+        if let Some(c) = &self.control {
+            c.cancel();
+        }
+    }
+
+    /// The running job's count of continuation points (0 for a simulation) and seconds
+    /// since it started.
+    pub fn progress(&self) -> Option<(usize, f64)> {
+        let started = self.started?;
+        let points = self.control.as_ref().map(Control::points).unwrap_or(0);
+        Some((points, started.elapsed().as_secs_f64()))
+    }
+
+    /// Messages that have arrived.
+    pub fn drain(&mut self) -> Vec<Msg> {
+        let msgs: Vec<Msg> = self.rx.try_iter().collect();
+        if msgs.iter().any(|m| self.ends_current(m)) {
+            self.control = None;
+            self.started = None;
+        }
+        msgs
+    }
+
+    /// Wait for the next message (tests and benchmarks).
+    pub fn wait(&mut self, timeout: std::time::Duration) -> Option<Msg> {
+        let m = self.rx.recv_timeout(timeout).ok();
+        if m.as_ref().is_some_and(|m| self.ends_current(m)) {
+            self.control = None;
+            self.started = None;
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_panic_in_the_worker_becomes_an_error_message() {
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        let r: Result<(), String> = super::caught(|| panic!("singular matrix"));
+        std::panic::set_hook(hook);
+        assert_eq!(
+            r.unwrap_err(),
+            "the computation failed with an internal error: singular matrix"
+        );
+        assert_eq!(super::caught(|| 2), Ok(2));
+    }
+}
