@@ -11,7 +11,7 @@ use super::equilibria::DiagramError;
 use super::jump::jump_path;
 use super::{
     Bifurcation, BifurcationType, BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis,
-    equilibrium_point, event_names, pairs, split_by_stability,
+    equilibrium_point, event_names, pairs, split_by_stability, with_detections,
 };
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::periodic::Periodic;
@@ -254,12 +254,12 @@ pub fn both_ways_branch<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize
     let down = continue_branch(problem, u0, omega0, &(-t), s, &mut Quiet);
     periodic_bifurcations(problem, &down, label, &y, bifurcations);
     periodic_bifurcations(problem, &up, label, &y, bifurcations);
-    let pts: Vec<Point> = down
-        .points
-        .iter()
+    // With the located points, so that a change of stability is drawn where it was located
+    // (the Neimark–Sacker point of P1), not at the last continuation point before it.
+    let pts: Vec<Point> = with_detections(&down)
+        .into_iter()
         .rev()
-        .chain(up.points.iter().skip(1))
-        .cloned()
+        .chain(with_detections(&up).into_iter().skip(1))
         .collect();
     periodic_branch(label, mode, &up, periodic_points(problem, &pts))
 }
