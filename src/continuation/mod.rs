@@ -16,6 +16,6 @@ pub mod spectrum;
 pub use control::Control;
 pub use palc::{
     Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason,
-    continue_branch, solve_at,
+    continue_branch, solve_at, step_from,
 };
 pub use problem::{Problem, Spectrum, SpectrumKind};

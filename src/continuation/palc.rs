@@ -9,7 +9,7 @@
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::SpectrumError;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{Complex, DMatrix, DVector};
 
 /// Settings of one branch, validated at construction.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -184,6 +184,17 @@ pub fn solve_at<P: Problem>(
     } else {
         Ok(b.points.swap_remove(0))
     }
+}
+
+/// One predictor–corrector step of arclength `ds` from `from` along its tangent: a point a
+/// given distance further along the branch (e.g. just past a located boundary point).
+pub fn step_from<P: Problem>(p: &P, from: &Point, ds: f64, s: &Settings) -> Result<Point, String> {
+    let x_pred = &join(&from.u, from.lambda) + &from.tangent * ds;
+    // The tangent at a located boundary point may be off the new side's direction (the
+    // branch has a corner there), so the corrector may move several times the step.
+    let (x, _) = correct(p, &x_pred, &from.tangent, s, 10.0 * ds.abs())?;
+    let t = tangent(p, &x, &from.tangent).ok_or("no tangent")?;
+    make_point(p, x, t).map_err(|e| e.to_string())
 }
 
 fn join(u: &DVector<f64>, lambda: f64) -> DVector<f64> {
@@ -377,7 +388,13 @@ fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
             f64::INFINITY,
         ),
         SpectrumKind::Multipliers => {
-            let negative: Vec<_> = v.iter().copied().filter(|l| l.re < 0.0).collect();
+            // det(Φ + I) = Π(μ + 1): complex pairs contribute |μ + 1|² > 0, so its sign
+            // changes exactly when a real multiplier crosses −1 — however far past −1 it
+            // goes within one step (near grazing it runs to −20 in 1e-3 of ω).
+            let flip = v
+                .iter()
+                .fold(Complex::new(1.0, 0.0), |acc, l| acc * (l + 1.0))
+                .re;
             // The trivial multiplier (nearest 1) is left out of the Neimark–Sacker product.
             let trivial = v
                 .iter()
@@ -393,7 +410,7 @@ fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
             (
                 pair_product(&others, |a, b| a * b - 1.0),
                 f64::INFINITY,
-                signed_nearest(&negative, false, |l| l.re + 1.0),
+                flip,
             )
         }
     };

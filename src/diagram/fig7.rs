@@ -42,6 +42,10 @@ impl Default for PeriodicSettings {
             integration: Options {
                 rtol: 1e-11,
                 atol: 1e-13,
+                // A period takes 10³–10⁴ steps; a shot that needs a hundred times more is
+                // stuck (e.g. chattering in and out of a barely touched wall) and had better
+                // fail at once, so that the corrector halves its step.
+                max_steps: 200_000,
                 ..Options::default()
             },
             continuation: Settings {
@@ -141,6 +145,54 @@ pub fn periodic_branch(
     out
 }
 
+/// How far past a located boundary point (in arclength) the spectrum of the new side is
+/// taken. With a wall of finite stiffness k_b the vector field is continuous at r = R_c,
+/// and a grazing orbit's monodromy matrix changes continuously but like the square root of
+/// the penetration, with a large factor: past the point where P2 reaches the wall, a real
+/// multiplier runs from inside the unit circle (−0.8 at 3e-7 in ω) to −16 at 1.5e-3.
+/// That thin layer is the stiff-wall limit's jump, resolved; the located point lies at
+/// its start (within 1e-9), so the new side's spectrum is taken 1e-3 further — past the
+/// steep part, and short of the next change of event structure in this model.
+pub const PAST_BOUNDARY: f64 = 1e-3;
+
+/// The point `PAST_BOUNDARY` beyond a located boundary point on its new side (the located
+/// point itself if that step fails or lands in yet another event structure).
+fn past<P: Problem>(problem: &P, at: &Point) -> Point {
+    let s = crate::continuation::Settings::default();
+    match crate::continuation::step_from(problem, at, PAST_BOUNDARY, &s) {
+        Ok(q) if q.signature == at.signature => q,
+        _ => at.clone(),
+    }
+}
+
+/// How close (in ω) to a boundary point a smooth bifurcation on its new side counts as
+/// part of it: inside the layer of a finite-stiffness wall (see [`PAST_BOUNDARY`]) a
+/// grazing orbit's multiplier passes −1 or +1 steeply — the stiff-wall limit's
+/// discontinuous flip or fold, resolved — and the jump path to the spectrum past the
+/// layer shows that crossing.
+pub const LAYER: f64 = 1e-3;
+
+/// Pairs (boundary detection, smooth detection right after it within [`LAYER`]).
+pub fn boundary_layers(b: &Branch) -> Vec<(usize, usize)> {
+    let d = &b.detections;
+    (0..d.len())
+        .filter(|&i| d[i].change == Change::Signature)
+        .filter_map(|i| {
+            d.iter()
+                .enumerate()
+                .skip(i + 1)
+                .take_while(|(_, x)| x.change != Change::Signature)
+                .find(|(_, x)| {
+                    matches!(
+                        x.change,
+                        Change::PeriodDoubling | Change::Fold | Change::NeimarkSacker
+                    ) && (x.point.lambda - d[i].point.lambda).abs() < LAYER
+                })
+                .map(|(j, _)| (i, j))
+        })
+        .collect()
+}
+
 /// The detections of a periodic branch as bifurcations of the figure.
 pub fn periodic_bifurcations<P: Problem>(
     problem: &P,
@@ -149,7 +201,11 @@ pub fn periodic_bifurcations<P: Problem>(
     y: impl Fn(&Point) -> f64,
     out: &mut Vec<Bifurcation>,
 ) {
-    for d in &b.detections {
+    let layers = boundary_layers(b);
+    for (i, d) in b.detections.iter().enumerate() {
+        if layers.iter().any(|&(_, smooth)| smooth == i) {
+            continue; // part of the discontinuous bifurcation before it
+        }
         let mut details = NamedValues::default();
         let (kind, before, after, path) = match d.change {
             Change::Fold => (BifurcationType::Fold, None, None, None),
@@ -190,9 +246,10 @@ pub fn periodic_bifurcations<P: Problem>(
             }
             Change::Signature => {
                 let Some(pb) = &d.before else { continue };
+                let after = past(problem, &d.point);
                 let (Some(m0), Some(m1)) = (
                     problem.stability_matrix(&pb.u, pb.lambda),
-                    problem.stability_matrix(&d.point.u, d.point.lambda),
+                    problem.stability_matrix(&after.u, after.lambda),
                 ) else {
                     continue;
                 };
@@ -204,7 +261,7 @@ pub fn periodic_bifurcations<P: Problem>(
                 (
                     kind,
                     Some(pairs(&pb.spectrum.values)),
-                    Some(pairs(&d.point.spectrum.values)),
+                    Some(pairs(&after.spectrum.values)),
                     path,
                 )
             }

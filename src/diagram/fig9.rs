@@ -326,9 +326,13 @@ fn add_period_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: 
     let flips = b
         .detections
         .iter()
-        .filter(|d| d.change == crate::continuation::Change::PeriodDoubling);
+        .enumerate()
+        .filter(|(_, d)| d.change == crate::continuation::Change::PeriodDoubling);
+    // A flip inside a grazing layer is the stiff-wall limit's discontinuous flip: its
+    // doubled branch is not one this smooth branch switch can start.
+    let layers = super::fig7::boundary_layers(b);
     let mut named: Vec<String> = Vec::new();
-    for d in flips {
+    for (_, d) in flips.filter(|(i, _)| !layers.iter().any(|&(_, j)| j == *i)) {
         let Some(start) = doubled_start(base, &d.point) else {
             continue;
         };
