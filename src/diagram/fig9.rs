@@ -1,16 +1,18 @@
 //! Figs. 9–12 of the paper: the full model's periodic branches, over its equilibria.
 //!
-//! Recipe (so far):
+//! Recipe:
+//! * E1–E4: Fig. 8.
 //! * P1, the pure stick-slip cycle at r = 0, in stationary coordinates: the Stick-slip
 //!   Model's cycle embedded with x = y = 0, continued by shooting both ways in ω; its
 //!   lateral multipliers give the Neimark–Sacker point from which P2 starts.
-//! * P6, from the Hopf point on E2: the equilibrium is re-solved at the located ω, the
-//!   cycle started on its critical eigenvector at amplitude ε, and continued by shooting in
-//!   polar coordinates (where it is periodic) through its boundary points, where contact
-//!   events appear (P6 → P5 at r = R_c).
+//! * The chain P2 → P3 → P4 → … from that point, in polar coordinates, named by event
+//!   structure (see [`by_event_structure`]).
+//! * P6 from the Hopf point on E2: the equilibrium re-solved at the located ω, the cycle
+//!   started on its critical eigenvector at amplitude ε, continued through the wall
+//!   (P6 → P5) until P5 shrinks onto the junction f.
+//! * The period-doubled branches from the flips of both chains ([`add_period_doubled`]).
 //!
-//! P2–P4 (from the Neimark–Sacker point of P1, and from the junction f) are not computed
-//! yet.
+//! The two chains need only Fig. 8 and are computed in parallel.
 
 use super::equilibria::{DiagramError, EquilibriumSettings};
 use super::fig7::{
