@@ -83,6 +83,39 @@ proptest! {
     }
 }
 
+#[path = "common/handmade_sweep.rs"]
+mod handmade_sweep;
+
+#[test]
+fn a_session_with_a_sweep_round_trips_and_one_without_loads_unchanged() {
+    let mut s = Session::leine2002();
+    s.sweep = Some(handmade_sweep::sweep());
+    s.view.figure = 5;
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.yaml");
+    session::save(&s, &path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("sweep:") && text.contains("backward_rolling_whirl"));
+    assert!(
+        text.contains("schema_version: 2"),
+        "an optional field: still version 2"
+    );
+    let back = session::load(&path).unwrap();
+    assert_eq!(back, s);
+    assert_eq!(back.to_yaml().unwrap(), text);
+    // Without a sweep nothing is written, and a file of before the field reads the same.
+    let plain = Session::leine2002().to_yaml().unwrap();
+    assert!(!plain.contains("sweep"));
+    let old = session::parse(&plain, Path::new("old.yaml")).unwrap();
+    assert_eq!(old.sweep, None);
+    // A stored sweep is validated like the rest.
+    let bad = text.replacen("step: 0.5", "step: -0.5", 1);
+    let e = session::parse(&bad, Path::new("bad.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sweep.settings") && e.contains("step"), "{e}");
+}
+
 #[test]
 fn a_session_with_a_stored_figure_round_trips_through_a_file() {
     let mut s = Session::leine2002();

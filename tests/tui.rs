@@ -11,11 +11,15 @@ use stickwhirl::continuation::Control;
 use stickwhirl::diagram::{Figure, compute_figure};
 use stickwhirl::model::Params;
 use stickwhirl::session::{self, Projection, Session};
+use stickwhirl::sweep::Direction;
 use stickwhirl::tui::action::{Effect, Msg};
 use stickwhirl::tui::app::{App, Mode};
 use stickwhirl::tui::effects::{autosave_if_due, dispatch, startup};
 use stickwhirl::tui::theme::{Depth, Theme};
 use stickwhirl::tui::worker::Worker;
+
+#[path = "common/handmade_sweep.rs"]
+mod handmade_sweep;
 
 const PLAIN: Theme = Theme { depth: Depth::None };
 
@@ -662,6 +666,146 @@ fn every_view_draws_at_any_size_without_panicking() {
     }
 }
 
+/// The paper's session with Figs. 6 and 8 and the hand-made sweep stored.
+fn sweep_app() -> App {
+    let mut s = session();
+    s.sweep = Some(handmade_sweep::sweep());
+    App::with_session(s, None, PLAIN)
+}
+
+#[test]
+fn five_shows_the_sweep_and_the_cursor_walks_its_steps_and_jumps() {
+    let (mut a, mut w) = (sweep_app(), Worker::new());
+    press(&mut a, &mut w, "5");
+    assert!(
+        a.on_sweep() && a.job.is_none(),
+        "a stored sweep is shown, not rerun"
+    );
+    let c = a.sweep_cursor.unwrap();
+    assert_eq!((c.direction, c.index), (Direction::Up, 0));
+    let s = screen(&a, 80, 24);
+    assert!(
+        s.contains("sweep: mean r") && s.contains("stick_slip"),
+        "{s}"
+    );
+    assert!(
+        s.contains("▲") && s.contains("▼"),
+        "both series marked:\n{s}"
+    );
+    // Along the series, clamped at its end.
+    press(&mut a, &mut w, "ll");
+    assert_eq!(a.sweep_cursor.unwrap().index, 2);
+    press(&mut a, &mut w, &"l".repeat(9));
+    assert_eq!(a.sweep_cursor.unwrap().index, 5);
+    // n: the jump up (to whirl at 2.5), then the jump down (back to stick-slip at 0.5).
+    press(&mut a, &mut w, "0hhhhhn");
+    let c = a.sweep_cursor.unwrap();
+    assert_eq!((c.direction, c.index, c.jump), (Direction::Up, 4, Some(0)));
+    let s = screen(&a, 80, 24);
+    assert!(s.contains("backward_rolling_whirl"), "{s}");
+    assert!(s.contains("from stick_slip") && s.contains("≈ NS"), "{s}");
+    assert!(
+        s.contains("↑NS") && s.contains("↓d"),
+        "jumps labelled:\n{s}"
+    );
+    press(&mut a, &mut w, "n");
+    let c = a.sweep_cursor.unwrap();
+    assert_eq!(
+        (c.direction, c.index, c.jump),
+        (Direction::Down, 5, Some(1))
+    );
+    assert!(screen(&a, 80, 24).contains("to stick_slip"));
+    press(&mut a, &mut w, "N");
+    assert_eq!(a.sweep_cursor.unwrap().jump, Some(0));
+    // ] switches series at the nearest ω; the inspector says which.
+    press(&mut a, &mut w, "]");
+    let c = a.sweep_cursor.unwrap();
+    assert_eq!(
+        (c.direction, c.index),
+        (Direction::Down, 1),
+        "ω = 2.5 going down"
+    );
+    assert!(screen(&a, 80, 24).contains("sweep down · step 2/6"));
+    press(&mut a, &mut w, "[");
+    assert_eq!(a.sweep_cursor.unwrap().direction, Direction::Up);
+    // Zoomed in, the view follows the cursor.
+    press(&mut a, &mut w, "++++");
+    press(&mut a, &mut w, &"h".repeat(6));
+    let z = a.zoom.unwrap();
+    assert!(z[0] <= 0.5 && 0.5 <= z[1], "{z:?}");
+    // The diagrams are a key away; the sweep cursor is only on the sweep.
+    press(&mut a, &mut w, "1");
+    assert!(a.figure == 6 && a.sweep_cursor.is_none() && a.cursor.is_some());
+}
+
+#[test]
+fn without_a_sweep_five_says_how_to_run_one_and_r_runs_it_in_the_background() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "5");
+    assert!(
+        a.on_sweep() && a.job.is_none(),
+        "a sweep is never started unasked"
+    );
+    assert!(screen(&a, 80, 24).contains("No sweep is stored"));
+    press(&mut a, &mut w, "r");
+    let j = a.job.clone().expect("the sweep runs");
+    assert_eq!((j.unit, j.expected), ("steps", 110));
+    assert!(screen(&a, 80, 24).contains("sweeping"));
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let done = w.wait(std::time::Duration::from_secs(60)).unwrap();
+    assert!(matches!(done, Msg::Swept { .. }));
+    dispatch(&mut a, &mut w, done);
+    assert!(a.job.is_none() && a.session.sweep.is_none());
+    assert!(a.status.1.contains("cancelled"), "{}", a.status.1);
+}
+
+#[test]
+fn z_cycles_the_zoom_windows_of_fig_9_only_there() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "z");
+    assert_eq!(a.figure, 6, "not on Fig. 9");
+    assert!(a.status.1.contains("zoom windows"), "{}", a.status.1);
+    a.figure = 9;
+    for n in [10, 11, 12, 9] {
+        press(&mut a, &mut w, "z");
+        assert_eq!(a.figure, n);
+    }
+    // Fig. 9 is not stored: asked for once, kept running through the zooms.
+    assert!(a.job.is_some());
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let done = w.wait(std::time::Duration::from_secs(60)).unwrap();
+    dispatch(&mut a, &mut w, done);
+}
+
+#[test]
+fn e_exports_the_sweep_as_svg_and_the_sweep_is_saved_with_the_session() {
+    let dir = tmpdir();
+    let (mut a, mut w) = (sweep_app(), Worker::new());
+    press(&mut a, &mut w, "5e");
+    let Mode::Prompt(p) = &a.mode else { panic!() };
+    assert_eq!(p.input, "leine2002-sweep.svg");
+    for _ in 0..p.input.len() {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    let svg = dir.path().join("sweep.svg");
+    press(&mut a, &mut w, svg.to_str().unwrap());
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(a.status.1.contains("wrote"), "{}", a.status.1);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("sweep up") && text.contains("sweep down"));
+    let path = dir.path().join("s.yaml");
+    a.path = Some(path.clone());
+    press(&mut a, &mut w, "s");
+    let back = session::load(&path).unwrap();
+    assert_eq!(back.sweep, a.session.sweep);
+    assert_eq!(back.view.figure, 5);
+    let b = App::with_session(back, Some(path), PLAIN);
+    assert!(
+        b.on_sweep() && b.sweep_cursor.is_some(),
+        "reopens on the sweep"
+    );
+}
+
 // Snapshots of each main view at 80×24 and a large size.
 
 fn snap(name: &str, a: &App) {
@@ -696,6 +840,13 @@ fn snapshots() {
     snap("simulation", &a);
 }
 
+#[test]
+fn sweep_snapshot() {
+    let (mut a, mut w) = (sweep_app(), Worker::new());
+    press(&mut a, &mut w, "5n");
+    assert_snapshot!("sweep_80x24", screen(&a, 80, 24));
+}
+
 // Any key sequence leaves a drawable state (keys that write files or start long jobs are
 // left out: files belong to the tests above, Fig. 9 takes seconds).
 proptest::proptest! {
@@ -704,9 +855,9 @@ proptest::proptest! {
     fn random_keys_never_break_the_notebook(keys in proptest::collection::vec(0usize..40, 0..60)) {
         const CHARS: &[char] = &[
             'h', 'l', 'j', 'k', '[', ']', 'n', 'N', '+', '-', 'H', 'J', 'K', 'L', '0', '1', '3',
-            'v', 'a', 'b', 'p', '?', 'x', '9', '.', 'q', 'y',
+            'v', 'a', 'b', 'p', '?', 'x', '9', '5', 'z', 'q', 'y',
         ];
-        let (mut a, mut w) = (app(), Worker::new());
+        let (mut a, mut w) = (sweep_app(), Worker::new());
         for k in keys {
             let m = match k {
                 k if k < CHARS.len() => key(CHARS[k]),

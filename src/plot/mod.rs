@@ -6,7 +6,7 @@ mod sweep;
 mod timeseries;
 
 pub use diagram::figure_svg;
-pub use sweep::sweep_svg;
+pub use sweep::{stable_runs, sweep_svg};
 pub use timeseries::{SimulationTrace, simulation_svg};
 
 /// Why a figure could not be written.

@@ -21,8 +21,8 @@ pub fn sweep_svg(sweep: &Sweep, figure: Option<&Figure>, path: &Path) -> Result<
 }
 
 /// The stable stretches of the figure's branches inside [x0, x1], as polylines with the
-/// branch label.
-fn stable_runs(fig: &Figure, x0: f64, x1: f64) -> Vec<(String, Vec<(f64, f64)>)> {
+/// branch label (also drawn under the notebook's sweep figure).
+pub fn stable_runs(fig: &Figure, x0: f64, x1: f64) -> Vec<(String, Vec<(f64, f64)>)> {
     let mut out = Vec::new();
     for b in &fig.branches {
         let mut run: Vec<(f64, f64)> = Vec::new();

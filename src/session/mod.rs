@@ -60,6 +60,12 @@ pub struct Session {
     /// Where the user was looking when the session was saved.
     #[serde(default)]
     pub view: ViewState,
+    /// The last quasi-static sweep (its settings, steps and jumps), the notebook's Fig. 5.
+    /// Optional with no default content, so version-2 files without it load unchanged and
+    /// the schema stays at version 2; a build older than the field refuses a file that has
+    /// one with "unknown field `sweep`" rather than dropping it silently.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<crate::sweep::Sweep>,
 }
 
 impl PartialEq for Session {
@@ -76,6 +82,7 @@ impl PartialEq for Session {
             && self.notes == o.notes
             && self.bookmarks == o.bookmarks
             && self.view == o.view
+            && self.sweep == o.sweep
             && self.figures.keys().eq(o.figures.keys())
             && figs(self) == figs(o)
     }
@@ -95,6 +102,7 @@ impl Session {
             notes: Vec::new(),
             bookmarks: Vec::new(),
             view: ViewState::default(),
+            sweep: None,
         }
     }
 
@@ -254,11 +262,28 @@ fn validate(s: &Session) -> Result<(), String> {
             ));
         }
     }
+    if let Some(sw) = &s.sweep {
+        validate_sweep(sw)?;
+    }
     s.view.validate()?;
     for n in &s.notes {
         n.validate()?;
     }
     Ok(())
+}
+
+/// A stored sweep must have settings a sweep could run with and finite ω at every step and
+/// jump (the notebook draws and navigates by them).
+fn validate_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
+    sw.settings
+        .validate()
+        .map_err(|e| format!("sweep.settings: {e}"))?;
+    let steps = sw.steps.iter().map(|p| p.omega);
+    let jumps = sw.jumps.iter().flat_map(|j| [j.omega, j.omega_before]);
+    match steps.chain(jumps).find(|w| !w.is_finite()) {
+        Some(bad) => Err(format!("sweep: omega = {bad} is not a finite number")),
+        None => Ok(()),
+    }
 }
 
 /// Read a session file.

@@ -105,7 +105,7 @@ impl Projection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ViewState {
-    /// The figure shown (6–12).
+    /// The figure shown (6–12, or 5: the sweep).
     pub figure: u32,
     #[serde(default)]
     pub projection: Projection,
@@ -129,9 +129,9 @@ impl Default for ViewState {
 
 impl ViewState {
     pub fn validate(&self) -> Result<(), String> {
-        if !(6..=12).contains(&self.figure) {
+        if !(5..=12).contains(&self.figure) {
             return Err(format!(
-                "view.figure = {} must be one of the paper's diagrams, 6 to 12",
+                "view.figure = {} must be the sweep (5) or one of the paper's diagrams, 6 to 12",
                 self.figure
             ));
         }

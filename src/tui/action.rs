@@ -30,8 +30,10 @@ pub enum Action {
     PanUp,
     PanDown,
     ResetView,
-    /// Show figure n (6–12).
+    /// Show figure n (6–12, or 5: the sweep).
     Figure(u32),
+    /// Cycle Fig. 9's zoom windows: 9 → 10 → 11 → 12 → 9.
+    ZoomWindow,
     Projection,
     Recompute,
     /// Esc: cancel the computation, close the simulation.
@@ -54,14 +56,14 @@ impl Action {
         match self {
             Action::Quit => "quit (asks if unsaved)".into(),
             Action::Help => "this help".into(),
-            Action::Left => "previous point of the branch".into(),
-            Action::Right => "next point of the branch".into(),
+            Action::Left => "previous point (or sweep step)".into(),
+            Action::Right => "next point (or sweep step)".into(),
             Action::LeftFast => "ten points back".into(),
             Action::RightFast => "ten points on".into(),
-            Action::PrevBranch => "previous branch (nearest ω)".into(),
-            Action::NextBranch => "next branch (nearest ω)".into(),
-            Action::NextBifurcation => "next bifurcation (in ω)".into(),
-            Action::PrevBifurcation => "previous bifurcation".into(),
+            Action::PrevBranch => "previous branch / sweep series".into(),
+            Action::NextBranch => "next branch / sweep series".into(),
+            Action::NextBifurcation => "next bifurcation (sweep: jump)".into(),
+            Action::PrevBifurcation => "previous bifurcation / jump".into(),
             Action::ZoomIn => "zoom in about the cursor".into(),
             Action::ZoomOut => "zoom out".into(),
             Action::PanLeft => "pan left".into(),
@@ -69,10 +71,11 @@ impl Action {
             Action::PanUp => "pan up".into(),
             Action::PanDown => "pan down".into(),
             Action::ResetView => "reset zoom and pan".into(),
-            Action::Figure(n) if n >= 10 => "Figs. 10–12 (zooms of Fig. 9)".into(),
+            Action::Figure(5) => "the sweep: mean r up and down".into(),
             Action::Figure(n) => format!("show Fig. {n}"),
+            Action::ZoomWindow => "Fig. 9 → zooms 10, 11, 12 → 9".into(),
             Action::Projection => "projection: r, w_min, T, φ".into(),
-            Action::Recompute => "recompute figure (background)".into(),
+            Action::Recompute => "recompute figure / run sweep".into(),
             Action::Cancel => "cancel computation / close sim".into(),
             Action::AddNote => "add a note (at the cursor)".into(),
             Action::Bookmark => "bookmark the cursor point".into(),
@@ -111,7 +114,8 @@ pub const KEYS: &[(&str, Action)] = &[
     ("2", Action::Figure(7)),
     ("3", Action::Figure(8)),
     ("4", Action::Figure(9)),
-    ("5 6 7", Action::Figure(10)),
+    ("5", Action::Figure(5)),
+    ("z", Action::ZoomWindow),
     ("v", Action::Projection),
     ("r", Action::Recompute),
     ("Esc", Action::Cancel),
@@ -162,7 +166,9 @@ pub fn action_for(key: KeyEvent) -> Option<Action> {
             '+' | '=' => Action::ZoomIn,
             '-' | '_' => Action::ZoomOut,
             '0' => Action::ResetView,
-            '1'..='7' => Action::Figure(5 + c as u32 - '0' as u32),
+            '1'..='4' => Action::Figure(5 + c as u32 - '0' as u32),
+            '5' => Action::Figure(super::sweep::SWEEP_FIGURE),
+            'z' => Action::ZoomWindow,
             'v' => Action::Projection,
             'r' => Action::Recompute,
             'a' => Action::AddNote,
@@ -203,6 +209,13 @@ pub enum Msg {
         seconds: f64,
     },
     Simulated(u64, Result<SimTrace, String>),
+    /// A sweep finished (or failed, or was cancelled); its jumps are matched to Fig. 9
+    /// when that was stored.
+    Swept {
+        id: u64,
+        result: Result<crate::sweep::Sweep, String>,
+        seconds: f64,
+    },
     Saved(Result<PathBuf, String>),
     Opened {
         path: PathBuf,
@@ -225,6 +238,8 @@ pub enum Effect {
     ExportView(PathBuf),
     ExportAll(PathBuf),
     Compute(u32),
+    /// Run the sweep (the sweep module's default settings, the session's parameters).
+    Sweep,
     CancelJob,
     Simulate,
 }

@@ -4,6 +4,7 @@
 
 use super::projection::project;
 use super::simulate::SimTrace;
+use super::sweep::{SWEEP_FIGURE, SweepCursor};
 use super::theme::Theme;
 use crate::diagram::Figure;
 use crate::model::Params;
@@ -146,8 +147,11 @@ pub struct Job {
     pub what: String,
     pub figure: u32,
     pub points: usize,
-    /// Continuation points expected (from the last run, else a typical count).
+    /// Continuation points (or sweep steps) expected (from the last run, else a typical
+    /// count).
     pub expected: usize,
+    /// What `points` counts, for the gauge: "points" of a continuation, "steps" of a sweep.
+    pub unit: &'static str,
     /// Seconds since the start, as of the last progress message (the view reads no clock).
     pub seconds: f64,
 }
@@ -174,7 +178,7 @@ pub struct App {
     pub dirty: bool,
     /// Bumped on every change of the session, so the autosave knows what it has written.
     pub revision: u64,
-    /// The figure shown (6–12) and what its vertical axis shows.
+    /// The figure shown (6–12, or 5: the sweep) and what its vertical axis shows.
     pub figure: u32,
     pub projection: Projection,
     /// The displayed figure (the stored one, projected); none while it is being computed.
@@ -182,6 +186,8 @@ pub struct App {
     /// The window [ω0, ω1, y0, y1] zoomed to; none: the whole figure.
     pub zoom: Option<[f64; 4]>,
     pub cursor: Option<Cursor>,
+    /// The step under the cursor on the sweep figure (the diagram cursor is none there).
+    pub sweep_cursor: Option<SweepCursor>,
     pub mode: Mode,
     pub status: (Level, String),
     pub job: Option<Job>,
@@ -210,6 +216,7 @@ impl App {
             revision: 0,
             shown: None,
             cursor: None,
+            sweep_cursor: None,
             mode: Mode::Normal,
             status: (Level::Info, "? shows every key".into()),
             job: None,
@@ -258,6 +265,11 @@ impl App {
         if n >= 10 { 9 } else { n }
     }
 
+    /// Whether the sweep figure is shown.
+    pub fn on_sweep(&self) -> bool {
+        self.figure == SWEEP_FIGURE
+    }
+
     /// Re-derive the displayed figure from the session after the figure, the projection or
     /// the stored figures changed; the cursor is kept on its point where it can be.
     pub fn refresh_figure(&mut self) {
@@ -271,6 +283,10 @@ impl App {
             Some(r) if self.place_cursor(&r) => {}
             _ => self.cursor_home(),
         }
+        self.sweep_cursor = match (&self.session.sweep, self.on_sweep()) {
+            (Some(sw), true) => super::sweep::valid(sw, self.sweep_cursor),
+            _ => None,
+        };
     }
 
     /// Put the cursor on the first point of the first branch.

@@ -108,6 +108,22 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                     .get(&figure)
                     .copied()
                     .unwrap_or(typical_points(figure)),
+                unit: "points",
+                seconds: 0.0,
+            }))
+        }
+        Effect::Sweep => {
+            let settings = crate::sweep::SweepSettings::default();
+            let expected = crate::sweep::step_count(&settings);
+            let fig9 = app.session.figures.get(&9).cloned();
+            let id = worker.sweep(app.session.params, settings, fig9);
+            Some(Msg::Started(Job {
+                id,
+                what: "sweeping ω up and down".into(),
+                figure: super::sweep::SWEEP_FIGURE,
+                points: 0,
+                expected,
+                unit: "steps",
                 seconds: 0.0,
             }))
         }
@@ -128,6 +144,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 figure: app.figure,
                 points: 0,
                 expected: 0,
+                unit: "points",
                 seconds: 0.0,
             }))
         }
@@ -191,8 +208,18 @@ pub fn is_shipped(path: &Path) -> bool {
     p.parent() == Some(d.as_path()) && !autosave::is_autosave(&p)
 }
 
-/// The view as SVG: the figure in its projection, in the window shown.
+/// The view as SVG: the figure in its projection, in the window shown; the sweep figure
+/// as `stickwhirl sweep --svg` draws it (over Fig. 9's stable branches when stored).
 fn export_view(app: &App, path: &Path) -> Result<String, String> {
+    if app.on_sweep() {
+        let Some(sweep) = &app.session.sweep else {
+            return Err("no sweep is stored yet; r runs one".into());
+        };
+        create_parent(path)?;
+        crate::plot::sweep_svg(sweep, app.session.figures.get(&9), path)
+            .map_err(|e| e.to_string())?;
+        return Ok(format!("wrote {}", path.display()));
+    }
     let Some(shown) = app.shown.as_ref() else {
         return Err(format!(
             "Fig. {} is not computed yet; r computes it",
@@ -217,7 +244,8 @@ fn create_parent(path: &Path) -> Result<(), String> {
 }
 
 /// Every stored figure (and the zooms 10–12 when 9 is stored) as `figN.svg` in `dir`, each
-/// the same drawing as `stickwhirl diagram --figure N --svg`.
+/// the same drawing as `stickwhirl diagram --figure N --svg`, and a stored sweep as
+/// `sweep.svg`.
 fn export_all(app: &App, dir: &Path) -> Result<String, String> {
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("cannot create folder {}: {e}", dir.display()))?;
@@ -231,6 +259,11 @@ fn export_all(app: &App, dir: &Path) -> Result<String, String> {
             }
             None => missing.push(n.to_string()),
         }
+    }
+    if let Some(sweep) = &app.session.sweep {
+        crate::plot::sweep_svg(sweep, app.session.figures.get(&9), &dir.join("sweep.svg"))
+            .map_err(|e| e.to_string())?;
+        wrote.push("sweep".into());
     }
     if wrote.is_empty() {
         return Err("no figure is computed yet; r computes the one shown".into());

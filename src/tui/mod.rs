@@ -21,6 +21,7 @@ pub mod effects;
 pub mod navigate;
 pub mod projection;
 pub mod simulate;
+pub mod sweep;
 pub mod terminal;
 pub mod theme;
 pub mod update;

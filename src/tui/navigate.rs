@@ -6,14 +6,14 @@ use crate::diagram::{Bifurcation, Figure, PointData};
 
 /// The index of the point nearest in ω.
 pub fn nearest_in_omega(points: &[PointData], omega: f64) -> Option<usize> {
-    points
-        .iter()
+    nearest(points.iter().map(|p| p.omega), omega)
+}
+
+/// The index of the value nearest to `omega` (points of a branch, steps of a sweep).
+pub fn nearest(omegas: impl Iterator<Item = f64>, omega: f64) -> Option<usize> {
+    omegas
         .enumerate()
-        .min_by(|a, b| {
-            (a.1.omega - omega)
-                .abs()
-                .total_cmp(&(b.1.omega - omega).abs())
-        })
+        .min_by(|a, b| (a.1 - omega).abs().total_cmp(&(b.1 - omega).abs()))
         .map(|(i, _)| i)
 }
 

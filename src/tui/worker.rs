@@ -1,18 +1,30 @@
 //! The worker thread: one computation at a time (a figure or a simulation), off the UI
 //! thread so the interface never freezes. A figure runs under a
 //! [`Control`](crate::continuation::Control): the UI thread reads its point count for the
-//! gauge and cancels it with `Esc`. Results come back as messages on a channel.
+//! gauge and cancels it with `Esc`. A sweep reports its finished steps and is cancelled
+//! through the hooks [`crate::sweep::sweep`] takes (a step callback and a cancel flag
+//! checked at every integrator step). Results come back as messages on a channel.
 
 use super::action::Msg;
 use super::simulate::{SimRequest, simulate};
 use crate::continuation::Control;
 use crate::diagram::{DiagramError, compute_figure};
 use crate::model::Params;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Instant;
 
+/// The running sweep's progress and cancel flag, shared with its thread.
+#[derive(Default)]
+struct SweepControl {
+    cancel: AtomicBool,
+    steps: AtomicUsize,
+}
+
 pub struct Worker {
     control: Option<Control>,
+    sweep: Option<Arc<SweepControl>>,
     /// The number of the last job started.
     current: u64,
     /// When the running job started (none: no job).
@@ -45,6 +57,7 @@ impl Worker {
         let (tx, rx) = channel();
         Worker {
             control: None,
+            sweep: None,
             current: 0,
             started: None,
             tx,
@@ -60,6 +73,7 @@ impl Worker {
         let id = self.current;
         let control = Control::new();
         self.control = Some(control.clone());
+        self.sweep = None;
         let tx = self.tx.clone();
         std::thread::spawn(move || {
             let started = Instant::now();
@@ -83,6 +97,52 @@ impl Worker {
         id
     }
 
+    /// Run a sweep in the background (its jumps matched to `fig9` if given); returns the
+    /// job's number.
+    pub fn sweep(
+        &mut self,
+        params: Params,
+        settings: crate::sweep::SweepSettings,
+        fig9: Option<crate::diagram::Figure>,
+    ) -> u64 {
+        self.cancel();
+        self.current += 1;
+        self.started = Some(Instant::now());
+        let id = self.current;
+        self.control = None;
+        let control = Arc::new(SweepControl::default());
+        self.sweep = Some(control.clone());
+        let tx = self.tx.clone();
+        std::thread::spawn(move || {
+            let started = Instant::now();
+            let on_step = |_: &crate::sweep::StepResult| {
+                control.steps.fetch_add(1, Ordering::Relaxed);
+            };
+            let result =
+                caught(|| crate::sweep::sweep(&params, &settings, &control.cancel, &on_step))
+                    .and_then(|r| {
+                        r.map_err(|e| match e {
+                            crate::sweep::SweepError::Cancelled => {
+                                "cancelled; the stored sweep is unchanged".into()
+                            }
+                            e => e.to_string(),
+                        })
+                    })
+                    .map(|mut sw| {
+                        if let Some(f) = &fig9 {
+                            sw.match_to(&[f]);
+                        }
+                        sw
+                    });
+            let _ = tx.send(Msg::Swept {
+                id,
+                result,
+                seconds: started.elapsed().as_secs_f64(),
+            });
+        });
+        id
+    }
+
     /// Simulate in the background; returns the job's number.
     pub fn simulate(&mut self, req: SimRequest) -> u64 {
         self.cancel();
@@ -90,6 +150,7 @@ impl Worker {
         self.started = Some(Instant::now());
         let id = self.current;
         self.control = None;
+        self.sweep = None;
         let tx = self.tx.clone();
         std::thread::spawn(move || {
             let _ = tx.send(Msg::Simulated(
@@ -102,20 +163,28 @@ impl Worker {
 
     /// Whether a message ends the current job (then there is no progress to read).
     fn ends_current(&self, m: &Msg) -> bool {
-        matches!(m, Msg::Computed { id, .. } | Msg::Simulated(id, _) if *id == self.current)
+        matches!(m, Msg::Computed { id, .. } | Msg::Simulated(id, _) | Msg::Swept { id, .. }
+            if *id == self.current)
     }
 
     pub fn cancel(&self) {
         if let Some(c) = &self.control {
             c.cancel();
         }
+        if let Some(s) = &self.sweep {
+            s.cancel.store(true, Ordering::Relaxed);
+        }
     }
 
-    /// The running job's count of continuation points (0 for a simulation) and seconds
-    /// since it started.
+    /// The running job's count of continuation points (sweep steps for a sweep, 0 for a
+    /// simulation) and seconds since it started.
     pub fn progress(&self) -> Option<(usize, f64)> {
         let started = self.started?;
-        let points = self.control.as_ref().map(Control::points).unwrap_or(0);
+        let points = match (&self.control, &self.sweep) {
+            (Some(c), _) => c.points(),
+            (None, Some(s)) => s.steps.load(Ordering::Relaxed),
+            (None, None) => 0,
+        };
         Some((points, started.elapsed().as_secs_f64()))
     }
 
@@ -124,6 +193,7 @@ impl Worker {
         let msgs: Vec<Msg> = self.rx.try_iter().collect();
         if msgs.iter().any(|m| self.ends_current(m)) {
             self.control = None;
+            self.sweep = None;
             self.started = None;
         }
         msgs
@@ -134,6 +204,7 @@ impl Worker {
         let m = self.rx.recv_timeout(timeout).ok();
         if m.as_ref().is_some_and(|m| self.ends_current(m)) {
             self.control = None;
+            self.sweep = None;
             self.started = None;
         }
         m

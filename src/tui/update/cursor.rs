@@ -7,20 +7,32 @@ use super::super::navigate;
 /// Keep the cursor in view: a window (a zoom, or the paper's window of Figs. 10–12) that
 /// the cursor has left is moved, at the same size, to centre it.
 pub(super) fn follow(app: &mut App) {
-    let (Some(fig), Some(c)) = (app.shown.as_ref(), app.cursor) else {
+    let Some((x, y)) = cursor_xy(app) else {
         return;
     };
-    if app.zoom.is_none() && fig.window.is_none() {
+    // The whole figure holds every point; only a zoom or a paper's window (Figs. 10–12)
+    // can lose the cursor.
+    let paper_window = !app.on_sweep() && app.shown.as_ref().is_some_and(|f| f.window.is_some());
+    if app.zoom.is_none() && !paper_window {
         return;
     }
-    let p = &fig.branches[c.branch].points[c.point];
-    let (x, y) = (p.omega, navigate::y_of(fig, p));
     let w = window(app);
     if !(x.is_finite() && y.is_finite()) || (x >= w[0] && x <= w[1] && y >= w[2] && y <= w[3]) {
         return;
     }
     let (hx, hy) = (0.5 * (w[1] - w[0]), 0.5 * (w[3] - w[2]));
     app.zoom = Some([x - hx, x + hx, y - hy, y + hy]);
+}
+
+/// Where the cursor is drawn: the point of the diagram, or the sweep step (ω, mean r).
+pub fn cursor_xy(app: &App) -> Option<(f64, f64)> {
+    if app.on_sweep() {
+        let s = crate::tui::sweep::step_at(app.session.sweep.as_ref()?, app.sweep_cursor?)?;
+        return Some((s.omega, s.measures.r_mean));
+    }
+    let (fig, c) = (app.shown.as_ref()?, app.cursor?);
+    let p = fig.branches.get(c.branch)?.points.get(c.point)?;
+    Some((p.omega, navigate::y_of(fig, p)))
 }
 
 pub(super) fn step(app: &mut App, by: isize) {
@@ -116,6 +128,10 @@ pub(super) fn jump_bifurcation(app: &mut App, forward: bool) {
 pub fn window(app: &App) -> [f64; 4] {
     match (app.zoom, app.shown.as_ref()) {
         (Some(z), _) => z,
+        (None, _) if app.on_sweep() => match &app.session.sweep {
+            Some(sw) => crate::tui::sweep::full_window(sw, app.session.figures.get(&9)),
+            None => [0.0, 1.0, 0.0, 1.0],
+        },
         (None, Some(f)) => navigate::full_window(f),
         (None, None) => [0.0, 1.0, 0.0, 1.0],
     }
@@ -123,18 +139,10 @@ pub fn window(app: &App) -> [f64; 4] {
 
 pub(super) fn zoom(app: &mut App, factor: f64) {
     let w = window(app);
-    let centre = match (app.shown.as_ref(), app.cursor) {
-        (Some(f), Some(c)) => {
-            let p = &f.branches[c.branch].points[c.point];
-            let y = navigate::y_of(f, p);
-            let inside = p.omega >= w[0] && p.omega <= w[1] && y >= w[2] && y <= w[3];
-            if inside && y.is_finite() {
-                (p.omega, y)
-            } else {
-                (0.5 * (w[0] + w[1]), 0.5 * (w[2] + w[3]))
-            }
-        }
-        _ => (0.5 * (w[0] + w[1]), 0.5 * (w[2] + w[3])),
+    let middle = (0.5 * (w[0] + w[1]), 0.5 * (w[2] + w[3]));
+    let centre = match cursor_xy(app) {
+        Some((x, y)) if x >= w[0] && x <= w[1] && y >= w[2] && y <= w[3] && y.is_finite() => (x, y),
+        _ => middle,
     };
     let z = navigate::zoom(w, factor, centre);
     if z[1] - z[0] < 1e-9 || z[3] - z[2] < 1e-12 {

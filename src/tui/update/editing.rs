@@ -162,6 +162,10 @@ pub(super) fn apply_params(app: &mut App, e: ParamEditor) -> Vec<Effect> {
         app.info("parameters unchanged");
         return vec![];
     }
+    if e.params != app.session.params {
+        // A sweep belongs to the parameters it was run with.
+        app.session.sweep = None;
+    }
     app.session.params = e.params;
     app.session.continuation.omega_max = e.omega_max;
     app.session.figures.clear();
@@ -171,7 +175,7 @@ pub(super) fn apply_params(app: &mut App, e: ParamEditor) -> Vec<Effect> {
     if app.job.is_some() {
         let mut v = vec![Effect::CancelJob];
         app.job = None;
-        v.push(Effect::Compute(App::base_figure(app.figure)));
+        v.extend(missing_figure(app));
         return v;
     }
     missing_figure(app)

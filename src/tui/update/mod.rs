@@ -11,8 +11,9 @@
 mod cursor;
 mod editing;
 mod notebook;
+mod sweep;
 
-pub use cursor::window;
+pub use cursor::{cursor_xy, window};
 pub use notebook::{jump_to_entry, notebook_len, notebook_point};
 
 use super::action::{Action, Effect, Msg, action_for};
@@ -45,7 +46,17 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             }
             vec![]
         }
-        Msg::Computed { id, .. } | Msg::Simulated(id, _) if !current(app, id) => vec![],
+        Msg::Computed { id, .. } | Msg::Simulated(id, _) | Msg::Swept { id, .. }
+            if !current(app, id) =>
+        {
+            vec![]
+        }
+        Msg::Swept {
+            result, seconds, ..
+        } => {
+            sweep::swept(app, result, seconds);
+            vec![]
+        }
         Msg::Computed {
             figure,
             result,
@@ -58,6 +69,9 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
                 Ok(fig) => {
                     app.last_points.insert(figure, points);
                     app.session.figures.insert(figure, fig);
+                    if figure == 9 {
+                        sweep::rematch(app);
+                    }
                     app.refresh_figure();
                     app.info(format!(
                         "Fig. {figure} computed: {points} continuation points in {seconds:.1} s"
@@ -169,7 +183,8 @@ fn opened(
 /// change of parameters); the first frame is drawn before it arrives.
 pub fn missing_figure(app: &mut App) -> Vec<Effect> {
     let base = App::base_figure(app.figure);
-    if app.session.figures.contains_key(&base) || app.job.is_some() {
+    // The sweep is never started unasked: it takes a while, and `r` runs it.
+    if app.on_sweep() || app.session.figures.contains_key(&base) || app.job.is_some() {
         return vec![];
     }
     vec![Effect::Compute(base)]
@@ -236,6 +251,20 @@ fn key(app: &mut App, k: KeyEvent) -> Vec<Effect> {
 
 /// One user action in the diagram.
 pub fn action(app: &mut App, a: Action) -> Vec<Effect> {
+    if app.on_sweep() {
+        match a {
+            Action::Left => sweep::step(app, -1),
+            Action::Right => sweep::step(app, 1),
+            Action::LeftFast => sweep::step(app, -10),
+            Action::RightFast => sweep::step(app, 10),
+            Action::PrevBranch | Action::NextBranch => sweep::switch_series(app),
+            Action::NextBifurcation => sweep::jump(app, true),
+            Action::PrevBifurcation => sweep::jump(app, false),
+            _ => return other_action(app, a),
+        }
+        follow(app);
+        return vec![];
+    }
     match a {
         Action::Left => step(app, -1),
         Action::Right => step(app, 1),
@@ -279,15 +308,14 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
             app.zoom = None;
             app.info("view reset");
         }
-        Action::Figure(n) => {
-            if n != app.figure {
-                app.figure = n;
-                app.zoom = None;
-                app.cursor = None;
-                app.refresh_figure();
-                app.show_simulation = false;
-                return missing_figure(app);
-            }
+        Action::Figure(n) => return show_figure(app, n),
+        Action::ZoomWindow => match app.figure {
+            9..=11 => return show_figure(app, app.figure + 1),
+            12 => return show_figure(app, 9),
+            _ => app.error("z cycles Fig. 9's zoom windows (Figs. 10–12); 4 shows Fig. 9"),
+        },
+        Action::Projection if app.on_sweep() => {
+            app.error("the sweep figure shows mean r only; v projects the diagrams")
         }
         Action::Projection => {
             let all = Projection::ALL;
@@ -303,6 +331,8 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
         Action::Recompute => {
             if app.job.is_some() {
                 app.error("a computation is running; Esc cancels it");
+            } else if app.on_sweep() {
+                return vec![Effect::Sweep];
             } else {
                 return vec![Effect::Compute(App::base_figure(app.figure))];
             }
@@ -347,7 +377,10 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
             prompt(app, PromptKind::Open, dir)
         }
         Action::Export => {
-            let p = format!("{}-fig{}.svg", stem(app), app.figure);
+            let p = match app.on_sweep() {
+                true => format!("{}-sweep.svg", stem(app)),
+                false => format!("{}-fig{}.svg", stem(app), app.figure),
+            };
             prompt(app, PromptKind::Export, p)
         }
         Action::ExportAll => {
@@ -363,6 +396,8 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
         Action::Simulate => {
             if app.job.is_some() {
                 app.error("a computation is running; Esc cancels it");
+            } else if app.on_sweep() {
+                app.error("t simulates from a point of a diagram (1–4); a sweep step has no orbit");
             } else if app.cursor.is_none() {
                 app.error("no point under the cursor to simulate from");
             } else {
@@ -371,6 +406,22 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
         }
     }
     vec![]
+}
+
+/// Switch to figure `n` (the sweep for 5); a diagram not stored is asked for.
+fn show_figure(app: &mut App, n: u32) -> Vec<Effect> {
+    if n == app.figure {
+        return vec![];
+    }
+    app.figure = n;
+    app.zoom = None;
+    app.cursor = None;
+    app.refresh_figure();
+    app.show_simulation = false;
+    if app.on_sweep() && app.session.sweep.is_none() {
+        app.info("no sweep stored: r runs one (the default settings, in the background)");
+    }
+    missing_figure(app)
 }
 
 pub(super) fn prompt(app: &mut App, kind: PromptKind, input: String) {

@@ -48,16 +48,9 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App) {
         );
         return;
     }
-    let [plot_row, x_ticks] =
-        Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
-    let [y_ticks, plot] =
-        Layout::horizontal([Constraint::Length(GUTTER), Constraint::Min(1)]).areas(plot_row);
     let w = window(app);
-    ticks(frame, y_ticks, x_ticks, plot, w);
-    let cursor = app.cursor.and_then(|c| {
-        let p = fig.branches.get(c.branch)?.points.get(c.point)?;
-        Some((p.omega, y_of(fig, p)))
-    });
+    let plot = plot_area(frame, inner, w);
+    let cursor = crate::tui::update::cursor_xy(app);
     let canvas = Canvas::default()
         .marker(Marker::Braille)
         .x_bounds([w[0], w[1]])
@@ -95,6 +88,17 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App) {
             }
         });
     frame.render_widget(canvas, plot);
+}
+
+/// The plotting area of a pane's inside, with the tick values of the window drawn to its
+/// left and below it (shared by the diagrams and the sweep figure).
+pub(super) fn plot_area(frame: &mut Frame, inner: Rect, w: [f64; 4]) -> Rect {
+    let [plot_row, x_ticks] =
+        Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
+    let [y_ticks, plot] =
+        Layout::horizontal([Constraint::Length(GUTTER), Constraint::Min(1)]).areas(plot_row);
+    ticks(frame, y_ticks, x_ticks, plot, w);
+    plot
 }
 
 /// Tick values: three on the y axis, three on ω.

@@ -8,6 +8,8 @@ mod popup;
 mod shapes;
 mod sim;
 mod status;
+mod sweep;
+mod sweep_inspector;
 
 use super::app::{App, Mode};
 use crate::diagram::BifurcationType;
@@ -47,13 +49,15 @@ pub fn draw(frame: &mut Frame, app: &App) {
     };
     let [left, right] =
         Layout::horizontal([Constraint::Min(20), Constraint::Length(side_width)]).areas(main);
-    diagram::render(frame, left, app);
-    if app.show_simulation
-        && let Some(tr) = &app.simulation
-    {
-        sim::render(frame, right, app, tr);
+    if app.on_sweep() {
+        sweep::render(frame, left, app);
+        sweep_inspector::render(frame, right, app);
     } else {
-        inspector::render(frame, right, app);
+        diagram::render(frame, left, app);
+        match &app.simulation {
+            Some(tr) if app.show_simulation => sim::render(frame, right, app, tr),
+            _ => inspector::render(frame, right, app),
+        }
     }
     status::status(frame, status_row, app);
     status::hints(frame, hints, app);

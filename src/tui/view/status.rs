@@ -15,13 +15,18 @@ pub fn title(frame: &mut Frame, area: Rect, app: &App) {
         .map(|p| p.display().to_string())
         .unwrap_or_else(|| "(not saved to a file)".into());
     let dirty = if app.dirty { " [modified]" } else { "" };
-    let line = Line::from(vec![
-        Span::styled(format!("stickwhirl · {}", app.session.name), th.title()),
-        Span::raw(format!(
-            "{dirty} · {file} · Fig. {} · y: {}",
+    let shown = if app.on_sweep() {
+        "sweep · y: mean r".to_string()
+    } else {
+        format!(
+            "Fig. {} · y: {}",
             app.figure,
             crate::tui::projection::short(app.projection)
-        )),
+        )
+    };
+    let line = Line::from(vec![
+        Span::styled(format!("stickwhirl · {}", app.session.name), th.title()),
+        Span::raw(format!("{dirty} · {file} · {shown}")),
     ]);
     frame.render_widget(Paragraph::new(line), area);
 }
@@ -38,7 +43,10 @@ pub fn status(frame: &mut Frame, area: Rect, app: &App) {
         let label = if j.expected == 0 {
             format!("{} {secs:.1} s — Esc cancels", j.what)
         } else {
-            format!("{}: {} points, {secs:.1} s — Esc cancels", j.what, j.points)
+            format!(
+                "{}: {} {}, {secs:.1} s — Esc cancels",
+                j.what, j.points, j.unit
+            )
         };
         let gauge = Gauge::default()
             .gauge_style(th.highlight())
@@ -59,9 +67,9 @@ pub fn status(frame: &mut Frame, area: Rect, app: &App) {
 
 pub fn hints(frame: &mut Frame, area: Rect, app: &App) {
     let text = if area.width >= 110 {
-        "? help · q quit · ←→ point · [] branch · n/N bifurcation · 1-7 figure · v projection · r recompute · a note · b bookmark · Tab notebook · s save · e/E svg · p parameters · t simulate"
+        "? help · q quit · ←→ point · [] branch · n/N bifurcation · 1-4 figure · 5 sweep · z zoom · v projection · r recompute · a note · b mark · Tab notebook · s save · e/E svg · p params · t sim"
     } else {
-        "?help q quit ←→ [] n/N move 1-7 fig r run a note b mark Tab s save e svg p t"
+        "?help q ←→ [] n/N move 1-4 fig 5 sweep z zoom r run a note b Tab s e svg p t"
     };
     frame.render_widget(Paragraph::new(Span::styled(text, app.theme.dim())), area);
 }
