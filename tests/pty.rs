@@ -170,6 +170,9 @@ fn a_session_in_the_notebook_end_to_end() {
     t.wait_for("seen over ssh");
     t.keys("\r");
     t.wait_for("(Fig. 6)");
+    // The sweep figure: none stored yet, and it is not started unasked.
+    t.keys("5");
+    t.wait_for("No sweep is stored");
     // A bigger terminal: the layout adapts (the long key hints appear).
     t.resize(40, 140);
     t.wait_for("n/N bifurcation");

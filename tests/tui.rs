@@ -739,6 +739,54 @@ fn five_shows_the_sweep_and_the_cursor_walks_its_steps_and_jumps() {
 }
 
 #[test]
+fn fig_9_is_drawn_under_the_sweep_and_its_computation_matches_the_jumps() {
+    // Fig. 8's equilibria stand in for Fig. 9 (which holds them): fast, and E4 ends at d.
+    let mut nine = figure(8);
+    nine.figure = 9;
+    let mut s = session();
+    let mut sweep = handmade_sweep::sweep();
+    for j in &mut sweep.jumps {
+        j.bifurcation = None;
+    }
+    s.sweep = Some(sweep);
+    let (mut a, mut w) = (App::with_session(s, None, PLAIN), Worker::new());
+    press(&mut a, &mut w, "5nn");
+    let sc = screen(&a, 80, 24);
+    assert!(sc.contains("unmatched: Fig. 9 is not stored"), "{sc}");
+    assert!(
+        sc.contains("↓stick-slip"),
+        "unmatched: labelled by class\n{sc}"
+    );
+    // Fig. 9 arrives (as from the worker): the jumps are matched to it, and its stable
+    // branches are drawn under the sweep with their labels.
+    a.job = Some(stickwhirl::tui::app::Job {
+        id: 7,
+        what: "computing Fig. 9".into(),
+        figure: 9,
+        points: 0,
+        expected: 1,
+        unit: "points",
+        seconds: 0.0,
+    });
+    let msg = Msg::Computed {
+        id: 7,
+        figure: 9,
+        result: Ok(nine),
+        points: 1,
+        seconds: 0.0,
+    };
+    dispatch(&mut a, &mut w, msg);
+    let down = &a.session.sweep.as_ref().unwrap().jumps[1];
+    assert_eq!(
+        down.bifurcation.as_ref().map(|b| b.label.as_str()),
+        Some("d")
+    );
+    let sc = screen(&a, 120, 40);
+    assert!(sc.contains("≈ d (") && sc.contains("↓d"), "{sc}");
+    assert!(sc.contains("E4"), "the stable branches underneath:\n{sc}");
+}
+
+#[test]
 fn without_a_sweep_five_says_how_to_run_one_and_r_runs_it_in_the_background() {
     let (mut a, mut w) = (app(), Worker::new());
     press(&mut a, &mut w, "5");
