@@ -1,5 +1,6 @@
 //! Session files: the YAML record of a piece of work — parameters, continuation settings,
-//! the computed figures, the notebook (notes, bookmarks) and where the user was looking.
+//! the computed figures, the last quasi-static sweep, the notebook (notes, bookmarks) and
+//! where the user was looking.
 //!
 //! Versioned by `schema_version`; read in two phases — the raw YAML is parsed with line
 //! numbers in its errors, then validated ([`Params`], ω, the settings, the figure keys) —

@@ -397,7 +397,7 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
             if app.job.is_some() {
                 app.error("a computation is running; Esc cancels it");
             } else if app.on_sweep() {
-                app.error("t simulates from a point of a diagram (1–4); a sweep step has no orbit");
+                app.error("t simulates from a point of a diagram (1–4), not from a sweep step");
             } else if app.cursor.is_none() {
                 app.error("no point under the cursor to simulate from");
             } else {
