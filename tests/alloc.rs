@@ -1,19 +1,27 @@
 //! The integrator's inner loop does not allocate: a run with a no-op observer makes no heap
 //! allocation at all, however many steps and events it takes (counted by a global
-//! allocator wrapper in this test binary).
+//! allocator wrapper in this test binary, per thread: the test harness and the other tests
+//! run on other threads and allocate meanwhile).
 
 use nalgebra::SVector;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 use stickwhirl::dynamics::*;
 use stickwhirl::model::*;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // `try_with`: the allocator also runs while a thread's locals are torn down.
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -25,9 +33,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_during(f: impl FnOnce() -> Stats) -> (usize, Stats) {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     let stats = f();
-    (ALLOCATIONS.load(Ordering::Relaxed) - before, stats)
+    (allocations() - before, stats)
 }
 
 #[test]
