@@ -15,7 +15,9 @@
 //! corner instead of on into P5.)
 //!
 //! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
-//! and signature all ask for the same shot.
+//! and signature all ask for the same shot. The shot with the monodromy matrix and the two
+//! shots of the ω column are independent, so they run in parallel (rayon): on two cores
+//! an iterate costs one shot with variational equations rather than that plus two more.
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::{SpectrumError, eigenvalues, outside_unit_circle};
@@ -43,6 +45,8 @@ struct Shot<const N: usize> {
     f_end: SVector<f64, N>,
     signature: Vec<u32>,
     measures: Measures,
+    /// ∂φ_T(z0)/∂ω by central differences (NaN where a shot failed).
+    omega_column: SVector<f64, N>,
 }
 
 /// The size below which an orbit counts as collapsed onto an equilibrium: well below the
@@ -108,7 +112,72 @@ impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
     }
 }
 
-impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M> {
+/// One shot of `make(ω)` from z0 over `period`, tracking events and measures (the ω column
+/// left empty).
+fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+    make: &M,
+    z0: &SVector<f64, N>,
+    period: f64,
+    omega: f64,
+    opts: &Options,
+) -> Result<Shot<N>, IntegrationError> {
+    let sys = make(omega);
+    let mut track = Track {
+        form: &sys.form,
+        kinds: Vec::new(),
+        w_min: f64::INFINITY,
+        r_max: 0.0,
+        z0: *z0,
+        size: 0.0,
+    };
+    if period.is_nan() || period <= 0.0 {
+        return Err(IntegrationError::BadOptions(format!(
+            "period {period} must be > 0"
+        )));
+    }
+    let out = integrate(&sys, 0.0, *z0, period, opts, &mut track)?;
+    let f_end = sys.field(out.mode, &out.z);
+    Ok(Shot {
+        key: (z0.iter().copied().chain([period]).collect(), omega),
+        end: out.z,
+        phi: out.phi,
+        f_end,
+        signature: track.kinds,
+        measures: Measures {
+            period,
+            w_min: track.w_min,
+            r_max: track.r_max,
+            size: track.size,
+        },
+        omega_column: SVector::from_element(f64::NAN),
+    })
+}
+
+/// ∂φ_T(z0)/∂ω by central differences with step 1e-6·max(|ω|, 1): two shots without
+/// variational equations, run in parallel.
+fn omega_column<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    make: &M,
+    z0: &SVector<f64, N>,
+    period: f64,
+    omega: f64,
+    opts: &Options,
+) -> SVector<f64, N> {
+    let h = 1e-6 * omega.abs().max(1.0);
+    let fd = Options {
+        variational: false,
+        ..*opts
+    };
+    let (plus, minus) = rayon::join(
+        || shoot(make, z0, period, omega + h, &fd),
+        || shoot(make, z0, period, omega - h, &fd),
+    );
+    match (plus, minus) {
+        (Ok(p), Ok(m)) => (p.end - m.end) / (2.0 * h),
+        _ => SVector::from_element(f64::NAN),
+    }
+}
+
+impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F, N, M> {
     pub fn new(make: M, section: (usize, f64), opts: Options) -> Self {
         Periodic {
             make,
@@ -121,53 +190,6 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
         }
     }
 
-    fn run(
-        &self,
-        z0: &SVector<f64, N>,
-        period: f64,
-        omega: f64,
-    ) -> Result<Shot<N>, IntegrationError> {
-        self.run_with(z0, period, omega, &self.opts)
-    }
-
-    fn run_with(
-        &self,
-        z0: &SVector<f64, N>,
-        period: f64,
-        omega: f64,
-        opts: &Options,
-    ) -> Result<Shot<N>, IntegrationError> {
-        let sys = (self.make)(omega);
-        let mut track = Track {
-            form: &sys.form,
-            kinds: Vec::new(),
-            w_min: f64::INFINITY,
-            r_max: 0.0,
-            z0: *z0,
-            size: 0.0,
-        };
-        if period.is_nan() || period <= 0.0 {
-            return Err(IntegrationError::BadOptions(format!(
-                "period {period} must be > 0"
-            )));
-        }
-        let out = integrate(&sys, 0.0, *z0, period, opts, &mut track)?;
-        let f_end = sys.field(out.mode, &out.z);
-        Ok(Shot {
-            key: (z0.iter().copied().chain([period]).collect(), omega),
-            end: out.z,
-            phi: out.phi,
-            f_end,
-            signature: track.kinds,
-            measures: Measures {
-                period,
-                w_min: track.w_min,
-                r_max: track.r_max,
-                size: track.size,
-            },
-        })
-    }
-
     fn shot(&self, u: &DVector<f64>, omega: f64) -> Result<Shot<N>, IntegrationError> {
         if let Some(c) = self.cache.borrow().as_ref()
             && c.as_ref()
@@ -176,7 +198,18 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
             return c.clone();
         }
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
-        let shot = self.run(&z0, u[N], omega);
+        // The shot with its monodromy matrix and the two shots of the ω column are
+        // independent: they run in parallel (the Jacobian is asked for at nearly every
+        // point whose residual is).
+        let (make, opts) = (&self.make, &self.opts);
+        let (shot, column) = rayon::join(
+            || shoot(make, &z0, u[N], omega, opts),
+            || omega_column(make, &z0, u[N], omega, opts),
+        );
+        let shot = shot.map(|s| Shot {
+            omega_column: column,
+            ..s
+        });
         *self.cache.borrow_mut() = Some(shot.clone());
         shot
     }
@@ -192,7 +225,9 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Periodic<F, N, M>
     }
 }
 
-impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Periodic<F, N, M> {
+impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
+    for Periodic<F, N, M>
+{
     fn dim(&self) -> usize {
         N + 1
     }
@@ -218,26 +253,12 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Perio
         let Ok(s) = self.shot(u, omega) else {
             return DMatrix::from_element(N + 1, N + 2, f64::NAN);
         };
-        let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
-        let h = 1e-6 * omega.abs().max(1.0);
-        // The parameter column needs the end states only: no variational equations.
-        let fd = Options {
-            variational: false,
-            ..self.opts
-        };
-        let (plus, minus) = (
-            self.run_with(&z0, u[N], omega + h, &fd),
-            self.run_with(&z0, u[N], omega - h, &fd),
-        );
         for r in 0..N {
             for c in 0..N {
                 j[(r, c)] = s.phi[(r, c)] - if r == c { 1.0 } else { 0.0 };
             }
             j[(r, N)] = s.f_end[r];
-            j[(r, N + 1)] = match (&plus, &minus) {
-                (Ok(p), Ok(m)) => (p.end[r] - m.end[r]) / (2.0 * h),
-                _ => f64::NAN,
-            };
+            j[(r, N + 1)] = s.omega_column[r];
         }
         j[(N, self.section.0)] = 1.0;
         *self.jacobian_cache.borrow_mut() = Some(((u.iter().copied().collect(), omega), j.clone()));

@@ -100,7 +100,7 @@ pub fn settle_on_section<F: Form<N>, const N: usize>(
 }
 
 /// Periodic continuation points as figure points (measures from the cached shots).
-pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     problem: &Periodic<F, N, M>,
     points: &[Point],
 ) -> Vec<PointData> {
@@ -294,7 +294,7 @@ pub fn periodic_bifurcations<P: Problem>(
 /// go to `bifurcations` (placed at height `y`), and the two halves are joined into one
 /// branch, split by stability, labelled `label`.
 #[allow(clippy::too_many_arguments)]
-pub fn both_ways_branch<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+pub fn both_ways_branch<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     problem: &Periodic<F, N, M>,
     u0: &DVector<f64>,
     omega0: f64,

@@ -155,7 +155,7 @@ pub fn branch_p6(
     stop_at_wall: bool,
 ) -> Result<
     Option<(
-        Periodic<FullPolar, 5, impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + use<>>,
+        Periodic<FullPolar, 5, impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>>,
         crate::continuation::Branch,
     )>,
     DiagramError,
@@ -317,7 +317,7 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
 /// tangent is v′, so the corrector fixes the new orbit's amplitude and ω follows. Each
 /// doubled branch is named after the piece it starts from: P4×2, P5×2, …, primed when a
 /// piece has several.
-fn add_period_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
+fn add_period_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy + Sync, const N: usize>(
     make: M,
     base: &Periodic<F, N, M>,
     b: &crate::continuation::Branch,
@@ -379,7 +379,7 @@ const DOUBLED_STEPS: usize = 40;
 
 /// Whether a branch of the doubled problem is not just the period-1 orbit run twice: half
 /// way along it, the orbit must not close after half its period.
-fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     base: &Periodic<F, N, M>,
     b: &crate::continuation::Branch,
 ) -> bool {
@@ -399,7 +399,7 @@ const DOUBLED_START: f64 = 1e-5;
 
 /// The start (u0, tangent) of the doubled orbit at a located flip point (see
 /// [`add_period_doubled`]); `None` without a real multiplier near −1.
-fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     base: &Periodic<F, N, M>,
     at: &Point,
 ) -> Option<(DVector<f64>, DVector<f64>)> {
@@ -441,7 +441,7 @@ fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
 /// The branches of a chain of pieces of different event structure, named by `class` and
 /// split by stability. The located points of the structure changes are part of the
 /// branch: a piece between two changes close together may have no other point.
-fn chain<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
+fn chain<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     problem: &Periodic<F, N, M>,
     b: &crate::continuation::Branch,
     class: impl Fn(&PointData) -> &'static str,
