@@ -117,7 +117,7 @@ pub fn first_lyapunov(
 }
 
 /// A start for the periodic branch born at a Hopf point x*: the point on the small cycle
-/// x* + ε Re(q e^{iθ}) that lies on the section z[k] = x*_k crossed upwards, k being the
+/// x* + ε Re(q e^{iθ}) that lies on the section z\[k\] = x*_k crossed upwards, k being the
 /// component where the critical eigenvector is largest; the period 2π/ω; and the unit
 /// direction in which the start's amplitude grows (for the first, amplitude-fixing
 /// corrector step).

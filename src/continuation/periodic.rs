@@ -1,7 +1,7 @@
 //! Periodic solutions by single shooting through the event-driven Filippov integrator.
 //!
-//! Unknowns u = (z0, T); residual F = (φ_T(z0) − z0, z0[k] − c): the orbit closes, and it
-//! starts on the fixed section z[k] = c (the phase condition). The Jacobian is
+//! Unknowns u = (z0, T); residual F = (φ_T(z0) − z0, z0\[k\] − c): the orbit closes, and it
+//! starts on the fixed section z\[k\] = c (the phase condition). The Jacobian is
 //! [[Φ(T) − I, f(φ_T(z0)), ∂φ_T/∂ω], [e_kᵀ, 0, 0]], with the monodromy matrix Φ(T)
 //! carried through every event by saltation matrices — which is why the multipliers of an
 //! orbit with a stick phase include an exact 0, and why a Newton step across events is
@@ -57,7 +57,7 @@ pub const COLLAPSED: f64 = 1e-6;
 /// (u, ω) of a cached evaluation.
 type Key = (Vec<f64>, f64);
 
-/// Periodic orbits of the system `make(ω)` through the section z[k] = c.
+/// Periodic orbits of the system `make(ω)` through the section z\[k\] = c.
 pub struct Periodic<F, const N: usize, M> {
     pub make: M,
     pub section: (usize, f64),

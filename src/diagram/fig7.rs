@@ -64,7 +64,7 @@ impl Default for PeriodicSettings {
 }
 
 /// Settle onto an attracting cycle from `z_init` and return a point on the section
-/// z[k] = c (crossed upwards) and the period (time between two such crossings).
+/// z\[k\] = c (crossed upwards) and the period (time between two such crossings).
 pub fn settle_on_section<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
     z_init: SVector<f64, N>,

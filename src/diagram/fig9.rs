@@ -6,11 +6,11 @@
 //!   Model's cycle embedded with x = y = 0, continued by shooting both ways in ω; its
 //!   lateral multipliers give the Neimark–Sacker point from which P2 starts.
 //! * The chain P2 → P3 → P4 → … from that point, in polar coordinates, named by event
-//!   structure (see [`by_event_structure`]).
+//!   structure (see `by_event_structure`).
 //! * P6 from the Hopf point on E2: the equilibrium re-solved at the located ω, the cycle
 //!   started on its critical eigenvector at amplitude ε, continued through the wall
 //!   (P6 → P5) until P5 shrinks onto the junction f.
-//! * The period-doubled branches from the flips of both chains ([`add_period_doubled`]).
+//! * The period-doubled branches from the flips of both chains (`add_period_doubled`).
 //!
 //! The two chains need only Fig. 8 and are computed in parallel.
 

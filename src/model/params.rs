@@ -14,21 +14,21 @@ use std::ops::Deref;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParamValues {
-    /// Rotor (disk, BHA) mass m [kg].
+    /// Rotor (disk, BHA) mass m \[kg\].
     pub m: f64,
     /// Lateral structural damping c [N s/m].
     pub c: f64,
     /// Lateral bending stiffness k [N/m].
     pub k: f64,
-    /// Added fluid mass m_f [kg].
+    /// Added fluid mass m_f \[kg\].
     pub m_f: f64,
     /// Fluid friction (damping) coefficient D [N s/m].
     #[serde(rename = "D")]
     pub d: f64,
-    /// Rotor radius R [m].
+    /// Rotor radius R \[m\].
     #[serde(rename = "R")]
     pub r: f64,
-    /// Stator (borehole) radius R_b [m].
+    /// Stator (borehole) radius R_b \[m\].
     #[serde(rename = "R_b")]
     pub r_b: f64,
     /// Wall contact stiffness k_b [N/m].
@@ -51,7 +51,7 @@ pub struct ParamValues {
     /// Dry friction torque level at the bit T_0 (6.5) [N m].
     #[serde(rename = "T0")]
     pub t0: f64,
-    /// Friction-curve decay δ (6.5) [s].
+    /// Friction-curve decay δ (6.5) \[s\].
     pub delta: f64,
 }
 
@@ -156,12 +156,12 @@ impl Params {
         self.0
     }
 
-    /// Clearance R_c = R_b − R [m].
+    /// Clearance R_c = R_b − R \[m\].
     pub fn clearance(&self) -> f64 {
         self.0.r_b - self.0.r
     }
 
-    /// Total lateral mass m_a = m + m_f [kg].
+    /// Total lateral mass m_a = m + m_f \[kg\].
     pub fn m_a(&self) -> f64 {
         self.0.m + self.0.m_f
     }

@@ -90,9 +90,9 @@ pub const MAX_PERIOD: usize = 8;
 /// The default is an empty window: all zero, recurrence undetermined.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Measures {
-    /// Length of the window [s].
+    /// Length of the window \[s\].
     pub duration: f64,
-    /// Time mean of r [m] (the counterpart of the rig's mean bending moment).
+    /// Time mean of r \[m\] (the counterpart of the rig's mean bending moment).
     pub r_mean: f64,
     pub r_min: f64,
     pub r_max: f64,
@@ -125,7 +125,7 @@ pub struct Measures {
 /// The thresholds of the rules, in the model's units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Thresholds {
-    /// r at or above this counts as whirl [m] (default: 10 % of the clearance R_c, ten
+    /// r at or above this counts as whirl \[m\] (default: 10 % of the clearance R_c, ten
     /// times the default imperfection, so that a decaying seed is not taken for whirl).
     pub r_whirl: f64,
 }

@@ -90,11 +90,11 @@ pub struct SweepSettings {
     pub to: f64,
     /// ω step [rad/s].
     pub step: f64,
-    /// Length of the measured window of each step [s].
+    /// Length of the measured window of each step \[s\].
     pub dwell: f64,
-    /// Length of the unmeasured transient before the window [s].
+    /// Length of the unmeasured transient before the window \[s\].
     pub transient: f64,
-    /// Lateral imperfection ε seeded at each step [m] (see the module docs).
+    /// Lateral imperfection ε seeded at each step \[m\] (see the module docs).
     pub imperfection: f64,
     pub direction: Direction,
     /// The state (x, y, ẋ, ẏ, φ, φ̇) each direction starts from (default: rest, all zero;
