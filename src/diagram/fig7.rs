@@ -63,6 +63,14 @@ impl Default for PeriodicSettings {
     }
 }
 
+/// The rotor speed ϕ̇ = c of the Poincaré section of the stick-slip cycles (p1, P1, and
+/// the chain from P1's Neimark–Sacker point), in rad/s. Not 0: while a cycle sticks ϕ̇ is
+/// 0 for a whole interval, so on the section ϕ̇ = 0 the phase condition would not fix the
+/// start (every point of the stick phase would do) and the shooting Jacobian would be
+/// singular along the orbit. Every cycle of these branches crosses ϕ̇ = 0.03 upwards once
+/// per period while it slips forward (its ϕ̇ spans at least [0, 2ω] for ω ≥ 0.05).
+pub const SECTION_SPEED: f64 = 0.03;
+
 /// Settle onto an attracting cycle from `z_init` and return a point on the section
 /// z\[k\] = c (crossed upwards) and the period (time between two such crossings).
 pub fn settle_on_section<F: Form<N>, const N: usize>(
@@ -361,7 +369,7 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         &sys,
         SVector::from([0.0, 0.5]),
         300.0,
-        (1, 0.0),
+        (1, SECTION_SPEED),
         &s.integration,
     )
     .ok_or_else(|| {
@@ -370,7 +378,7 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
             s.omega_start
         ))
     })?;
-    let problem = Periodic::new(make, (1, 0.0), s.integration);
+    let problem = Periodic::new(make, (1, SECTION_SPEED), s.integration);
     let u0 = DVector::from_iterator(3, z0.iter().copied().chain([period]));
     let mut bifurcations = Vec::new();
     let w_min = |q: &Point| {

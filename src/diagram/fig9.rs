@@ -16,8 +16,8 @@
 
 use super::equilibria::{DiagramError, EquilibriumSettings};
 use super::fig7::{
-    PeriodicSettings, both_ways_branch, periodic_bifurcations, periodic_branch, periodic_points,
-    settle_on_section,
+    PeriodicSettings, SECTION_SPEED, both_ways_branch, periodic_bifurcations, periodic_branch,
+    periodic_points, settle_on_section,
 };
 use super::fig8::figure8;
 use super::{Figure, PointData, YAxis, with_detections};
@@ -94,12 +94,12 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
         &ss,
         SVector::from([0.0, 0.5]),
         300.0,
-        (1, 0.0),
+        (1, SECTION_SPEED),
         &s.integration,
     )
     .ok_or_else(|| fail("no stick-slip cycle found by simulation".into()))?;
     let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
-    let p1 = Periodic::new(stationary, (5, 0.0), s.integration);
+    let p1 = Periodic::new(stationary, (5, SECTION_SPEED), s.integration);
     let u0 = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]);
     let y = |q: &Point| {
         p1.measures(&q.u, q.lambda)
@@ -233,7 +233,7 @@ pub fn branch_p6(
 /// At the Neimark–Sacker point a lateral Floquet mode of P1 has modulus 1. The model is
 /// isotropic, so that mode is a circular whirl: in polar coordinates its ṙ/r and Ω do not
 /// depend on its amplitude or phase, and the torus born there is a periodic orbit with
-/// P1's period. The start is that mode at radius ε on P1's section φ̇ = 0.
+/// P1's period. The start is that mode at radius ε on P1's section φ̇ = [`SECTION_SPEED`].
 pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
     let fail = |message: String| DiagramError::Failed { figure: 9, message };
     let p = *params;
@@ -259,7 +259,7 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
         })
         .ok_or_else(|| fail("no P1 point".into()))?;
     let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
-    let p1 = Periodic::new(stationary, (5, 0.0), s.integration);
+    let p1 = Periodic::new(stationary, (5, SECTION_SPEED), s.integration);
     let u = DVector::from_iterator(7, near.state.0.iter().map(|(_, v)| *v));
     let x = solve_at(&p1, &u, ns.omega, &cont)
         .map_err(|e| {
@@ -286,7 +286,7 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let (rate, whirl) = ((xl * xd + yl * yd) / r2, (xl * yd - yl * xd) / r2);
     let eps = 1e-3;
     let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
-    let p2 = Periodic::new(polar, (4, 0.0), s.integration);
+    let p2 = Periodic::new(polar, (4, SECTION_SPEED), s.integration);
     let u0 = DVector::from_vec(vec![eps, eps * rate, whirl, x[4], x[5], x[6]]);
     let mut t0 = DVector::zeros(7);
     t0[0] = 1.0;
