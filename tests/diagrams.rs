@@ -161,10 +161,16 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
                     .is_some_and(|e| e.iter().any(|x| x == "contact_start"))
         })
         .unwrap();
+    // The point reported is the first orbit with contact of a bracket that did not
+    // converge (listed in README): measured, its max r exceeds R_c by 6.4e-7. This bound
+    // was 1e-8 while the integrator missed contacts shorter than a third of a step; it is
+    // the bracket's accuracy now, not a located grazing point's (tighten it back to 1e-8
+    // once this location converges).
     assert!(
-        (grazing.y - 1.0).abs() < 1e-6,
-        "P6 reaches the wall at max r = {}",
-        grazing.y
+        (grazing.y - 1.0).abs() < 1e-6 && !grazing.converged,
+        "P6 reaches the wall at max r = {} (converged: {})",
+        grazing.y,
+        grazing.converged
     );
     assert_eq!(grazing.kind, BifurcationType::DiscontinuousFold);
     // P5 ends where its orbit shrinks onto the equilibrium at the junction f: found by

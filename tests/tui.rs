@@ -361,7 +361,11 @@ fn t_simulates_from_the_cursor_and_esc_closes_the_pane() {
     let done = w.wait(std::time::Duration::from_secs(30)).unwrap();
     dispatch(&mut a, &mut w, done);
     let tr = a.simulation.as_ref().expect("simulated");
-    assert!(tr.t.len() > 100 && a.show_simulation, "{:?}", a.status);
+    assert!(
+        tr.trace.t.len() > 100 && a.show_simulation,
+        "{:?}",
+        a.status
+    );
     assert!(screen(&a, 80, 24).contains("t: "));
     dispatch(&mut a, &mut w, code(KeyCode::Esc));
     assert!(!a.show_simulation);

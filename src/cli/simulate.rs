@@ -364,15 +364,11 @@ fn trace<F: Form<N>, const N: usize>(
     samples: &[(f64, SVector<f64, N>)],
     s: &RunSpec,
 ) -> SimulationTrace {
-    let f = &sys.form;
-    SimulationTrace {
-        title: format!("{:?} model, omega = {} rad/s", s.model, s.omega),
-        t: samples.iter().map(|(t, _)| *t).collect(),
-        w: samples.iter().map(|(_, z)| f.rotor_speed(z)).collect(),
-        r: samples.iter().map(|(_, z)| f.radius(z)).collect(),
-        phi: samples.iter().map(|(_, z)| f.twist(z)).collect(),
-        clearance: f.params().clearance(),
-    }
+    SimulationTrace::of(
+        format!("{:?} model, omega = {} rad/s", s.model, s.omega),
+        &sys.form,
+        samples,
+    )
 }
 
 /// The machine-readable record of a run (the `--events` file), also the source of the

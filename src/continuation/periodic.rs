@@ -39,14 +39,14 @@ pub struct Measures {
 
 #[derive(Clone, Debug)]
 struct Shot<const N: usize> {
-    key: (Vec<f64>, f64),
+    key: Key,
     end: SVector<f64, N>,
     phi: SMatrix<f64, N, N>,
     f_end: SVector<f64, N>,
     signature: Vec<u32>,
     measures: Measures,
-    /// ∂φ_T(z0)/∂ω by central differences (NaN where a shot failed).
-    omega_column: SVector<f64, N>,
+    /// ∂φ_T(z0)/∂ω by central differences (NaN where a shot failed), when asked for.
+    omega_column: Option<SVector<f64, N>>,
 }
 
 /// The size below which an orbit counts as collapsed onto an equilibrium: well below the
@@ -67,7 +67,6 @@ pub struct Periodic<F, const N: usize, M> {
     /// change of event structure; on, it stops at the located grazing orbit.
     pub stop_at_grazing: bool,
     cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
-    jacobian_cache: RefCell<Option<(Key, DMatrix<f64>)>>,
     _form: std::marker::PhantomData<F>,
 }
 
@@ -149,7 +148,7 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
             r_max: track.r_max,
             size: track.size,
         },
-        omega_column: SVector::from_element(f64::NAN),
+        omega_column: None,
     })
 }
 
@@ -185,43 +184,61 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
             opts,
             stop_at_grazing: false,
             cache: RefCell::new(None),
-            jacobian_cache: RefCell::new(None),
             _form: std::marker::PhantomData,
         }
     }
 
-    fn shot(&self, u: &DVector<f64>, omega: f64) -> Result<Shot<N>, IntegrationError> {
-        if let Some(c) = self.cache.borrow().as_ref()
-            && c.as_ref()
-                .is_ok_and(|s| s.key.0.as_slice() == u.as_slice() && s.key.1 == omega)
-        {
-            return c.clone();
-        }
+    /// The shot through u (cached: residual, Jacobian, spectrum and signature all ask for
+    /// the same one), with the ω column if `column`. Newton asks for both, and the shot
+    /// with its monodromy matrix and the two shots of the column are independent: they
+    /// run in parallel. Measures of points already computed need no column.
+    fn shot(
+        &self,
+        u: &DVector<f64>,
+        omega: f64,
+        column: bool,
+    ) -> Result<Shot<N>, IntegrationError> {
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
-        // The shot with its monodromy matrix and the two shots of the ω column are
-        // independent: they run in parallel (the Jacobian is asked for at nearly every
-        // point whose residual is).
         let (make, opts) = (&self.make, &self.opts);
-        let (shot, column) = rayon::join(
-            || shoot(make, &z0, u[N], omega, opts),
-            || omega_column(make, &z0, u[N], omega, opts),
-        );
-        let shot = shot.map(|s| Shot {
-            omega_column: column,
-            ..s
-        });
+        let cached = self
+            .cache
+            .borrow()
+            .as_ref()
+            .filter(|c| {
+                c.as_ref()
+                    .is_ok_and(|s| s.key.0.as_slice() == u.as_slice() && s.key.1 == omega)
+            })
+            .cloned();
+        let shot = match cached {
+            Some(Ok(s)) if !column || s.omega_column.is_some() => return Ok(s),
+            Some(Ok(s)) => Ok(Shot {
+                omega_column: Some(omega_column(make, &z0, u[N], omega, opts)),
+                ..s
+            }),
+            _ if column => {
+                let (shot, col) = rayon::join(
+                    || shoot(make, &z0, u[N], omega, opts),
+                    || omega_column(make, &z0, u[N], omega, opts),
+                );
+                shot.map(|s| Shot {
+                    omega_column: Some(col),
+                    ..s
+                })
+            }
+            _ => shoot(make, &z0, u[N], omega, opts),
+        };
         *self.cache.borrow_mut() = Some(shot.clone());
         shot
     }
 
     /// Period, min w and max r of the orbit through u.
     pub fn measures(&self, u: &DVector<f64>, omega: f64) -> Option<Measures> {
-        self.shot(u, omega).ok().map(|s| s.measures)
+        self.shot(u, omega, false).ok().map(|s| s.measures)
     }
 
     /// The monodromy matrix Φ(T) of the orbit through u.
     pub fn monodromy(&self, u: &DVector<f64>, omega: f64) -> Option<SMatrix<f64, N, N>> {
-        self.shot(u, omega).ok().map(|s| s.phi)
+        self.shot(u, omega, false).ok().map(|s| s.phi)
     }
 }
 
@@ -234,7 +251,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
 
     fn residual(&self, u: &DVector<f64>, omega: f64) -> DVector<f64> {
         let (k, c) = self.section;
-        match self.shot(u, omega) {
+        match self.shot(u, omega, true) {
             Ok(s) => {
                 DVector::from_iterator(N + 1, (0..N).map(|i| s.end[i] - u[i]).chain([u[k] - c]))
             }
@@ -243,30 +260,26 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     }
 
     fn jacobian(&self, u: &DVector<f64>, omega: f64) -> DMatrix<f64> {
-        if let Some((key, j)) = self.jacobian_cache.borrow().as_ref()
-            && key.0.as_slice() == u.as_slice()
-            && key.1 == omega
-        {
-            return j.clone();
-        }
         let mut j = DMatrix::zeros(N + 1, N + 2);
-        let Ok(s) = self.shot(u, omega) else {
+        let Ok(s) = self.shot(u, omega, true) else {
             return DMatrix::from_element(N + 1, N + 2, f64::NAN);
         };
+        let column = s.omega_column.unwrap_or(SVector::from_element(f64::NAN));
         for r in 0..N {
             for c in 0..N {
                 j[(r, c)] = s.phi[(r, c)] - if r == c { 1.0 } else { 0.0 };
             }
             j[(r, N)] = s.f_end[r];
-            j[(r, N + 1)] = s.omega_column[r];
+            j[(r, N + 1)] = column[r];
         }
         j[(N, self.section.0)] = 1.0;
-        *self.jacobian_cache.borrow_mut() = Some(((u.iter().copied().collect(), omega), j.clone()));
         j
     }
 
     fn spectrum(&self, u: &DVector<f64>, omega: f64) -> Result<Spectrum, SpectrumError> {
-        let s = self.shot(u, omega).map_err(|_| SpectrumError::NonFinite)?;
+        let s = self
+            .shot(u, omega, false)
+            .map_err(|_| SpectrumError::NonFinite)?;
         let values = eigenvalues(&DMatrix::from_column_slice(N, N, s.phi.as_slice()))?;
         // The trivial multiplier sits at 1 to the integration accuracy (~1e-9): 1e-6 keeps
         // it from counting as unstable.
@@ -286,7 +299,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     /// 1. grazing, only with `stop_at_grazing`: R_c − max r must stay positive; where it
     ///    reaches zero the orbit touches the wall.
     fn region(&self, u: &DVector<f64>, omega: f64) -> Vec<f64> {
-        match self.shot(u, omega) {
+        match self.shot(u, omega, false) {
             Ok(s) => {
                 let mut r = vec![s.measures.size - COLLAPSED];
                 if self.stop_at_grazing {
@@ -299,7 +312,9 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     }
 
     fn signature(&self, u: &DVector<f64>, omega: f64) -> Vec<u32> {
-        self.shot(u, omega).map(|s| s.signature).unwrap_or_default()
+        self.shot(u, omega, false)
+            .map(|s| s.signature)
+            .unwrap_or_default()
     }
 
     fn stability_matrix(&self, u: &DVector<f64>, omega: f64) -> Option<DMatrix<f64>> {

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use std::path::Path;
 
 /// What the simulation figure draws: samples of t, w, r and φ.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct SimulationTrace {
     pub title: String,
     pub t: Vec<f64>,
@@ -15,6 +15,24 @@ pub struct SimulationTrace {
     pub phi: Vec<f64>,
     /// Clearance R_c, drawn as a reference line on the r panel.
     pub clearance: f64,
+}
+
+impl SimulationTrace {
+    /// The measures of recorded samples `(t, z)` of a form's state.
+    pub fn of<F: crate::model::Form<N>, const N: usize>(
+        title: String,
+        form: &F,
+        samples: &[(f64, nalgebra::SVector<f64, N>)],
+    ) -> SimulationTrace {
+        SimulationTrace {
+            title,
+            t: samples.iter().map(|(t, _)| *t).collect(),
+            w: samples.iter().map(|(_, z)| form.rotor_speed(z)).collect(),
+            r: samples.iter().map(|(_, z)| form.radius(z)).collect(),
+            phi: samples.iter().map(|(_, z)| form.twist(z)).collect(),
+            clearance: form.params().clearance(),
+        }
+    }
 }
 
 fn range(v: &[f64]) -> std::ops::Range<f64> {

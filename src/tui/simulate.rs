@@ -9,17 +9,14 @@ use crate::dynamics::{Filippov, Options, Policy, Record, Recorder, integrate};
 use crate::model::{
     Form, FullPolar, FullStationary, Params, StickSlip, WhirlPolar, WhirlStationary,
 };
+use crate::plot::SimulationTrace;
 use nalgebra::SVector;
 
 /// What the pane draws.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SimTrace {
-    pub title: String,
-    pub t: Vec<f64>,
-    pub w: Vec<f64>,
-    pub r: Vec<f64>,
-    pub phi: Vec<f64>,
-    pub clearance: f64,
+    /// The time histories, as the SVG of `stickwhirl simulate` draws them.
+    pub trace: SimulationTrace,
     /// The phase portrait: (φ, ϕ̇) where the model has torsion, else (r, ṙ) of the whirl.
     pub portrait: Vec<(f64, f64)>,
     pub portrait_axes: (&'static str, &'static str),
@@ -88,32 +85,28 @@ fn run<F: Form<N>, const N: usize>(form: F, req: &SimRequest) -> Result<SimTrace
             req.branch, req.point.omega
         )
     })?;
-    let f = &sys.form;
-    let t: Vec<f64> = rec.samples.iter().map(|(t, _)| *t).collect();
-    let w: Vec<f64> = rec.samples.iter().map(|(_, z)| f.rotor_speed(z)).collect();
-    let r: Vec<f64> = rec.samples.iter().map(|(_, z)| f.radius(z)).collect();
-    let phi: Vec<f64> = rec.samples.iter().map(|(_, z)| f.twist(z)).collect();
-    let torsion = F::NAMES.contains(&"phi");
-    let (portrait, portrait_axes) = if torsion {
+    let title = format!(
+        "{} ω = {:.4}{}, t ≤ {t_end:.0} s",
+        req.branch,
+        req.point.omega,
+        if perturbed { ", pushed 1e-3" } else { "" }
+    );
+    let trace = SimulationTrace::of(title, &sys.form, &rec.samples);
+    let (portrait, portrait_axes) = if F::NAMES.contains(&"phi") {
         (
-            phi.iter().copied().zip(w.iter().copied()).collect(),
+            trace
+                .phi
+                .iter()
+                .copied()
+                .zip(trace.w.iter().copied())
+                .collect(),
             ("φ", "ϕ̇"),
         )
     } else {
-        (rate(&t, &r), ("r", "ṙ"))
+        (rate(&trace.t, &trace.r), ("r", "ṙ"))
     };
     Ok(SimTrace {
-        title: format!(
-            "{} ω = {:.4}{}, t ≤ {t_end:.0} s",
-            req.branch,
-            req.point.omega,
-            if perturbed { ", pushed 1e-3" } else { "" }
-        ),
-        t,
-        w,
-        r,
-        phi,
-        clearance: f.params().clearance(),
+        trace,
         portrait,
         portrait_axes,
     })

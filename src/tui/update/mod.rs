@@ -85,7 +85,7 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             app.job = None;
             match r {
                 Ok(trace) => {
-                    app.info(format!("simulated: {} (Esc closes)", trace.title));
+                    app.info(format!("simulated: {} (Esc closes)", trace.trace.title));
                     app.simulation = Some(trace);
                     app.show_simulation = true;
                 }

@@ -33,15 +33,28 @@ fn axis(title: &'static str, b: [f64; 2]) -> Axis<'static> {
 
 pub fn render(frame: &mut Frame, area: Rect, app: &App, tr: &SimTrace) {
     let th = app.theme;
-    let block = Block::bordered().title(Span::styled(format!(" t: {} ", tr.title), th.title()));
+    let block =
+        Block::bordered().title(Span::styled(format!(" t: {} ", tr.trace.title), th.title()));
     let inner = block.inner(area);
     frame.render_widget(block, area);
     let [top, bottom] =
         Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(inner);
-    let tw: Vec<(f64, f64)> = tr.t.iter().copied().zip(tr.w.iter().copied()).collect();
-    let tr_r: Vec<(f64, f64)> = tr.t.iter().copied().zip(tr.r.iter().copied()).collect();
-    let mut both = tr.w.clone();
-    both.extend(&tr.r);
+    let tw: Vec<(f64, f64)> = tr
+        .trace
+        .t
+        .iter()
+        .copied()
+        .zip(tr.trace.w.iter().copied())
+        .collect();
+    let tr_r: Vec<(f64, f64)> = tr
+        .trace
+        .t
+        .iter()
+        .copied()
+        .zip(tr.trace.r.iter().copied())
+        .collect();
+    let mut both = tr.trace.w.clone();
+    both.extend(&tr.trace.r);
     let history = Chart::new(vec![
         Dataset::default()
             .name("w")
@@ -56,7 +69,7 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, tr: &SimTrace) {
             .style(th.fg(th.branch(1)))
             .data(&tr_r),
     ])
-    .x_axis(axis("t", bounds(&tr.t)))
+    .x_axis(axis("t", bounds(&tr.trace.t)))
     .y_axis(axis("w, r", bounds(&both)));
     frame.render_widget(history, top);
     let (xs, ys): (Vec<f64>, Vec<f64>) = tr.portrait.iter().copied().unzip();
