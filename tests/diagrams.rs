@@ -145,8 +145,11 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         "period {t0} vs {}",
         std::f64::consts::TAU / freq
     );
-    // P6 reaches the wall, where it turns into P5 at a discontinuous fold (the paper's
-    // P5–P6 junction): contact events appear, and a real multiplier crosses +1 on the jump.
+    // P6 reaches the wall, where it turns into P5 (the paper's P5–P6 junction): contact
+    // events appear, located at the grazing orbit (max r = R_c to the integration
+    // accuracy). Within the finite-stiffness layer past it a real multiplier runs out
+    // through +1 (a fold 3e-8 later in ω) and another through −1 (6e-6 later): the jump
+    // from P6's spectrum to the spectrum past the layer crosses the unit circle at both.
     let grazing = f9
         .bifurcations
         .iter()
@@ -161,20 +164,38 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
                     .is_some_and(|e| e.iter().any(|x| x == "contact_start"))
         })
         .unwrap();
-    // The point reported is the first orbit with contact of a bracket that did not
-    // converge (listed in README): measured, its max r exceeds R_c by 6.4e-7. This bound
-    // was 1e-8 while the integrator missed contacts shorter than a third of a step; it is
-    // the bracket's accuracy now, not a located grazing point's (tighten it back to 1e-8
-    // once this location converges).
     assert!(
-        (grazing.y - 1.0).abs() < 1e-6 && !grazing.converged,
+        (grazing.y - 1.0).abs() < 1e-8 && grazing.converged,
         "P6 reaches the wall at max r = {} (converged: {})",
         grazing.y,
         grazing.converged
     );
-    assert_eq!(grazing.kind, BifurcationType::DiscontinuousFold);
-    // P5 ends where its orbit shrinks onto the equilibrium at the junction f: found by
-    // shooting, it must be the point f that the equilibrium continuation located.
+    let path = grazing.jump_path.as_ref().unwrap();
+    let through = |v: f64| {
+        // The +1 crossing is a pair that turns complex just before it, at 0.0095 rad.
+        path.crossings
+            .iter()
+            .any(|c| (c.value[0] - v).abs() < 1e-3 && c.value[1].abs() < 0.02)
+    };
+    assert!(
+        through(1.0) && through(-1.0),
+        "crossings {:?}",
+        path.crossings
+    );
+    assert_eq!(grazing.kind, BifurcationType::DiscontinuousCombined);
+    // No smooth bifurcation is listed inside that layer: they are part of the jump.
+    assert!(
+        !f9.bifurcations.iter().any(|b| b.branch == "P6"
+            && !b.discontinuous
+            && b.kind != BifurcationType::Boundary
+            && (b.omega - grazing.omega).abs() < 1e-3),
+        "a smooth bifurcation inside the grazing layer is listed"
+    );
+    // P5 ends where its orbit shrinks onto the equilibrium at the junction f. Shooting
+    // fails on orbits smaller than ~7e-4 (the period column of the Jacobian vanishes with
+    // the orbit), so the end is the orbit size extrapolated to zero; it must be the point
+    // f that the equilibrium continuation located, to the extrapolation's own accuracy
+    // (the parabola through the last three orbits against the line through the last two).
     let f = bif(&f9, "f");
     let end = f9
         .bifurcations
@@ -187,12 +208,43 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
                     .any(|(k, _)| k == "collapsed_onto_equilibrium")
         })
         .unwrap();
+    let detail = |key: &str| {
+        end.details
+            .0
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| *v)
+            .unwrap()
+    };
+    let error = detail("extrapolation_error");
     assert!(
-        (end.omega - f.omega).abs() < 1e-7,
-        "P5 ends at omega {} but f is at {}",
+        end.converged && error < 1e-8,
+        "extrapolation error {error:e}"
+    );
+    assert!(
+        (end.omega - f.omega).abs() < 2.0 * error.max(1e-9),
+        "P5 ends at omega {} (± {error:e}) but f is at {}",
         end.omega,
         f.omega
     );
+    assert!(detail("last_orbit_omega") < end.omega);
+    // Every point of Fig. 9 is located to tolerance but one: where P4 gains a rolling
+    // phase, which appears with a finite length (a grazing-sliding onset at the wall's
+    // friction) and makes the shooting residual only piecewise smooth; Newton stalls at
+    // |F| ≈ 1e-5 beside it (README, "Located points").
+    let unconverged: Vec<_> = f9.bifurcations.iter().filter(|b| !b.converged).collect();
+    assert_eq!(
+        unconverged.len(),
+        1,
+        "{:?}",
+        unconverged.iter().map(|b| &b.label).collect::<Vec<_>>()
+    );
+    let rolling = unconverged[0];
+    let has_roll = |e: &Option<Vec<String>>| {
+        e.as_ref()
+            .is_some_and(|e| e.iter().any(|x| x == "roll_start"))
+    };
+    assert!(has_roll(&rolling.events_after) && !has_roll(&rolling.events_before));
 }
 
 #[test]

@@ -185,3 +185,73 @@ fn stick_phases_are_unbroken() {
     // Starting at a stick end: the start itself, then 3 per period.
     assert_eq!(events.len(), 1 + 3 * 5, "{ks:?}");
 }
+
+/// Checks at 32 dense-output points per step that a slipping rotor's speed w has the sign
+/// of its mode: the Filippov solution slips backward only while w < 0.
+struct SlipSign {
+    omega: f64,
+    worst: f64,
+}
+
+impl Observer<2> for SlipSign {
+    fn on_step(&mut self, s: &StepView<'_, 2>) {
+        for k in 0..=32 {
+            let w = s.at(s.t0 + (s.t1 - s.t0) * k as f64 / 32.0)[1] + self.omega;
+            let wrong = match s.mode.bit {
+                Some(Friction::Slipping(Sign::Neg)) => w,
+                Some(Friction::Slipping(Sign::Pos)) => -w,
+                _ => 0.0,
+            };
+            self.worst = self.worst.max(wrong);
+        }
+    }
+}
+
+/// Just past the edge of the stick region (ω ≈ 0.742–0.76) the rotor reaches w = 0 with a
+/// spring torque barely above T_0: it slips backward by 10⁻⁶–10⁻⁵ rad/s for 3–15 ms and
+/// then sticks. That excursion can begin and end within one integration step right after
+/// the crossing event; the integrator once missed its end, went on slipping "backward"
+/// with w > 0, and produced a spurious motion that stuck only every third oscillation.
+/// The Filippov solution is the period-1 cycle crossing → stick → stick end, whatever
+/// the step: checked on the settled motion, sample by sample and event by event.
+#[test]
+fn a_backward_slip_shorter_than_a_step_is_not_missed() {
+    let p = Params::leine2002();
+    for omega in [0.745, 0.75, 0.755] {
+        let sys = Filippov::exact(model(omega));
+        let opts = tight();
+        let (out, _) = run(&sys, SVector::from([0.0, 0.5]), 300.0, &opts);
+        let mut check = SlipSign { omega, worst: 0.0 };
+        integrate(&sys, 0.0, out.z, 40.0, &opts, &mut check).unwrap();
+        // The dense output's own error (order 4) is far below 1e-9 rad/s here.
+        assert!(
+            check.worst < 1e-9,
+            "omega = {omega}: slipping against the sign of w by {:e} rad/s",
+            check.worst
+        );
+        let (_, events) = run(&sys, out.z, 40.0, &opts);
+        let ks = kinds(&events);
+        let first = ks.iter().position(|k| *k == EventKind::Crossing).unwrap();
+        for (i, k) in ks[first..].iter().enumerate() {
+            let expected = [
+                EventKind::Crossing,
+                EventKind::StickStart,
+                EventKind::StickEnd,
+            ][i % 3];
+            assert_eq!(*k, expected, "omega = {omega}: events {ks:?}");
+        }
+        for e in &events {
+            let torque = (p.k_phi * e.z[0]).abs();
+            match e.kind {
+                EventKind::StickStart => assert!(torque <= p.t0),
+                EventKind::Crossing => assert!(torque > p.t0),
+                _ => {}
+            }
+        }
+        let sticks = ks.iter().filter(|k| **k == EventKind::StickStart).count();
+        assert!(
+            sticks >= 6,
+            "omega = {omega}: {sticks} stick phases in 40 s"
+        );
+    }
+}

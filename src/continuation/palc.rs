@@ -4,8 +4,9 @@
 //! the bordered system [F; tᵀ(x − x_pred)] = 0; compute the tangent, spectrum and region
 //! at the new point; compare with the previous point (detection is a comparison of two
 //! values); locate what changed by bisection on the step length, re-running the same
-//! corrector from the previous point; record; adapt the step. A branch always ends with a
-//! [`StopReason`].
+//! corrector from the previous point (or, for a region boundary the bisection cannot
+//! reach, walk up to it with halving steps); record; adapt the step. A branch always
+//! ends with a [`StopReason`].
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::SpectrumError;
@@ -518,7 +519,18 @@ fn run<P: Problem, O: Observer>(
         };
         // Detect: a region value reaching zero ends the branch at the located boundary.
         if let Some(i) = next.region.iter().position(|&h| h <= 0.0) {
-            let (pt, location) = locate(p, &prev, ds, s, |q: &Point| q.region[i]);
+            let (mut pt, mut location) = locate(p, &prev, ds, s, |q: &Point| q.region[i]);
+            if location == Location::Guess {
+                // Walk up to it instead; the last point walked is the boundary point.
+                let mut walked;
+                (walked, location) = approach(p, &prev, ds, s, i);
+                pt = walked.pop().unwrap_or_else(|| prev.clone());
+                for q in walked {
+                    super::control::count_point();
+                    obs.on_point(&q);
+                    points.push(q);
+                }
+            }
             let lambda = pt.lambda;
             detections.push(Detection {
                 change: Change::Boundary(i),
@@ -578,6 +590,42 @@ fn run<P: Problem, O: Observer>(
         };
     }
     StopReason::MaxSteps
+}
+
+/// How far apart (in units of `locate_tol`) the two ends of a converged bracket may lie.
+const JOINED: f64 = 1e4;
+
+/// Walk up to the boundary of region value `i` along the branch where bisection along
+/// one tangent cannot: from the last point inside, steps that land outside or fail are
+/// halved, the others taken (each from the point before, with its own tangent), until
+/// the step is below `locate_tol` (converged: the boundary lies within it) or four
+/// steps in a row fail (a guess). Returns the points walked, all inside.
+fn approach<P: Problem>(
+    p: &P,
+    prev: &Point,
+    ds: f64,
+    s: &Settings,
+    i: usize,
+) -> (Vec<Point>, Location) {
+    let (mut here, mut h, mut walked, mut failed) = (prev.clone(), 0.5 * ds, Vec::new(), 0);
+    while failed < 4 {
+        if h <= s.locate_tol {
+            return (walked, Location::Converged);
+        }
+        match step_from(p, &here, h, s) {
+            Ok(q) if q.region.get(i).is_some_and(|&v| v > 0.0) => {
+                here = q.clone();
+                walked.push(q);
+                failed = 0;
+            }
+            Ok(_) => h *= 0.5,
+            Err(_) => {
+                h *= 0.5;
+                failed += 1;
+            }
+        }
+    }
+    (walked, Location::Guess)
 }
 
 /// The located changes of event structure between `prev` and `next` (at most four; each
@@ -745,7 +793,15 @@ fn locate_with_before<P: Problem>(
     let mut side = 0i8;
     for _ in 0..100 {
         if (b - a).abs() <= s.locate_tol {
-            return (pb, Location::Converged, Some(pa));
+            // The two ends must be one piece of branch, not two solution sets that the
+            // corrector reached from neighbouring predictors.
+            let gap = (&join(&pa.u, pa.lambda) - &join(&pb.u, pb.lambda)).norm();
+            let location = if gap <= JOINED * s.locate_tol {
+                Location::Converged
+            } else {
+                Location::Guess
+            };
+            return (pb, location, Some(pa));
         }
         let mut c = if !discrete && fa.is_finite() && fb.is_finite() && fa != fb {
             (a * fb - b * fa) / (fb - fa)

@@ -163,14 +163,36 @@ pub fn periodic_branch(
 /// steep part, and short of the next change of event structure in this model.
 pub const PAST_BOUNDARY: f64 = 1e-3;
 
-/// The point `PAST_BOUNDARY` beyond a located boundary point on its new side (the located
-/// point itself if that step fails or lands in yet another event structure).
+/// The point `PAST_BOUNDARY` (arclength) beyond a located boundary point on its new side:
+/// one step along the located point's tangent where that lands in the same event
+/// structure; otherwise a march along the branch in steps that start at 1e-6 and grow
+/// fourfold (at most 16 tries). Inside the layer the branch may turn sharply — past P6's
+/// grazing point it folds back 3e-8 later in ω — and then the long step finds nothing.
+/// The march stops short where the event structure changes again; the located point
+/// itself is returned if not even its first step succeeds.
 fn past<P: Problem>(problem: &P, at: &Point) -> Point {
     let s = crate::continuation::Settings::default();
-    match crate::continuation::step_from(problem, at, PAST_BOUNDARY, &s) {
-        Ok(q) if q.signature == at.signature => q,
-        _ => at.clone(),
+    let step = |from: &Point, ds: f64| crate::continuation::step_from(problem, from, ds, &s);
+    if let Ok(q) = step(at, PAST_BOUNDARY)
+        && q.signature == at.signature
+    {
+        return q;
     }
+    let (mut here, mut walked, mut ds): (Point, f64, f64) = (at.clone(), 0.0, 1e-6);
+    for _ in 0..16 {
+        if walked >= PAST_BOUNDARY {
+            break;
+        }
+        let len = ds.min(PAST_BOUNDARY - walked);
+        match step(&here, len) {
+            Ok(q) if q.signature == at.signature => {
+                (here, walked, ds) = (q, walked + len, 4.0 * ds);
+            }
+            Ok(_) => break,
+            Err(_) => ds *= 0.25,
+        }
+    }
+    here
 }
 
 /// How close (in ω) to a boundary point a smooth bifurcation on its new side counts as
@@ -180,23 +202,25 @@ fn past<P: Problem>(problem: &P, at: &Point) -> Point {
 /// layer shows that crossing.
 pub const LAYER: f64 = 1e-3;
 
-/// Pairs (boundary detection, smooth detection right after it within [`LAYER`]).
+/// Pairs (boundary detection, smooth detection after it within [`LAYER`]): every smooth
+/// bifurcation between a boundary point and the next change of event structure that lies
+/// that close (past P6's grazing point, a fold 3e-8 and a flip 6e-6 further in ω).
 pub fn boundary_layers(b: &Branch) -> Vec<(usize, usize)> {
     let d = &b.detections;
     (0..d.len())
         .filter(|&i| d[i].change == Change::Signature)
-        .filter_map(|i| {
+        .flat_map(|i| {
             d.iter()
                 .enumerate()
                 .skip(i + 1)
                 .take_while(|(_, x)| x.change != Change::Signature)
-                .find(|(_, x)| {
+                .filter(move |(_, x)| {
                     matches!(
                         x.change,
                         Change::PeriodDoubling | Change::Fold | Change::NeimarkSacker
                     ) && (x.point.lambda - d[i].point.lambda).abs() < LAYER
                 })
-                .map(|(j, _)| (i, j))
+                .map(move |(j, _)| (i, j))
         })
         .collect()
 }
@@ -211,6 +235,7 @@ pub fn periodic_bifurcations<P: Problem>(
 ) {
     let layers = boundary_layers(b);
     for (i, d) in b.detections.iter().enumerate() {
+        let mut end: Option<(f64, bool)> = None;
         if layers.iter().any(|&(_, smooth)| smooth == i) {
             continue; // part of the discontinuous bifurcation before it
         }
@@ -245,6 +270,15 @@ pub fn periodic_bifurcations<P: Problem>(
                     "grazing"
                 };
                 details.0.push((what.into(), 1.0));
+                if i == 0
+                    && let Some((omega, error)) = collapse_end(b)
+                {
+                    // The branch ends where it meets the equilibrium: report that point,
+                    // located when the extrapolation is as accurate as a bisection.
+                    details.0.push(("last_orbit_omega".into(), d.point.lambda));
+                    details.0.push(("extrapolation_error".into(), error));
+                    end = Some((omega, error <= END_TOL));
+                }
                 (
                     BifurcationType::Boundary,
                     Some(pairs(&d.point.spectrum.values)),
@@ -280,10 +314,10 @@ pub fn periodic_bifurcations<P: Problem>(
             label: format!("{label}.{n}"),
             kind,
             discontinuous: kind.is_discontinuous(),
-            omega: d.point.lambda,
+            omega: end.map_or(d.point.lambda, |e| e.0),
             y: y(&d.point),
             branch: label.into(),
-            converged: d.location == Location::Converged,
+            converged: end.map_or(d.location == Location::Converged, |e| e.1),
             before,
             after,
             jump_path: path,
@@ -296,6 +330,50 @@ pub fn periodic_bifurcations<P: Problem>(
             details,
         });
     }
+}
+
+/// The accuracy in ω to which an extrapolated branch end counts as located: that of the
+/// smooth bifurcations (~1e-8).
+const END_TOL: f64 = 1e-8;
+
+/// Where a branch that ends by shrinking onto an equilibrium meets it: the orbit's size
+/// extrapolated to zero from the branch's last points, with an error estimate.
+///
+/// Shooting cannot follow the orbit all the way (as it shrinks, the field along it and
+/// with it the period column of the Jacobian vanish: P5's corrector fails below a size of
+/// about 7e-4), so the end is found from the approach. P5 ends at the junction f in a
+/// discontinuous Hopf bifurcation of a piecewise-smooth continuous system, whose cycle
+/// grows linearly with the distance from the junction (the piecewise-linear normal form):
+/// size ≈ a (ω_end − ω). The end is the zero of the line through the last two points; the
+/// error estimate is how far the zero of the parabola through the last three lies from
+/// it. Returns (ω_end, |error|), or `None` with fewer than three distinct points.
+fn collapse_end(b: &Branch) -> Option<(f64, f64)> {
+    let size = |q: &Point| q.region[0] + crate::continuation::periodic::COLLAPSED;
+    let mut last: Vec<(f64, f64)> = Vec::new();
+    for q in b.points.iter().rev() {
+        if last.last().is_none_or(|&(w, _)| w != q.lambda) {
+            last.push((q.lambda, size(q)));
+        }
+        if last.len() == 3 {
+            break;
+        }
+    }
+    let [(w0, s0), (w1, s1), (w2, s2)] = last[..] else {
+        return None;
+    };
+    let linear = w0 - s0 * (w0 - w1) / (s0 - s1);
+    // The parabola s(ω) through the three points (Newton form), its root nearest `linear`
+    // by Newton's method from there.
+    let d01 = (s0 - s1) / (w0 - w1);
+    let d12 = (s1 - s2) / (w1 - w2);
+    let c = (d01 - d12) / (w0 - w2);
+    let poly = |w: f64| s0 + d01 * (w - w0) + c * (w - w0) * (w - w1);
+    let slope = |w: f64| d01 + c * (2.0 * w - w0 - w1);
+    let mut quadratic = linear;
+    for _ in 0..20 {
+        quadratic -= poly(quadratic) / slope(quadratic);
+    }
+    (linear.is_finite() && quadratic.is_finite()).then(|| (linear, (quadratic - linear).abs()))
 }
 
 /// A periodic branch continued both ways in ω from a start: its detections on both halves

@@ -167,11 +167,19 @@ pub struct Outcome<const N: usize> {
 /// Per-surface bookkeeping: the value at the step start, and whether the surface has been
 /// seen strictly inside the mode (a surface just crossed starts at ≈0 and is not armed
 /// until the trajectory has moved off it, so it is not found again at once).
+///
+/// An unarmed surface that the trajectory leaves (`rate` = dh/dt > 0 at the start) is
+/// still watched in the step that leaves it, through (h(θ) − h(0))/θ, which divides out
+/// the root at θ = 0: a short excursion that returns within that one step — a
+/// backward slip of 10⁻⁵ rad/s lasting 0.02 s right after a crossing near the edge of the
+/// stick region — would otherwise go unseen, and the integration would go on in a mode
+/// whose friction has the wrong sign.
 #[derive(Clone, Copy, Debug)]
 struct Watch {
     surfaces: [Option<Surface>; 6],
     start: [f64; 6],
     armed: [bool; 6],
+    rate: [f64; 6],
 }
 
 impl Watch {
@@ -184,11 +192,18 @@ impl Watch {
             surfaces: [None; 6],
             start: [0.0; 6],
             armed: [false; 6],
+            rate: [0.0; 6],
         };
         for (i, &s) in sys.surfaces(mode).as_slice().iter().enumerate() {
             w.surfaces[i] = Some(s);
             w.start[i] = sys.surface_value(mode, s, z);
             w.armed[i] = w.start[i] > 0.0;
+            if !w.armed[i] {
+                let rate = surface_gradient(sys, mode, s, z).dot(&sys.field(mode, z));
+                if rate > 0.0 {
+                    w.rate[i] = rate;
+                }
+            }
         }
         w
     }
@@ -203,6 +218,7 @@ impl Watch {
             if let Some(s) = self.surfaces[i] {
                 self.start[i] = sys.surface_value(mode, s, z);
                 self.armed[i] |= self.start[i] > 0.0;
+                self.rate[i] = 0.0;
             }
         }
     }
@@ -312,6 +328,14 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
                 h,
                 theta,
             );
+            if theta == 0.0 && !watch.armed[i] {
+                // The root found is the start itself (the surface value's rounding there):
+                // no excursion this step resolves, so stop watching the surface through
+                // h(θ)/θ and take the step again.
+                watch.rate[i] = 0.0;
+                rk.fsal = false;
+                continue;
+            }
             let te = t + theta * h;
             stats.steps += 1;
             obs.on_step(&StepView {
@@ -410,18 +434,34 @@ fn first_crossing<F: Form<N>, const N: usize>(
     const NODES: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
     let mut best: Option<(usize, f64)> = None;
     for i in 0..6 {
-        let (Some(s), true) = (watch.surfaces[i], watch.armed[i]) else {
+        let Some(s) = watch.surfaces[i] else {
             continue;
         };
+        // Leaving an unarmed surface: watch (h(θ) − h(0))/θ, whose value at θ = 0 is
+        // h·dh/dt (h(0) is zero to rounding: the state was put on the surface).
+        let leaving = !watch.armed[i] && watch.rate[i] > 0.0;
+        if !watch.armed[i] && !leaving {
+            continue;
+        }
         let value = |theta: f64| {
             let z = if theta == 1.0 {
                 *z1
             } else {
                 rk.dense(z0, z1, h, theta)
             };
-            sys.surface_value(mode, s, &z)
+            let v = sys.surface_value(mode, s, &z);
+            if leaving {
+                (v - watch.start[i]) / theta
+            } else {
+                v
+            }
         };
-        let mut samples = [(0.0, watch.start[i]); 4];
+        let start = if leaving {
+            h * watch.rate[i]
+        } else {
+            watch.start[i]
+        };
+        let mut samples = [(0.0, start); 4];
         let (mut crossed, mut sampled) = (None, 0);
         let (mut a, mut va) = samples[0];
         for (j, &b) in NODES.iter().enumerate() {
