@@ -228,23 +228,41 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         f.omega
     );
     assert!(detail("last_orbit_omega") < end.omega);
-    // Every point of Fig. 9 is located to tolerance but one: where P4 gains a rolling
-    // phase, which appears with a finite length (a grazing-sliding onset at the wall's
-    // friction) and makes the shooting residual only piecewise smooth; Newton stalls at
-    // |F| ≈ 1e-5 beside it (README, "Located points").
+    // Every point of Fig. 9 is located to tolerance. Where P4 gains a rolling phase
+    // (P2.6) Newton stalls beside the onset (the residual has a kink there), so the onset
+    // is the zero of the wall's min slip speed, extrapolated from the side without rolling
+    // (README, "Located, or only bracketed"): to within 1e-8 by its own estimate, and
+    // close to the bracket that bisection left (whose new-side end lies past the corner
+    // where the branch turns back).
     let unconverged: Vec<_> = f9.bifurcations.iter().filter(|b| !b.converged).collect();
-    assert_eq!(
-        unconverged.len(),
-        1,
+    assert!(
+        unconverged.is_empty(),
         "{:?}",
         unconverged.iter().map(|b| &b.label).collect::<Vec<_>>()
     );
-    let rolling = unconverged[0];
     let has_roll = |e: &Option<Vec<String>>| {
         e.as_ref()
             .is_some_and(|e| e.iter().any(|x| x == "roll_start"))
     };
-    assert!(has_roll(&rolling.events_after) && !has_roll(&rolling.events_before));
+    let onsets: Vec<_> = f9
+        .bifurcations
+        .iter()
+        .filter(|b| b.details.0.iter().any(|(k, _)| k == "omega_bracketed"))
+        .collect();
+    assert_eq!(onsets.len(), 1);
+    let onset = onsets[0];
+    assert!(has_roll(&onset.events_after) && !has_roll(&onset.events_before));
+    let get = |key: &str| {
+        onset
+            .details
+            .0
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| *v)
+            .unwrap()
+    };
+    assert!(get("extrapolation_error") < 1e-8);
+    assert!((onset.omega - get("omega_bracketed")).abs() < 1e-5);
 }
 
 #[test]

@@ -21,7 +21,9 @@
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::{SpectrumError, eigenvalues, outside_unit_circle};
-use crate::dynamics::{Event, Filippov, IntegrationError, Observer, Options, StepView, integrate};
+use crate::dynamics::{
+    Event, Filippov, Friction, IntegrationError, Observer, Options, StepView, Wall, integrate,
+};
 use crate::model::Form;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use std::cell::RefCell;
@@ -35,6 +37,9 @@ pub struct Measures {
     /// The orbit's size: max over the period of |z(t) − z(0)|∞. It tends to zero where
     /// the orbit shrinks onto an equilibrium (a Hopf point, or the junction f).
     pub size: f64,
+    /// How close the wall contact comes to rolling: min |v_rel| while it slips (∞ if it
+    /// never does). It tends to zero where a rolling phase is about to appear.
+    pub wall_slip_min: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -78,12 +83,37 @@ struct Track<'a, F, const N: usize> {
     r_max: f64,
     z0: SVector<f64, N>,
     size: f64,
+    wall_slip_min: f64,
+}
+
+/// The largest value of `f` on [0, 8] near the sample `k` (of 0..=8) where it was
+/// largest, by `iterations` steps of golden-section search on the dense output: extremes
+/// that a test compares with zero must be accurate to the integration tolerance, not to
+/// the sampling. (At a smooth extreme the value's error is quadratic in the position's:
+/// 30 steps leave 0.618³⁰ ≈ 5e-7 of the window, far below what that needs.)
+fn refined_max(f: impl Fn(f64) -> f64, k: f64, iterations: usize) -> f64 {
+    // Largest at an end of the step and falling away from it: the end is the largest value
+    // in this step (still rising there, the extreme lies in the next step, or at the event
+    // that ends this one). Most steps end so; searching them all cost a third of Fig. 9.
+    let at = f(k);
+    if (k == 0.0 && f(1e-3) <= at) || (k == 8.0 && f(8.0 - 1e-3) <= at) {
+        return at;
+    }
+    let (mut a, mut b) = ((k - 1.0).max(0.0), (k + 1.0).min(8.0));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..iterations {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if f(c) > f(d) { b = d } else { a = c }
+    }
+    at.max(f(0.5 * (a + b)))
 }
 
 impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
     fn on_step(&mut self, s: &StepView<'_, N>) {
         let t = |k: f64| s.t0 + (s.t1 - s.t0) * k / 8.0;
-        let mut best = (0.0, f64::NEG_INFINITY);
+        let slipping = matches!(s.mode.wall, Some(Wall::Contact(Friction::Slipping(_))));
+        let slip = |k: f64| -self.form.slip_velocity(&s.at(t(k))).abs();
+        let (mut best, mut closest) = ((0.0, f64::NEG_INFINITY), (0.0, f64::NEG_INFINITY));
         for k in 0..=8 {
             let z = s.at(t(k as f64));
             self.size = self.size.max((z - self.z0).amax());
@@ -92,18 +122,17 @@ impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
             if r > best.1 {
                 best = (k as f64, r);
             }
-        }
-        if best.1 > self.r_max {
-            // Refine the largest sample by golden-section search on the dense output: the
-            // grazing test (R_c − max r) must be accurate to the integration tolerance.
-            let (mut a, mut b) = ((best.0 - 1.0).max(0.0), (best.0 + 1.0).min(8.0));
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            let r = |k: f64| self.form.radius(&s.at(t(k)));
-            for _ in 0..60 {
-                let (c, d) = (b - g * (b - a), a + g * (b - a));
-                if r(c) > r(d) { b = d } else { a = c }
+            let v = -self.form.slip_velocity(&z).abs();
+            if slipping && v > closest.1 {
+                closest = (k as f64, v);
             }
-            self.r_max = best.1.max(r(0.5 * (a + b)));
+        }
+        // The grazing test (R_c − max r) and the rolling margin are refined.
+        if best.1 > self.r_max {
+            self.r_max = refined_max(|k| self.form.radius(&s.at(t(k))), best.0, 60);
+        }
+        if slipping && -closest.1 < self.wall_slip_min {
+            self.wall_slip_min = -refined_max(slip, closest.0, 30);
         }
     }
     fn on_event(&mut self, e: &Event<N>) {
@@ -128,6 +157,7 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
         r_max: 0.0,
         z0: *z0,
         size: 0.0,
+        wall_slip_min: f64::INFINITY,
     };
     if period.is_nan() || period <= 0.0 {
         return Err(IntegrationError::BadOptions(format!(
@@ -147,6 +177,7 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
             w_min: track.w_min,
             r_max: track.r_max,
             size: track.size,
+            wall_slip_min: track.wall_slip_min,
         },
         omega_column: None,
     })
@@ -309,6 +340,14 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
             }
             _ => Vec::new(),
         }
+    }
+
+    /// One margin: [`Measures::wall_slip_min`], which reaches zero where a rolling phase
+    /// appears.
+    fn margins(&self, u: &DVector<f64>, omega: f64) -> Vec<f64> {
+        self.measures(u, omega)
+            .map(|m| vec![m.wall_slip_min])
+            .unwrap_or_default()
     }
 
     fn signature(&self, u: &DVector<f64>, omega: f64) -> Vec<u32> {

@@ -50,6 +50,14 @@ pub trait Problem {
     fn signature(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<u32> {
         Vec::new()
     }
+    /// Margins: continuous measures, positive, of how far a solution is from a change of
+    /// its event signature that it approaches smoothly (e.g. a periodic orbit's min |v_rel|
+    /// while its wall contact slips: a rolling phase appears where that reaches 0). Where
+    /// bisection cannot locate such a change, the margin's zero extrapolated from the old
+    /// side can.
+    fn margins(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
+        Vec::new()
+    }
     /// The matrix whose spectrum is the stability spectrum: the Jacobian of an equilibrium,
     /// the monodromy matrix of a periodic orbit. Used for the jump path between two sides.
     fn stability_matrix(&self, _u: &DVector<f64>, _lambda: f64) -> Option<DMatrix<f64>> {

@@ -288,6 +288,13 @@ pub fn periodic_bifurcations<P: Problem>(
             }
             Change::Signature => {
                 let Some(pb) = &d.before else { continue };
+                if d.location == Location::Guess
+                    && let Some((omega, error)) = margin_zero(problem, d)
+                {
+                    details.0.push(("omega_bracketed".into(), d.point.lambda));
+                    details.0.push(("extrapolation_error".into(), error));
+                    end = Some((omega, error <= END_TOL));
+                }
                 let after = past(problem, &d.point);
                 let (Some(m0), Some(m1)) = (
                     problem.stability_matrix(&pb.u, pb.lambda),
@@ -358,12 +365,19 @@ fn collapse_end(b: &Branch) -> Option<(f64, f64)> {
             break;
         }
     }
-    let [(w0, s0), (w1, s1), (w2, s2)] = last[..] else {
+    let [a, b, c] = last[..] else {
         return None;
     };
+    extrapolate_zero([a, b, c])
+}
+
+/// The zero of a measure m(ω) known at three points, the first nearest the zero: that of
+/// the line through the first two, with the distance to the zero of the parabola through
+/// all three as its error estimate. `None` if either is not finite.
+fn extrapolate_zero([(w0, s0), (w1, s1), (w2, s2)]: [(f64, f64); 3]) -> Option<(f64, f64)> {
     let linear = w0 - s0 * (w0 - w1) / (s0 - s1);
-    // The parabola s(ω) through the three points (Newton form), its root nearest `linear`
-    // by Newton's method from there.
+    // The parabola through the three points (Newton form), its root nearest `linear` by
+    // Newton's method from there.
     let d01 = (s0 - s1) / (w0 - w1);
     let d12 = (s1 - s2) / (w1 - w2);
     let c = (d01 - d12) / (w0 - w2);
@@ -374,6 +388,33 @@ fn collapse_end(b: &Branch) -> Option<(f64, f64)> {
         quadratic -= poly(quadratic) / slope(quadratic);
     }
     (linear.is_finite() && quadratic.is_finite()).then(|| (linear, (quadratic - linear).abs()))
+}
+
+/// Where a change of event structure that bisection could not locate happens, found from
+/// its old side: the margin ([`Problem::margins`]) smallest at the bracket's old end,
+/// extrapolated to zero (see [`extrapolate_zero`]) from there and from two points 1e-6 and
+/// 2e-6 (arclength) back along the branch. Beside the rolling onset on P4 Newton stalls
+/// (the residual has a kink there), but the wall's min slip speed is smooth on the side
+/// without rolling and reaches zero linearly where the rolling phase appears.
+fn margin_zero<P: Problem>(problem: &P, d: &crate::continuation::Detection) -> Option<(f64, f64)> {
+    let pa = d.before.as_ref()?;
+    let s = crate::continuation::Settings::default();
+    let back = Point {
+        tangent: -&pa.tangent,
+        ..pa.clone()
+    };
+    let q1 = crate::continuation::step_from(problem, &back, 1e-6, &s).ok()?;
+    let q2 = crate::continuation::step_from(problem, &q1, 1e-6, &s).ok()?;
+    let [m0, m1, m2] = [pa, &q1, &q2].map(|q| problem.margins(&q.u, q.lambda));
+    let k = (0..m0.len())
+        .filter(|&k| m0[k].is_finite())
+        .min_by(|&a, &b| m0[a].total_cmp(&m0[b]))?;
+    let (a, b, c) = (m0[k], *m1.get(k)?, *m2.get(k)?);
+    // Positive and shrinking towards the change, on one side of it.
+    let on_old_side = [pa, &q1, &q2].iter().all(|q| q.signature == pa.signature);
+    (on_old_side && 0.0 < a && a < b && b < c)
+        .then(|| extrapolate_zero([(pa.lambda, a), (q1.lambda, b), (q2.lambda, c)]))
+        .flatten()
 }
 
 /// A periodic branch continued both ways in ω from a start: its detections on both halves
@@ -486,4 +527,37 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         branches,
         bifurcations,
     })
+}
+
+#[cfg(test)]
+mod extrapolation_tests {
+    use super::extrapolate_zero;
+
+    #[test]
+    fn the_zero_of_a_parabola_is_found_with_an_honest_error_estimate() {
+        // m(ω) = 2 (ω − 1) + 3 (ω − 1)², sampled at 1.001, 1.002, 1.003: the line through
+        // the first two misses the zero at 1 by 3 h² / 2 ·(1 + …) ≈ 3e-6 ·(h = 1e-3), and
+        // the parabola through all three is exact, so the estimate is the error itself.
+        let m = |w: f64| 2.0 * (w - 1.0) + 3.0 * (w - 1.0).powi(2);
+        let pts = [1.001, 1.002, 1.003].map(|w| (w, m(w)));
+        let (zero, error) = extrapolate_zero(pts).unwrap();
+        let actual = (zero - 1.0).abs();
+        assert!(
+            actual > 1e-7,
+            "the linear estimate is not exact: {actual:e}"
+        );
+        assert!(
+            (error - actual).abs() < 1e-12,
+            "estimate {error:e} vs {actual:e}"
+        );
+        // A linear measure: exact, with a zero estimate.
+        let (zero, error) =
+            extrapolate_zero([1.1, 1.2, 1.3].map(|w| (w, 4.0 * (w - 1.0)))).unwrap();
+        assert!(
+            (zero - 1.0).abs() < 1e-14 && error < 1e-14,
+            "{zero} ± {error:e}"
+        );
+        // Two equal values: no line, no zero.
+        assert!(extrapolate_zero([(1.0, 1.0), (2.0, 1.0), (3.0, 2.0)]).is_none());
+    }
 }
