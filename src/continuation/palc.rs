@@ -628,37 +628,6 @@ fn approach<P: Problem>(
     (walked, Location::Guess)
 }
 
-/// Walk up to a change of event structure from `from`, a point on the old side `ds` short
-/// of it, where bisection along one tangent failed (far from its start the predictor is
-/// poor, and Newton started across a kink of the residual stalls: beside the rolling
-/// onset on P4). Steps that stay on the old side are taken (each from the point before,
-/// with its own tangent, so the predictor stays good); the others are halved. Returns
-/// (the first point on the new side, the old-side point it was reached from) once that
-/// step is below `locate_tol`, or `None` after four failed steps in a row.
-fn approach_change<P: Problem>(
-    p: &P,
-    from: &Point,
-    ds: f64,
-    s: &Settings,
-) -> Option<(Point, Point)> {
-    let (mut here, mut h, mut failed) = (from.clone(), ds, 0);
-    while failed < 4 && h > 0.0 {
-        match step_from(p, &here, h, s) {
-            Ok(q) if q.signature == from.signature => {
-                here = q;
-                failed = 0;
-            }
-            Ok(q) if h <= s.locate_tol => return Some((q, here)),
-            Ok(_) => h *= 0.5,
-            Err(_) => {
-                h *= 0.5;
-                failed += 1;
-            }
-        }
-    }
-    None
-}
-
 /// The located changes of event structure between `prev` and `next` (at most four; each
 /// with the bracket's end on the old side), and the pieces of one structure between them
 /// as (start, end, arclength).
@@ -699,12 +668,6 @@ fn structure_changes<P: Problem>(
                 ..from.clone()
             };
             (pt, location, before) = locate_with_before(p, &along, len, s, true, changed);
-        }
-        if location == Location::Guess
-            && let Some(pa) = &before
-            && let Some((q, b)) = approach_change(p, pa, dist(pa, &pt), s)
-        {
-            (pt, location, before) = (q, Location::Converged, Some(b));
         }
         let done = dist(&pt, &from);
         left = dist(&pt, next);
