@@ -593,3 +593,49 @@ fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points()
         Err(DiagramError::Cancelled)
     ));
 }
+
+/// The P1 and P2–P4 chains do not depend on the step length: started with ds = 0.04 and
+/// 0.07 instead of 0.05, they find the same bifurcations in the same order, all located,
+/// at the same ω to 1e-8 (bisection stops at 1e-9 in arclength; the two points located
+/// by extrapolation carry estimates below 1e-8). A long step that jumps over several
+/// changes of event structure at once (the wall, a new structure and the loss of the
+/// stick phase within 0.03 in ω) is what this guards: it is taken again, shorter.
+/// P1 is compared at ds = 0.04 only: at 0.07 its continuation lands within 5e-9 of P1.1,
+/// where the backward slip is too shallow for any step to resolve its end, and records
+/// two extra boundary points there (README, "Located, or only bracketed").
+#[test]
+fn p1_and_p2_chains_do_not_depend_on_the_step_length() {
+    use stickwhirl::diagram::fig9::{add_p1, add_p2};
+    let p = Params::leine2002();
+    let base = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let chains = |ds: f64| {
+        let mut s = PeriodicSettings::default();
+        s.continuation.ds = ds;
+        let mut f = base.clone();
+        add_p1(&p, &s, &mut f).unwrap();
+        add_p2(&p, &s, &mut f).unwrap();
+        f.bifurcations.split_off(base.bifurcations.len())
+    };
+    let reference = chains(PeriodicSettings::default().continuation.ds);
+    for (ds, with_p1) in [(0.04, true), (0.07, false)] {
+        let pick = |b: &[Bifurcation]| -> Vec<Bifurcation> {
+            b.iter()
+                .filter(|x| with_p1 || x.branch != "P1")
+                .cloned()
+                .collect()
+        };
+        let (reference, other) = (pick(&reference), pick(&chains(ds)));
+        let kinds = |b: &[Bifurcation]| b.iter().map(|x| x.kind).collect::<Vec<_>>();
+        assert_eq!(kinds(&other), kinds(&reference), "ds = {ds}");
+        for (a, b) in reference.iter().zip(&other) {
+            assert!(b.converged, "ds = {ds}: {} not located", b.label);
+            assert!(
+                (a.omega - b.omega).abs() < 1e-8,
+                "ds = {ds}: {} at {} vs {}",
+                a.label,
+                b.omega,
+                a.omega
+            );
+        }
+    }
+}

@@ -481,6 +481,7 @@ fn run<P: Problem, O: Observer>(
     obs.on_point(&prev);
     points.push(prev.clone());
     let mut ds = s.ds.abs();
+    let mut retries = 0;
     for _ in 0..s.max_steps {
         if obs.cancelled() || super::control::cancelled() {
             return StopReason::Cancelled;
@@ -551,12 +552,13 @@ fn run<P: Problem, O: Observer>(
         // The detections are recorded in their order along the step.
         let (changes, pieces) = structure_changes(p, &prev, &next, ds, s);
         let after_index = points.len() - 1;
+        let mut found = Vec::new();
         let mut pieces = pieces.into_iter();
         for (point, location, before) in changes {
             if let Some((from, to, len)) = pieces.next() {
-                detections.extend(smooth_changes(p, &from, &to, len, s, after_index));
+                found.extend(smooth_changes(p, &from, &to, len, s, after_index));
             }
-            detections.push(Detection {
+            found.push(Detection {
                 change: Change::Signature,
                 point,
                 location,
@@ -565,8 +567,29 @@ fn run<P: Problem, O: Observer>(
             });
         }
         for (from, to, len) in pieces {
-            detections.extend(smooth_changes(p, &from, &to, len, s, after_index));
+            found.extend(smooth_changes(p, &from, &to, len, s, after_index));
         }
+        // A change of event structure that bisection left with a wide bracket is usually
+        // one of several in a long step, or on the far side of a steep layer: take the
+        // step again, shorter (at most three times), before settling for the bracket. (A
+        // narrow one, as beside the rolling onset on P4, a shorter step does not mend.)
+        let wide = |d: &Detection| {
+            d.before.as_ref().is_none_or(|b| {
+                (&join(&b.u, b.lambda) - &join(&d.point.u, d.point.lambda)).norm() > WIDE
+            })
+        };
+        if found
+            .iter()
+            .any(|d| d.change == Change::Signature && d.location == Location::Guess && wide(d))
+            && retries < 3
+            && 0.5 * ds >= s.ds_min
+        {
+            retries += 1;
+            ds *= 0.5;
+            continue;
+        }
+        retries = 0;
+        detections.extend(found);
         let same_structure = prev.signature == next.signature;
         super::control::count_point();
         obs.on_point(&next);
@@ -591,6 +614,9 @@ fn run<P: Problem, O: Observer>(
     }
     StopReason::MaxSteps
 }
+
+/// A bracket (arclength) wide enough that a located change is retried with a shorter step.
+const WIDE: f64 = 1e-3;
 
 /// How far apart (in units of `locate_tol`) the two ends of a converged bracket may lie.
 const JOINED: f64 = 1e4;

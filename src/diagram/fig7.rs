@@ -204,13 +204,21 @@ pub const LAYER: f64 = 1e-3;
 
 /// Pairs (boundary detection, smooth detection after it within [`LAYER`]): every smooth
 /// bifurcation between a boundary point and the next change of event structure that lies
-/// that close (past P6's grazing point, a fold 3e-8 and a flip 6e-6 further in ω).
+/// that close (past P6's grazing point, a fold 3e-8 and a flip 6e-6 further in ω). Also an
+/// unlocated fold just before a boundary point: at a discontinuous fold
+/// the branch turns back at the boundary itself, and the tangent at the bracket's old end,
+/// computed beside a kink of the residual, can show that turn a little early (at the
+/// rolling onset on P4 with some step lengths).
 pub fn boundary_layers(b: &Branch) -> Vec<(usize, usize)> {
     let d = &b.detections;
+    let near = |x: &crate::continuation::Detection, i: usize| {
+        (x.point.lambda - d[i].point.lambda).abs() < LAYER
+    };
     (0..d.len())
         .filter(|&i| d[i].change == Change::Signature)
         .flat_map(|i| {
-            d.iter()
+            let after = d
+                .iter()
                 .enumerate()
                 .skip(i + 1)
                 .take_while(|(_, x)| x.change != Change::Signature)
@@ -218,9 +226,19 @@ pub fn boundary_layers(b: &Branch) -> Vec<(usize, usize)> {
                     matches!(
                         x.change,
                         Change::PeriodDoubling | Change::Fold | Change::NeimarkSacker
-                    ) && (x.point.lambda - d[i].point.lambda).abs() < LAYER
+                    ) && near(x, i)
                 })
-                .map(move |(j, _)| (i, j))
+                .map(move |(j, _)| (i, j));
+            let before = d[..i]
+                .iter()
+                .enumerate()
+                .rev()
+                .take_while(|(_, x)| x.change != Change::Signature)
+                .filter(move |(_, x)| {
+                    x.change == Change::Fold && x.location == Location::Guess && near(x, i)
+                })
+                .map(move |(j, _)| (i, j));
+            after.chain(before).collect::<Vec<_>>()
         })
         .collect()
 }
