@@ -600,9 +600,9 @@ fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points()
 /// by extrapolation carry estimates below 1e-8). A long step that jumps over several
 /// changes of event structure at once (the wall, a new structure and the loss of the
 /// stick phase within 0.03 in ω) is what this guards: it is taken again, shorter.
-/// P1 is compared at ds = 0.04 only: at 0.07 its continuation lands within 5e-9 of P1.1,
-/// where the backward slip is too shallow for any step to resolve its end, and records
-/// two extra boundary points there (README, "Located, or only bracketed").
+/// At ds = 0.07 P1's continuation lands within 5e-9 of P1.1, where the backward slip is
+/// too shallow for any step to resolve its end; the integrator once went on slipping
+/// backward there and P1 got two extra boundary points.
 #[test]
 fn p1_and_p2_chains_do_not_depend_on_the_step_length() {
     use stickwhirl::diagram::fig9::{add_p1, add_p2};
@@ -617,14 +617,8 @@ fn p1_and_p2_chains_do_not_depend_on_the_step_length() {
         f.bifurcations.split_off(base.bifurcations.len())
     };
     let reference = chains(PeriodicSettings::default().continuation.ds);
-    for (ds, with_p1) in [(0.04, true), (0.07, false)] {
-        let pick = |b: &[Bifurcation]| -> Vec<Bifurcation> {
-            b.iter()
-                .filter(|x| with_p1 || x.branch != "P1")
-                .cloned()
-                .collect()
-        };
-        let (reference, other) = (pick(&reference), pick(&chains(ds)));
+    for ds in [0.04, 0.07] {
+        let other = chains(ds);
         let kinds = |b: &[Bifurcation]| b.iter().map(|x| x.kind).collect::<Vec<_>>();
         assert_eq!(kinds(&other), kinds(&reference), "ds = {ds}");
         for (a, b) in reference.iter().zip(&other) {

@@ -213,11 +213,14 @@ impl Observer<2> for SlipSign {
 /// the crossing event; the integrator once missed its end, went on slipping "backward"
 /// with w > 0, and produced a spurious motion that stuck only every third oscillation.
 /// The Filippov solution is the period-1 cycle crossing → stick → stick end, whatever
-/// the step: checked on the settled motion, sample by sample and event by event.
+/// the step and however shallow the backward slip: checked on the settled motion, sample
+/// by sample and event by event.
 #[test]
 fn a_backward_slip_shorter_than_a_step_is_not_missed() {
     let p = Params::leine2002();
-    for omega in [0.745, 0.75, 0.755] {
+    // 0.7422889526 lies 5e-9 past the edge (P1.1 = 0.7422889476), where the backward slip
+    // is far too shallow to resolve.
+    for omega in [0.7422889526, 0.745, 0.75, 0.755] {
         let sys = Filippov::exact(model(omega));
         let opts = tight();
         let (out, _) = run(&sys, SVector::from([0.0, 0.5]), 300.0, &opts);

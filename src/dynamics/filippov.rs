@@ -240,11 +240,28 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
                 Wall::Free
             }
         });
-        self.settle(Mode { bit, wall }, free, z)
+        self.settle(Mode { bit, wall }, free, z, None)
     }
 
     /// The mode after reaching surface `s` of `mode` at `z`.
     pub fn transition(&self, mode: Mode, s: Surface, z: &SVector<f64, N>) -> Mode {
+        self.transition_excluding(mode, s, z, None)
+    }
+
+    /// The mode after returning to surface `s` of `mode` at `z` at once: an excursion into
+    /// `mode` too short to resolve (a backward slip whose depth, ∝ its initial rate², is
+    /// below rounding) is over, so `mode` itself is not a candidate.
+    pub fn transition_back(&self, mode: Mode, s: Surface, z: &SVector<f64, N>) -> Mode {
+        self.transition_excluding(mode, s, z, Some(mode))
+    }
+
+    fn transition_excluding(
+        &self,
+        mode: Mode,
+        s: Surface,
+        z: &SVector<f64, N>,
+        exclude: Option<Mode>,
+    ) -> Mode {
         let c = s.contact;
         let mut next = mode;
         let mut free = Free::default();
@@ -282,15 +299,16 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
                 free.push(other);
             }
         }
-        self.settle(next, free, z)
+        self.settle(next, free, z, exclude)
     }
 
     /// Choose the friction states of the contacts in `free` (all at zero relative velocity,
     /// or inside the band) so that the mode is consistent: a sticking contact needs no more
     /// than its bound, a slipping one accelerates into its own side. The candidates are few
     /// (three per contact), so they are enumerated; stick is tried first. Where rounding
-    /// leaves no candidate exactly consistent, the least violating one is taken.
-    fn settle(&self, mode: Mode, free: Free, z: &SVector<f64, N>) -> Mode {
+    /// leaves no candidate exactly consistent, the least violating one is taken. The mode
+    /// `exclude` is not a candidate.
+    fn settle(&self, mode: Mode, free: Free, z: &SVector<f64, N>, exclude: Option<Mode>) -> Mode {
         let free = free.as_slice();
         if free.is_empty() {
             return mode;
@@ -308,6 +326,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
             for &c in free {
                 m = m.with(c, choices[code % 3]);
                 code /= 3;
+            }
+            if Some(m) == exclude {
+                continue;
             }
             let v = self.violation(m, free, z);
             if v == 0.0 {

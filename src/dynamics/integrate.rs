@@ -252,6 +252,7 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
         sys,
         mode,
         None,
+        false,
         t0,
         &mut z,
         &mut phi,
@@ -264,6 +265,8 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
     let mut t = t0;
     let mut h = initial_step(sys, mode, &z, t_end - t0, opts);
     let mut last_rejected = false;
+    // Returns to a surface at once (see below) since time last advanced.
+    let mut returns = 0;
     let var = opts.variational;
 
     while t < t_end {
@@ -329,13 +332,31 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
                 theta,
             );
             if theta == 0.0 && !watch.armed[i] {
-                // The root found is the start itself (the surface value's rounding there):
-                // no excursion this step resolves, so stop watching the surface through
-                // h(θ)/θ and take the step again.
-                watch.rate[i] = 0.0;
+                // The root found is the start itself: the excursion that the surface was
+                // left for is too shallow to resolve (its depth, ∝ its initial rate², is
+                // below the rounding of the surface value), so it is over at once — the
+                // state returns to the surface now and goes on in another mode.
+                mode = switch_modes(
+                    sys,
+                    mode,
+                    Some(surface),
+                    true,
+                    t,
+                    &mut z,
+                    &mut phi,
+                    &mut stats,
+                    obs,
+                    var,
+                )?;
+                watch = Watch::new(sys, mode, &z);
                 rk.fsal = false;
+                returns += 1;
+                if returns > 8 {
+                    return Err(IntegrationError::Zeno { t, count: returns });
+                }
                 continue;
             }
+            returns = 0;
             let te = t + theta * h;
             stats.steps += 1;
             obs.on_step(&StepView {
@@ -353,6 +374,7 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
                 sys,
                 mode,
                 Some(surface),
+                false,
                 t,
                 &mut z,
                 &mut phi,
@@ -388,6 +410,7 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
         let grow = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
         h = (h * if last_rejected { grow.min(1.0) } else { grow }).min(opts.h_max);
         last_rejected = false;
+        returns = 0;
     }
     stats.rhs_evals += rk.evals;
     Ok(Outcome {
@@ -540,6 +563,7 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
     sys: &Filippov<F, N>,
     mut mode: Mode,
     first: Option<Surface>,
+    mut back: bool,
     t: f64,
     z: &mut SVector<f64, N>,
     phi: &mut SMatrix<f64, N, N>,
@@ -553,7 +577,12 @@ fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
         let Some(surface) = pending else {
             return Ok(mode);
         };
-        let next = sys.transition(mode, surface, z);
+        // `back`: the first surface is returned to at once (see `Filippov::transition_back`).
+        let next = if std::mem::take(&mut back) {
+            sys.transition_back(mode, surface, z)
+        } else {
+            sys.transition(mode, surface, z)
+        };
         let f_minus = sys.field(mode, z);
         let normal = surface_gradient(sys, mode, surface, z);
         sys.project(mode, next, z);
