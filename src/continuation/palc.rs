@@ -198,6 +198,11 @@ pub fn step_from<P: Problem>(p: &P, from: &Point, ds: f64, s: &Settings) -> Resu
     make_point(p, x, t).map_err(|e| e.to_string())
 }
 
+/// The distance between two points in (u, λ).
+fn distance(a: &Point, b: &Point) -> f64 {
+    (&join(&a.u, a.lambda) - &join(&b.u, b.lambda)).norm()
+}
+
 fn join(u: &DVector<f64>, lambda: f64) -> DVector<f64> {
     let mut x = DVector::zeros(u.len() + 1);
     x.rows_mut(0, u.len()).copy_from(u);
@@ -574,9 +579,9 @@ fn run<P: Problem, O: Observer>(
         // step again, shorter (at most three times), before settling for the bracket. (A
         // narrow one, as beside the rolling onset on P4, a shorter step does not mend.)
         let wide = |d: &Detection| {
-            d.before.as_ref().is_none_or(|b| {
-                (&join(&b.u, b.lambda) - &join(&d.point.u, d.point.lambda)).norm() > WIDE
-            })
+            d.before
+                .as_ref()
+                .is_none_or(|b| distance(b, &d.point) > WIDE)
         };
         if found
             .iter()
@@ -633,14 +638,13 @@ fn approach<P: Problem>(
     s: &Settings,
     i: usize,
 ) -> (Vec<Point>, Location) {
-    let (mut here, mut h, mut walked, mut failed) = (prev.clone(), 0.5 * ds, Vec::new(), 0);
+    let (mut h, mut walked, mut failed) = (0.5 * ds, Vec::new(), 0);
     while failed < 4 {
         if h <= s.locate_tol {
             return (walked, Location::Converged);
         }
-        match step_from(p, &here, h, s) {
+        match step_from(p, walked.last().unwrap_or(prev), h, s) {
             Ok(q) if q.region.get(i).is_some_and(|&v| v > 0.0) => {
-                here = q.clone();
                 walked.push(q);
                 failed = 0;
             }
@@ -668,7 +672,6 @@ fn structure_changes<P: Problem>(
     Vec<(Point, Location, Option<Point>)>,
     Vec<(Point, Point, f64)>,
 ) {
-    let dist = |a: &Point, b: &Point| (&join(&a.u, a.lambda) - &join(&b.u, b.lambda)).norm();
     let (mut changes, mut pieces) = (Vec::new(), Vec::new());
     let mut from = prev.clone();
     let mut left = ds;
@@ -695,8 +698,8 @@ fn structure_changes<P: Problem>(
             };
             (pt, location, before) = locate_with_before(p, &along, len, s, true, changed);
         }
-        let done = dist(&pt, &from);
-        left = dist(&pt, next);
+        let done = distance(&pt, &from);
+        left = distance(&pt, next);
         // An unconverged location still brackets the change: go on from it unless it made
         // no progress.
         let stuck = done == 0.0 || pt.signature == from.signature;
@@ -705,7 +708,7 @@ fn structure_changes<P: Problem>(
         }
         // The piece of the old structure before this change (empty without a bracket).
         let end = before.clone().unwrap_or_else(|| from.clone());
-        let len = dist(&end, &from);
+        let len = distance(&end, &from);
         pieces.push((from.clone(), end, len));
         changes.push((pt.clone(), location, before));
         if left <= s.locate_tol {
@@ -821,8 +824,7 @@ fn locate_with_before<P: Problem>(
         if (b - a).abs() <= s.locate_tol {
             // The two ends must be one piece of branch, not two solution sets that the
             // corrector reached from neighbouring predictors.
-            let gap = (&join(&pa.u, pa.lambda) - &join(&pb.u, pb.lambda)).norm();
-            let location = if gap <= JOINED * s.locate_tol {
+            let location = if distance(&pa, &pb) <= JOINED * s.locate_tol {
                 Location::Converged
             } else {
                 Location::Guess

@@ -122,9 +122,11 @@ impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
             if r > best.1 {
                 best = (k as f64, r);
             }
-            let v = -self.form.slip_velocity(&z).abs();
-            if slipping && v > closest.1 {
-                closest = (k as f64, v);
+            if slipping {
+                let v = -self.form.slip_velocity(&z).abs();
+                if v > closest.1 {
+                    closest = (k as f64, v);
+                }
             }
         }
         // The grazing test (R_c − max r) and the rolling margin are refined.

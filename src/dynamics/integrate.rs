@@ -331,50 +331,37 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
                 h,
                 theta,
             );
-            if theta == 0.0 && !watch.armed[i] {
-                // The root found is the start itself: the excursion that the surface was
-                // left for is too shallow to resolve (its depth, ∝ its initial rate², is
-                // below the rounding of the surface value), so it is over at once — the
-                // state returns to the surface now and goes on in another mode.
-                mode = switch_modes(
-                    sys,
-                    mode,
-                    Some(surface),
-                    true,
-                    t,
-                    &mut z,
-                    &mut phi,
-                    &mut stats,
-                    obs,
-                    var,
-                )?;
-                watch = Watch::new(sys, mode, &z);
-                rk.fsal = false;
+            // `back`: the root found is the start itself, so the excursion that the surface
+            // was left for is too shallow to resolve (its depth, ∝ its initial rate², is below the
+            // rounding of the surface value), so it is over at once — the state returns to
+            // the surface now and goes on in another mode.
+            let back = theta == 0.0 && !watch.armed[i];
+            if back {
                 returns += 1;
                 if returns > 8 {
                     return Err(IntegrationError::Zeno { t, count: returns });
                 }
-                continue;
+            } else {
+                returns = 0;
+                let te = t + theta * h;
+                stats.steps += 1;
+                obs.on_step(&StepView {
+                    t0: t,
+                    t1: te,
+                    z0: &z,
+                    z1: &ze,
+                    mode,
+                    stepper: &rk,
+                });
+                t = te;
+                z = ze;
+                phi = phie;
             }
-            returns = 0;
-            let te = t + theta * h;
-            stats.steps += 1;
-            obs.on_step(&StepView {
-                t0: t,
-                t1: te,
-                z0: &z,
-                z1: &ze,
-                mode,
-                stepper: &rk,
-            });
-            t = te;
-            z = ze;
-            phi = phie;
             mode = switch_modes(
                 sys,
                 mode,
                 Some(surface),
-                false,
+                back,
                 t,
                 &mut z,
                 &mut phi,

@@ -39,20 +39,10 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, tr: &SimTrace) {
     frame.render_widget(block, area);
     let [top, bottom] =
         Layout::vertical([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(inner);
-    let tw: Vec<(f64, f64)> = tr
-        .trace
-        .t
-        .iter()
-        .copied()
-        .zip(tr.trace.w.iter().copied())
-        .collect();
-    let tr_r: Vec<(f64, f64)> = tr
-        .trace
-        .t
-        .iter()
-        .copied()
-        .zip(tr.trace.r.iter().copied())
-        .collect();
+    let against_t = |x: &[f64]| -> Vec<(f64, f64)> {
+        tr.trace.t.iter().copied().zip(x.iter().copied()).collect()
+    };
+    let (tw, tr_r) = (against_t(&tr.trace.w), against_t(&tr.trace.r));
     let mut both = tr.trace.w.clone();
     both.extend(&tr.trace.r);
     let history = Chart::new(vec![
