@@ -367,3 +367,72 @@ fn a_short_sweep_writes_steps_jumps_and_a_figure() {
         &text[..100]
     );
 }
+
+#[test]
+fn continue_refuses_a_missing_start_and_an_unsettled_motion_with_the_reason() {
+    let (ok, _, err) = stickwhirl(&["continue", "--omega", "2.4"]);
+    assert!(!ok && err.contains("--initial"), "{err}");
+    let (ok, _, err) = stickwhirl(&["continue", "--omega", "nan", "--initial", "x=0.5"]);
+    assert!(!ok && err.contains("--omega"), "{err}");
+    // From the last stable orbit of P3 with no time to settle: refused, with what to do.
+    let p3 = "0.5417200466100253,0,-0.4135098621123492,0.36601913316615664,-2.525612029238124,0.03";
+    let (ok, _, err) = stickwhirl(&[
+        "continue",
+        "--omega",
+        "2.4",
+        "--initial",
+        p3,
+        "--t-settle",
+        "0",
+    ]);
+    assert!(
+        !ok && err.contains("not settled") && err.contains("--t-settle"),
+        "{err}"
+    );
+}
+
+/// `continue` from a simulation: the oscillatory whirl at ω = 2.4 (issue 10), written in
+/// the diagram's schema with a stable piece through ω = 2.4 and the fold at its top.
+#[test]
+fn continue_writes_the_branch_through_a_simulated_attractor() {
+    let yaml = tmp("continue.yaml");
+    let p3 = "0.5417200466100253,0,-0.4135098621123492,0.36601913316615664,-2.525612029238124,0.03";
+    let (ok, out, err) = stickwhirl(&[
+        "continue",
+        "--omega",
+        "2.4",
+        "--initial",
+        p3,
+        "--t-settle",
+        "800",
+        "--yaml",
+        yaml.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(err.contains("1 return(s) per period"), "{err}");
+    assert!(
+        out.contains("bifurcations:") && out.contains("fold"),
+        "{out}"
+    );
+    let fig: stickwhirl::diagram::Figure =
+        yaml_serde::from_str(&std::fs::read_to_string(&yaml).unwrap()).unwrap();
+    let stable_at_seed = fig.branches.iter().any(|b| {
+        b.points.iter().skip(1).all(|p| p.stable)
+            && b.points
+                .first()
+                .unwrap()
+                .omega
+                .min(b.points.last().unwrap().omega)
+                < 2.4
+            && b.points
+                .first()
+                .unwrap()
+                .omega
+                .max(b.points.last().unwrap().omega)
+                > 2.4
+    });
+    assert!(stable_at_seed, "a stable piece spans ω = 2.4");
+    assert!(fig.bifurcations.iter().any(|b| {
+        b.kind == stickwhirl::diagram::BifurcationType::Fold && (b.omega - 2.4357).abs() < 1e-3
+    }));
+}

@@ -262,7 +262,13 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
             .unwrap()
     };
     assert!(get("extrapolation_error") < 1e-8);
-    assert!((onset.omega - get("omega_bracketed")).abs() < 1e-5);
+    // The bracket's new-side end lies past the corner where the branch turns back, by as
+    // much as the step that crossed it carried it: 2.9e-6 before, 6.3e-5 since the chain's
+    // unlocated changes of event structure are retried with shorter steps (the path to
+    // the onset changed; the onset itself moved by 4e-9, within the extrapolation errors
+    // 2.3e-9 and 6.3e-9). It must lie within the layer that counts as part of a boundary
+    // point (1e-3, `fig7::LAYER`).
+    assert!((onset.omega - get("omega_bracketed")).abs() < stickwhirl::diagram::fig7::LAYER);
 }
 
 #[test]

@@ -140,7 +140,7 @@ fn short(from: f64, to: f64, step: f64, d: Direction, initial: State) -> Sweep {
     };
     let never = AtomicBool::new(false);
     let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
-    out.match_to(&[fig9()]);
+    out.match_to(&[fig9()], Params::leine2002().clearance());
     out
 }
 
@@ -300,4 +300,64 @@ fn a_failing_integration_stops_the_sweep_with_its_reason() {
         }
         other => panic!("expected an integration error, got {other:?}"),
     }
+}
+
+/// Every step of the default sweep whose motion is periodic (or steady) lies on a branch
+/// of Fig. 9 (issue 10): the diagram misses no motion that the sweep finds. A step whose
+/// window is still a slow transient (a cycle converging at a multiplier near 1 after the
+/// 150 s transient, or the passage past a fold) is aperiodic and claims no branch.
+#[test]
+fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
+    let s = SweepSettings {
+        to: 3.0,
+        ..SweepSettings::default()
+    };
+    let never = AtomicBool::new(false);
+    let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
+    out.match_to(&[fig9()], Params::leine2002().clearance());
+    // Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
+    // imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
+    // period, with a lateral transient left (max r above the tolerance). Excused, by name,
+    // only within one sweep step of the point and with P1's period to 1e-4.
+    let ns = fig9()
+        .bifurcations
+        .iter()
+        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .expect("P1's Neimark-Sacker point")
+        .omega;
+    let p1_period = point("P1a", ns).period.unwrap();
+    let beside_ns = |p: &stickwhirl::sweep::StepResult| {
+        (p.omega - ns).abs() < s.step
+            && p.measures
+                .period
+                .is_some_and(|t| (t - p1_period).abs() < 1e-4 * p1_period)
+    };
+    let misses: Vec<String> = out
+        .steps
+        .iter()
+        .filter(|p| p.class != MotionClass::QuasiPeriodicOrChaotic && p.branch.is_none())
+        .filter(|p| !beside_ns(p))
+        // A window with no return to the section and r not constant is a transient (the
+        // first step down from rest at ω = 3 still spirals onto E4 after 150 s): neither
+        // periodic nor steady, so it claims no branch.
+        .filter(|p| p.measures.recurrence != Recurrence::Undetermined)
+        .map(|p| {
+            format!(
+                "{:?} {:.3} {:?} (period {:?}, max r {:.4}, mean r {:.4}, {:?})",
+                p.direction,
+                p.omega,
+                p.class,
+                p.measures.period,
+                p.measures.r_max,
+                p.measures.r_mean,
+                p.measures.recurrence
+            )
+        })
+        .collect();
+    let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
+    assert!(
+        misses.is_empty(),
+        "{named} steps on a branch; on none:\n{}",
+        misses.join("\n")
+    );
 }

@@ -72,7 +72,7 @@ pub fn diagram(session: &Session, a: &DiagramArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print(fig: &Figure, out: &mut impl Write) -> std::io::Result<()> {
+pub(super) fn print(fig: &Figure, out: &mut impl Write) -> std::io::Result<()> {
     writeln!(out, "Fig. {} — {}", fig.figure, fig.title)?;
     writeln!(
         out,

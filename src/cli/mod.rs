@@ -4,6 +4,7 @@
 //! prints a human summary on stdout; progress goes to stderr, only when it is a terminal.
 
 mod analytics;
+mod continue_cmd;
 mod diagram;
 mod simulate;
 mod sweep;
@@ -15,6 +16,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
+pub use continue_cmd::{ContinueArgs, continue_command};
 pub use diagram::{DiagramArgs, diagram};
 pub use simulate::{SimulateArgs, simulate};
 pub use sweep::{SweepArgs, sweep_command};
@@ -47,6 +49,8 @@ pub enum Command {
     Check(CheckArgs),
     /// Sweep ω quasi-statically up and down; classify each step, find and match the jumps.
     Sweep(SweepArgs),
+    /// Continue a periodic motion that a simulation settles onto, both ways in ω.
+    Continue(ContinueArgs),
 }
 
 /// The session a command works on: the given file, else the shipped default, else the
@@ -74,6 +78,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analytics(args) => analytics(&session, &args),
         Command::Check(args) => check_command(&session, &args),
         Command::Sweep(args) => sweep_command(&session, &args),
+        Command::Continue(args) => continue_command(&session, &args),
     }
 }
 
@@ -120,7 +125,7 @@ fn notebook(path: Option<PathBuf>) -> anyhow::Result<()> {
     );
     let _ = writeln!(
         out,
-        "Not a terminal, so the notebook is not opened. Run `stickwhirl [--session FILE]` in a terminal for the notebook (? shows its keys); `stickwhirl --help` lists the commands (simulate, diagram, sweep, analytics, check)."
+        "Not a terminal, so the notebook is not opened. Run `stickwhirl [--session FILE]` in a terminal for the notebook (? shows its keys); `stickwhirl --help` lists the commands (simulate, diagram, continue, sweep, analytics, check)."
     );
     Ok(())
 }

@@ -164,7 +164,7 @@ pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
         .transpose()
         .context("Fig. 9, to match the jumps against, could not be computed")?;
     if let Some(f) = &figure {
-        result.match_to(&[f]);
+        result.match_to(&[f], params.clearance());
     }
     let mut out = std::io::stdout();
     let _ = print(&result, &mut out);

@@ -487,6 +487,7 @@ fn run<P: Problem, O: Observer>(
     points.push(prev.clone());
     let mut ds = s.ds.abs();
     let mut retries = 0;
+    let mut first_try: Option<(Point, Vec<Detection>, usize, f64)> = None;
     for _ in 0..s.max_steps {
         if obs.cancelled() || super::control::cancelled() {
             return StopReason::Cancelled;
@@ -500,10 +501,15 @@ fn run<P: Problem, O: Observer>(
                 Err(message) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
-                        return StopReason::CorrectorFailed {
-                            lambda: prev.lambda,
-                            message,
-                        };
+                        match jump_corner(p, &prev, s) {
+                            Some(ok) => break ok,
+                            None => {
+                                return StopReason::CorrectorFailed {
+                                    lambda: prev.lambda,
+                                    message,
+                                };
+                            }
+                        }
                     }
                 }
             }
@@ -574,25 +580,38 @@ fn run<P: Problem, O: Observer>(
         for (from, to, len) in pieces {
             found.extend(smooth_changes(p, &from, &to, len, s, after_index));
         }
-        // A change of event structure that bisection left with a wide bracket is usually
-        // one of several in a long step, or on the far side of a steep layer: take the
-        // step again, shorter (at most three times), before settling for the bracket. (A
-        // narrow one, as beside the rolling onset on P4, a shorter step does not mend.)
-        let wide = |d: &Detection| {
-            d.before
-                .as_ref()
-                .is_none_or(|b| distance(b, &d.point) > WIDE)
+        // A change of event structure that bisection could not locate is usually one of
+        // several in a long step, on the far side of a steep layer, or beside a corner
+        // where a bisection point's corrector fails: take the step again, shorter (at
+        // most three times), before settling for the bracket. A narrow bracket that the
+        // shorter steps do not mend (beside the rolling onset on P4) is taken from the
+        // first step, whose bracket is the tightest; one they do mend (where the
+        // oscillatory whirl loses its stick phase at ω = 2.03951) is located.
+        let guess = |f: &[Detection], wide_only: bool| {
+            f.iter().any(|d| {
+                d.change == Change::Signature
+                    && d.location == Location::Guess
+                    && (!wide_only
+                        || d.before
+                            .as_ref()
+                            .is_none_or(|b| distance(b, &d.point) > WIDE))
+            })
         };
-        if found
-            .iter()
-            .any(|d| d.change == Change::Signature && d.location == Location::Guess && wide(d))
-            && retries < 3
-            && 0.5 * ds >= s.ds_min
-        {
-            retries += 1;
-            ds *= 0.5;
-            continue;
+        let (mut next, mut found, mut iters) = (next, found, iters);
+        if guess(&found, false) {
+            if retries < 3 && 0.5 * ds >= s.ds_min {
+                if retries == 0 && !guess(&found, true) {
+                    first_try = Some((next, found, iters, ds));
+                }
+                retries += 1;
+                ds *= 0.5;
+                continue;
+            }
+            if let Some(first) = first_try.take() {
+                (next, found, iters, ds) = first;
+            }
         }
+        first_try = None;
         retries = 0;
         detections.extend(found);
         let same_structure = prev.signature == next.signature;
@@ -620,7 +639,35 @@ fn run<P: Problem, O: Observer>(
     StopReason::MaxSteps
 }
 
-/// A bracket (arclength) wide enough that a located change is retried with a shorter step.
+/// Steps (arclength) tried across a corner of the branch, shortest first.
+const CORNER_STEPS: [f64; 3] = [1e-4, 1e-3, 1e-2];
+
+/// A step across a corner where no step down to `ds_min` converges. Where the event
+/// structure changes at a point where the branch has a kink (the residual is only
+/// piecewise smooth), Newton stalls on the near side however short the step: each
+/// iterate lands on the other piece, and |F| stays at 1e-8–1e-7 (measured on the chain
+/// from P1 at ω = 1.99386, where P3' gains a stick phase). At such a discontinuous fold
+/// the far piece turns back in ω, so besides the old tangent the step is tried with its ω
+/// component reversed. A landing counts only on another event structure (so not back on
+/// the near piece) and within twice the step (so not on another branch); the change
+/// between is then located as any other.
+fn jump_corner<P: Problem>(p: &P, prev: &Point, s: &Settings) -> Option<(DVector<f64>, usize)> {
+    let x_prev = join(&prev.u, prev.lambda);
+    let n = prev.tangent.len() - 1;
+    let mut turned = prev.tangent.clone();
+    turned[n] = -turned[n];
+    CORNER_STEPS.iter().find_map(|&ds| {
+        [&prev.tangent, &turned].into_iter().find_map(|t| {
+            let x_pred = &x_prev + t * ds;
+            let (x, iters) = correct(p, &x_pred, t, s, 2.0 * ds).ok()?;
+            let (u, l) = split(&x);
+            (p.signature(&u, l) != prev.signature).then_some((x, iters))
+        })
+    })
+}
+
+/// A bracket (arclength) wide enough that the shortest retried step's location is kept
+/// even when it is still a guess (see the retries in `run`).
 const WIDE: f64 = 1e-3;
 
 /// How far apart (in units of `locate_tol`) the two ends of a converged bracket may lie.

@@ -71,6 +71,13 @@ pub struct Periodic<F, const N: usize, M> {
     /// integrator sees grazing contacts, so a branch goes on through the wall with a
     /// change of event structure; on, it stops at the located grazing orbit.
     pub stop_at_grazing: bool,
+    /// Whether the orbit must cross the section upwards (ż\[k\] > 0 at the start), as on
+    /// the section φ̇ = c of the seeded branches. The residual holds for a downward
+    /// crossing too, so where the orbit becomes tangent to the section (its two crossings
+    /// merge) the continuation turns back onto the same orbits through the other crossing:
+    /// a fold of the section point, not of the orbits. With this on, the branch ends there
+    /// (region value `section_tangency`).
+    pub upward_section: bool,
     cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
     _form: std::marker::PhantomData<F>,
 }
@@ -216,6 +223,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
             section,
             opts,
             stop_at_grazing: false,
+            upward_section: false,
             cache: RefCell::new(None),
             _form: std::marker::PhantomData,
         }
@@ -262,6 +270,14 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
         };
         *self.cache.borrow_mut() = Some(shot.clone());
         shot
+    }
+
+    /// ż\[k\] at the start of the orbit through u, in units of z\[k\] per period: how fast
+    /// it crosses the section (see [`Periodic::upward_section`]).
+    pub fn crossing_rate(&self, u: &DVector<f64>, omega: f64) -> f64 {
+        let z = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
+        let sys = (self.make)(omega);
+        sys.field(sys.initial_mode(&z), &z)[self.section.0] * u[N]
     }
 
     /// Period, min w and max r of the orbit through u.
@@ -338,9 +354,20 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
                 if self.stop_at_grazing {
                     r.push((self.make)(omega).form.params().clearance() - s.measures.r_max);
                 }
+                if self.upward_section {
+                    r.push(self.crossing_rate(u, omega));
+                }
                 r
             }
             _ => Vec::new(),
+        }
+    }
+
+    fn region_name(&self, i: usize) -> &'static str {
+        match (i, self.stop_at_grazing) {
+            (0, _) => "collapsed_onto_equilibrium",
+            (1, true) => "grazing",
+            _ => "section_tangency",
         }
     }
 

@@ -45,6 +45,10 @@ pub trait Problem {
     fn region(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
         Vec::new()
     }
+    /// What region value `i` bounds, for the record of where a branch ended.
+    fn region_name(&self, i: usize) -> &'static str {
+        if i == 0 { "region" } else { "boundary" }
+    }
     /// The discrete event signature of a solution (a periodic orbit's sequence of events);
     /// a change marks a boundary point that the branch passes through.
     fn signature(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<u32> {

@@ -282,12 +282,7 @@ pub fn periodic_bifurcations<P: Problem>(
                 (BifurcationType::NeimarkSacker, None, None, None)
             }
             Change::Boundary(i) => {
-                let what = if i == 0 {
-                    "collapsed_onto_equilibrium"
-                } else {
-                    "grazing"
-                };
-                details.0.push((what.into(), 1.0));
+                details.0.push((problem.region_name(i).into(), 1.0));
                 if i == 0
                     && let Some((omega, error)) = collapse_end(b)
                 {
@@ -392,7 +387,9 @@ fn collapse_end(b: &Branch) -> Option<(f64, f64)> {
 /// The zero of a measure m(ω) known at three points, the first nearest the zero: that of
 /// the line through the first two, with the distance to the zero of the parabola through
 /// all three as its error estimate. `None` if either is not finite.
-fn extrapolate_zero([(w0, s0), (w1, s1), (w2, s2)]: [(f64, f64); 3]) -> Option<(f64, f64)> {
+pub(super) fn extrapolate_zero(
+    [(w0, s0), (w1, s1), (w2, s2)]: [(f64, f64); 3],
+) -> Option<(f64, f64)> {
     let linear = w0 - s0 * (w0 - w1) / (s0 - s1);
     // The parabola through the three points (Newton form), its root nearest `linear` by
     // Newton's method from there.

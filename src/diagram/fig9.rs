@@ -71,6 +71,8 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     fig.bifurcations
         .extend(from_e2.bifurcations.into_iter().skip(base));
     fig.y_axis = YAxis::Radius;
+    // The motions the losses of stability jump to, where no branch above reaches them.
+    super::seed::add_jump_branches(params, s, &window(s), &mut fig);
     Ok(fig)
 }
 
@@ -297,17 +299,24 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             .unwrap_or(f64::NAN)
     };
     periodic_bifurcations(&p2, &b2, "P2", y2, &mut fig.bifurcations);
-    let class = |p: &PointData| {
-        let has = |e: &str| p.events.iter().any(|x| x == e);
-        match (has("contact_start"), has("stick_start")) {
-            (false, _) => "P2",
-            (true, true) => "P3",
-            (true, false) => "P4",
-        }
-    };
+    let class = stick_slip_whirl_piece;
     fig.branches.extend(chain(&p2, &b2, class));
     add_period_doubled(polar, &p2, &b2, class, &cont, fig);
     Ok(())
+}
+
+/// The paper's name for a piece of the chain from P1's Neimark–Sacker point by its event
+/// structure (Section 9.3): P2 combines stick-slip and whirl without touching the wall, P3
+/// has contact and stick, P4 contact without stick. An orbit that never leaves the wall
+/// has no contact events, but rolling ones.
+pub fn stick_slip_whirl_piece(p: &PointData) -> &'static str {
+    let has = |names: &[&str]| p.events.iter().any(|x| names.contains(&x.as_str()));
+    let contact = has(&["contact_start", "contact_end", "roll_start", "roll_end"]);
+    match (contact, has(&["stick_start", "stick_end"])) {
+        (false, _) => "P2",
+        (true, true) => "P3",
+        (true, false) => "P4",
+    }
 }
 
 /// Branch switching at the period doublings of `b`: at a flip point the monodromy matrix
@@ -317,7 +326,11 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
 /// tangent is v′, so the corrector fixes the new orbit's amplitude and ω follows. Each
 /// doubled branch is named after the piece it starts from: P4×2, P5×2, …, primed when a
 /// piece has several.
-fn add_period_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy + Sync, const N: usize>(
+pub(super) fn add_period_doubled<
+    F: Form<N>,
+    M: Fn(f64) -> Filippov<F, N> + Copy + Sync,
+    const N: usize,
+>(
     make: M,
     base: &Periodic<F, N, M>,
     b: &crate::continuation::Branch,
@@ -446,10 +459,21 @@ fn chain<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     b: &crate::continuation::Branch,
     class: impl Fn(&PointData) -> &'static str,
 ) -> Vec<super::BranchData> {
+    chain_after(problem, b, class, Vec::new())
+}
+
+/// [`chain`], primed after the pieces `seen` (their classes, one entry a piece) that the
+/// figure already has: a branch seeded elsewhere gets names of its own.
+pub(super) fn chain_after<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    b: &crate::continuation::Branch,
+    class: impl Fn(&PointData) -> &'static str,
+    seen: Vec<&'static str>,
+) -> Vec<super::BranchData> {
     let mut out = Vec::new();
     let mut joint: Option<PointData> = None;
     let points = periodic_points(problem, &with_detections(b));
-    for (label, points) in by_event_structure(points, class) {
+    for (label, points) in by_event_structure(points, class, seen) {
         let last = points.last().cloned();
         let mut pieces = periodic_branch(&label, "periodic, polar coordinates", b, points);
         // Consecutive pieces share their joining point so that they connect in the drawing
@@ -472,6 +496,7 @@ fn chain<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
 fn by_event_structure(
     points: Vec<PointData>,
     class: impl Fn(&PointData) -> &'static str,
+    mut seen: Vec<&'static str>,
 ) -> Vec<(String, Vec<PointData>)> {
     let mut out: Vec<(&'static str, Vec<PointData>)> = Vec::new();
     for p in points {
@@ -481,7 +506,7 @@ fn by_event_structure(
             _ => out.push((c, vec![p])),
         }
     }
-    let mut seen: Vec<&str> = Vec::new();
+
     out.into_iter()
         .map(|(c, pts)| {
             let primes = seen.iter().filter(|s| **s == c).count();

@@ -10,6 +10,7 @@ pub mod fig8;
 pub mod fig9;
 pub mod jump;
 pub mod piecewise;
+pub mod seed;
 
 use crate::continuation::{Branch, Point, SpectrumKind, StopReason};
 pub use equilibria::DiagramError;

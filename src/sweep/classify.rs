@@ -120,6 +120,10 @@ pub struct Measures {
     /// Events of any kind in the window.
     pub events: u32,
     pub recurrence: Recurrence,
+    /// The period of a periodic window [s]: the time of the returns of its recurrence,
+    /// at the end of the window (absent unless the recurrence is periodic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
 }
 
 /// The thresholds of the rules, in the model's units.

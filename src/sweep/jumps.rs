@@ -112,6 +112,7 @@ mod tests {
             retried: false,
             measures: Measures::default(),
             end_state: [0.0; 6],
+            branch: None,
         }
     }
 

@@ -185,6 +185,68 @@ pub struct StepResult {
     pub measures: Measures,
     /// The state at the end of the step (x, y, ẋ, ẏ, φ, φ̇): the next step's start.
     pub end_state: [f64; 6],
+    /// The branch of the diagram the step's motion lies on (set by [`Sweep::match_to`];
+    /// absent for an aperiodic motion, or when no branch is near enough).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub branch: Option<OnBranch>,
+}
+
+/// A branch of the diagram that a step's motion lies on, and how far from it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OnBranch {
+    pub label: String,
+    /// Figure the branch was taken from.
+    pub figure: u32,
+    /// The distance: for a periodic motion the larger of the relative difference of the
+    /// period and the difference of max r over R_c; for a steady one the difference of r
+    /// over R_c (see [`step_branch`]).
+    pub distance: f64,
+}
+
+/// How near a step's motion must be to a branch to lie on it (see [`OnBranch::distance`]):
+/// a sweep's window starts after a finite transient, and its period test accepts a cycle
+/// still converging to 1e-3 in the section's scaled coordinates, so its period and max r
+/// differ from the converged orbit's by about as much; 1e-2 is ten times that, and well
+/// below the distance between distinct branches at one ω (≥ 0.1 in max r between the
+/// chain from P1 and the oscillatory whirl).
+pub const STEP_ON_BRANCH: f64 = 1e-2;
+
+/// r constant to this fraction of R_c over the window: an equilibrium of the polar form
+/// (steady, or with an event in the window that keeps it from counting as steady, as a
+/// rolling whirl whose window starts with a change of contact), matched to the
+/// equilibrium branches by r. A periodic motion with a period (P1 at r ≡ 0 among them)
+/// is matched by its period first.
+const CONSTANT_R: f64 = 1e-4;
+
+/// The branch of `figures` that a step's motion lies on, if one lies within
+/// [`STEP_ON_BRANCH`]: periodic motions against the periodic branches (period and max r
+/// at the step's ω), steady ones (an equilibrium of the polar form) against the
+/// equilibrium branches (r). Aperiodic motions lie on no branch.
+pub fn step_branch(
+    step: &StepResult,
+    figures: &[&crate::diagram::Figure],
+    clearance: f64,
+) -> Option<OnBranch> {
+    let m = &step.measures;
+    let nearest = figures.iter().filter_map(|f| {
+        let found = match (m.recurrence, m.period) {
+            (Recurrence::Periodic(_), Some(t)) => {
+                crate::diagram::seed::nearest_branch(f, step.omega, t, m.r_max, clearance)
+            }
+            _ if m.r_max - m.r_min <= CONSTANT_R * clearance => {
+                crate::diagram::seed::nearest_equilibrium(f, step.omega, m.r_mean, clearance)
+            }
+            _ => None,
+        };
+        found.map(|(label, distance)| OnBranch {
+            label: label.to_string(),
+            figure: f.figure,
+            distance,
+        })
+    });
+    nearest
+        .min_by(|a, b| a.distance.total_cmp(&b.distance))
+        .filter(|b| b.distance <= STEP_ON_BRANCH)
 }
 
 /// A whole sweep: what was asked, every step, and the jumps (matched to the diagram when
@@ -203,9 +265,13 @@ impl Sweep {
         self.steps.iter().filter(move |s| s.direction == d)
     }
 
-    /// Match the jumps to the bifurcations of `figures` (within one sweep step).
-    pub fn match_to(&mut self, figures: &[&crate::diagram::Figure]) {
+    /// Match the jumps to the bifurcations of `figures` (within one sweep step), and each
+    /// step to the branch its motion lies on (for a model of clearance R_c = `clearance`).
+    pub fn match_to(&mut self, figures: &[&crate::diagram::Figure], clearance: f64) {
         match_jumps(&mut self.jumps, figures, self.settings.step);
+        for step in &mut self.steps {
+            step.branch = step_branch(step, figures, clearance);
+        }
     }
 }
 

@@ -110,6 +110,7 @@ pub fn run_direction(
             retried,
             measures: m,
             end_state: end.into(),
+            branch: None,
         };
         on_step(&step);
         out.push(step);
@@ -173,6 +174,8 @@ struct Window<'a> {
     rolling_events: u32,
     events: u32,
     section: Vec<[f64; 4]>,
+    /// The times of the section points.
+    section_times: Vec<f64>,
 }
 
 impl<'a> Window<'a> {
@@ -202,6 +205,7 @@ impl<'a> Window<'a> {
             rolling_events: 0,
             events: 0,
             section: Vec::new(),
+            section_times: Vec::new(),
         }
     }
 
@@ -241,6 +245,14 @@ impl<'a> Window<'a> {
         } else {
             recurrence(&self.section, PERIOD_TOL)
         };
+        let period = match recurrence {
+            Recurrence::Periodic(k) => {
+                let t = &self.section_times;
+                let k = k as usize;
+                (t.len() > k).then(|| t[t.len() - 1] - t[t.len() - 1 - k])
+            }
+            _ => None,
+        };
         Measures {
             duration: dwell,
             r_mean: self.r_int / dwell,
@@ -259,6 +271,7 @@ impl<'a> Window<'a> {
             rolling_events: self.rolling_events,
             events: self.events,
             recurrence,
+            period,
         }
     }
 }
@@ -301,6 +314,7 @@ impl Observer<6> for Window<'_> {
             let z = step.at(b);
             self.section
                 .push(Window::section_point(&f.params, f.omega, &z));
+            self.section_times.push(b);
         }
     }
 

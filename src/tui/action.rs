@@ -48,6 +48,8 @@ pub enum Action {
     ExportAll,
     Params,
     Simulate,
+    /// Continue the periodic motion of a sweep step as a branch of Fig. 9.
+    ContinueHere,
 }
 
 impl Action {
@@ -87,6 +89,9 @@ impl Action {
             Action::ExportAll => "export all figures as SVG".into(),
             Action::Params => "edit parameters, recompute".into(),
             Action::Simulate => "simulate from the cursor point".into(),
+            Action::ContinueHere => {
+                "continue the motion of the sweep step as a branch of Fig. 9".into()
+            }
         }
     }
 }
@@ -129,6 +134,7 @@ pub const KEYS: &[(&str, Action)] = &[
     ("E", Action::ExportAll),
     ("p", Action::Params),
     ("t", Action::Simulate),
+    ("c", Action::ContinueHere),
 ];
 
 /// The action of a key in the diagram.
@@ -180,6 +186,7 @@ pub fn action_for(key: KeyEvent) -> Option<Action> {
             'E' => Action::ExportAll,
             'p' => Action::Params,
             't' => Action::Simulate,
+            'c' => Action::ContinueHere,
             _ => return None,
         },
         _ => return None,
@@ -242,4 +249,10 @@ pub enum Effect {
     Sweep,
     CancelJob,
     Simulate,
+    /// Continue the attractor the model settles onto from this state at this ω, into
+    /// Fig. 9.
+    Continue {
+        omega: f64,
+        state: [f64; 6],
+    },
 }

@@ -131,6 +131,19 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
             worker.cancel();
             None
         }
+        Effect::Continue { omega, state } => {
+            let fig9 = app.session.figures.get(&9)?.clone();
+            let id = worker.continue_seed(app.session.params, fig9, omega, state);
+            Some(Msg::Started(Job {
+                id,
+                what: format!("continuing the motion at ω = {omega:.4} into Fig. 9"),
+                figure: 9,
+                points: 0,
+                expected: 400,
+                unit: "points",
+                seconds: 0.0,
+            }))
+        }
         Effect::Simulate => {
             let req = sim_request(app)?;
             let what = format!(

@@ -130,13 +130,59 @@ impl Worker {
                     })
                     .map(|mut sw| {
                         if let Some(f) = &fig9 {
-                            sw.match_to(&[f]);
+                            sw.match_to(&[f], params.clearance());
                         }
                         sw
                     });
             let _ = tx.send(Msg::Swept {
                 id,
                 result,
+                seconds: started.elapsed().as_secs_f64(),
+            });
+        });
+        id
+    }
+
+    /// Continue the attractor the full model settles onto at `omega` from `state` (a sweep
+    /// step's end) as a branch of `fig9`, in the background; the result is the new Fig. 9
+    /// (or why not). Returns the job's number.
+    pub fn continue_seed(
+        &mut self,
+        params: Params,
+        mut fig9: crate::diagram::Figure,
+        omega: f64,
+        state: [f64; 6],
+    ) -> u64 {
+        self.cancel();
+        self.current += 1;
+        self.started = Some(Instant::now());
+        let id = self.current;
+        let control = Control::new();
+        self.control = Some(control.clone());
+        self.sweep = None;
+        let tx = self.tx.clone();
+        std::thread::spawn(move || {
+            let started = Instant::now();
+            let s = crate::diagram::fig7::PeriodicSettings::default();
+            let z0 = nalgebra::SVector::from(state);
+            let result = caught(|| {
+                control.run(|| {
+                    crate::diagram::seed::continue_into(&params, &s, &mut fig9, omega, z0, 400.0)
+                })
+            })
+            .and_then(|r| r.map_err(|e| e.to_string()))
+            .and_then(|_| {
+                if control.is_cancelled() {
+                    Err("cancelled; the stored figure is unchanged".to_string())
+                } else {
+                    Ok(fig9)
+                }
+            });
+            let _ = tx.send(Msg::Computed {
+                id,
+                figure: 9,
+                result,
+                points: control.points(),
                 seconds: started.elapsed().as_secs_f64(),
             });
         });

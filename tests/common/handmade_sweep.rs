@@ -31,6 +31,7 @@ fn step(direction: Direction, omega: f64, class: MotionClass) -> StepResult {
         retried: false,
         measures,
         end_state: [0.0; 6],
+        branch: None,
     }
 }
 

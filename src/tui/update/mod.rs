@@ -404,6 +404,7 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
                 return vec![Effect::Simulate];
             }
         }
+        Action::ContinueHere => return sweep::continue_here(app),
     }
     vec![]
 }

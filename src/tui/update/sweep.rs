@@ -132,6 +132,41 @@ pub(super) fn swept(app: &mut App, result: Result<Sweep, String>, seconds: f64) 
 /// bifurcations), so a sweep run before Fig. 9 was stored gets its bifurcations.
 pub(super) fn rematch(app: &mut App) {
     if let (Some(sweep), Some(f9)) = (app.session.sweep.as_mut(), app.session.figures.get(&9)) {
-        sweep.match_to(&[f9]);
+        sweep.match_to(&[f9], app.session.params.clearance());
+    }
+}
+
+/// `c` on a sweep step: its motion, settled from the step's end state, continued as a
+/// branch of the stored Fig. 9 in the background.
+pub(super) fn continue_here(app: &mut App) -> Vec<super::super::action::Effect> {
+    if app.job.is_some() {
+        app.error("a computation is running; Esc cancels it");
+        return vec![];
+    }
+    if !app.on_sweep() {
+        app.error("c continues the motion of a sweep step: show the sweep (5) and pick a step");
+        return vec![];
+    }
+    if !app.session.figures.contains_key(&9) {
+        app.error("c adds a branch to Fig. 9: compute it first (4, then r)");
+        return vec![];
+    }
+    let step = match (&app.session.sweep, app.sweep_cursor) {
+        (Some(sweep), Some(c)) => sw::step_at(sweep, c),
+        _ => None,
+    };
+    match step {
+        Some(s) if s.class == crate::sweep::MotionClass::QuasiPeriodicOrChaotic => {
+            app.error("this step's motion is not periodic: nothing to continue");
+            vec![]
+        }
+        Some(s) => vec![super::super::action::Effect::Continue {
+            omega: s.omega,
+            state: s.end_state,
+        }],
+        None => {
+            app.error("no sweep step under the cursor");
+            vec![]
+        }
     }
 }

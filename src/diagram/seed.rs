@@ -1,0 +1,687 @@
+//! Attractors as seeds: a periodic motion that a simulation settles onto becomes the start
+//! of a shooting branch, continued both ways in ω.
+//!
+//! Why: a diagram built only by switching at the bifurcations it already knows misses
+//! every branch that is attached to none of them within the ω window, or whose attachment
+//! the continuation cannot pass. The stable oscillatory whirl at ω = 2.4 (one contact, one
+//! rolling phase and two reversals of w per period, max r ≈ 1.355) is such a branch: the
+//! sweep up lands on it, and no branch of the recipes contained it.
+//!
+//! A motion of the full model that whirls is periodic in polar coordinates
+//! (r, ṙ, Ω, φ, φ̇) — the whirl angle is cyclic and drops out — while in stationary
+//! coordinates it is quasi-periodic. So the attractor is read in polar coordinates, on the
+//! section φ̇ = [`SECTION_SPEED`] crossed upwards (the one of the stick-slip branches, which
+//! every motion with reversals or stick crosses once per period), and the period is the
+//! time of the smallest number of returns after which the section point repeats.
+
+use super::fig7::SECTION_SPEED;
+use crate::continuation::periodic::Periodic;
+use crate::continuation::{Point, Problem, Settings, solve_at};
+use crate::dynamics::{Filippov, IntegrationError, NoObserver, Observer, Options, StepView};
+use crate::model::{FullPolar, FullStationary, Params};
+use nalgebra::{DVector, SVector};
+
+/// Index of φ̇ in the polar state (r, ṙ, Ω, φ, φ̇), and in the stationary one.
+const PHIDOT_POLAR: usize = 4;
+const PHIDOT_STATIONARY: usize = 5;
+
+/// Most returns to the section a period may take (as for the sweep's recurrence test).
+pub const MAX_RETURNS: usize = 8;
+
+/// Why a simulation gave no seed.
+#[derive(Debug, thiserror::Error)]
+pub enum SeedError {
+    #[error("the simulation failed: {0}")]
+    Integration(#[from] IntegrationError),
+    #[error(
+        "the motion crossed the section phidot = {SECTION_SPEED} only {0} times in the \
+         recorded window: it is not a periodic motion with reversals of the rotor speed"
+    )]
+    NoReturns(usize),
+    #[error(
+        "the motion stays at the centre (min r = {0:.3e} m): it is the stick-slip cycle at \
+         r = 0 (branch P1), which is continued in stationary coordinates, not from a seed"
+    )]
+    AtCentre(f64),
+    #[error(
+        "the motion has not settled on a periodic orbit of up to {MAX_RETURNS} returns: the \
+         section points repeat to {0:.2e} at best (needs {1:.0e}); settle longer (--t-settle)"
+    )]
+    NotPeriodic(f64, f64),
+    #[error("shooting from the simulated orbit did not converge: {0}")]
+    Shooting(String),
+}
+
+/// A periodic attractor found by simulation, as a shooting start in polar coordinates.
+#[derive(Clone, Debug)]
+pub struct Seed {
+    pub omega: f64,
+    /// (r, ṙ, Ω, φ, φ̇) on the section, and the period T.
+    pub u: DVector<f64>,
+    /// Returns to the section per period.
+    pub returns: usize,
+    /// The period as the simulation measured it (time of `returns` returns).
+    pub simulated_period: f64,
+    /// How closely the section point repeated after `returns` returns (scaled units).
+    pub repeat_error: f64,
+}
+
+/// The converged orbit of a seed, with its problem.
+pub struct Seeded<M> {
+    pub problem: Periodic<FullPolar, 5, M>,
+    pub point: Point,
+    pub seed: Seed,
+}
+
+/// The shooting problem of the full model in polar coordinates on the seeds' section.
+pub fn polar_problem(
+    params: &Params,
+    opts: Options,
+) -> Periodic<FullPolar, 5, impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>> {
+    let p = *params;
+    let make = move |omega| Filippov::exact(FullPolar { params: p, omega });
+    upward(make, opts)
+}
+
+/// The problem of `make` on the seeds' section, crossed upwards.
+fn upward<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
+    make: M,
+    opts: Options,
+) -> Periodic<FullPolar, 5, M> {
+    let mut problem = Periodic::new(make, (PHIDOT_POLAR, SECTION_SPEED), opts);
+    problem.upward_section = true;
+    problem
+}
+
+/// Settle the full model at `omega` from the stationary state `z0` for `t_settle`, then
+/// read the attractor on the section (see the module docs) over a window of `window`.
+///
+/// The section point is found on the integrator's dense output (bisection to rounding),
+/// so the period is as accurate as the integration; a motion that repeats only to worse
+/// than `tol` (max over the scaled components r/R_c, ṙ/(R_c ω), r Ω/(R_c ω), φ k_φ/T_0,
+/// φ̇/ω) has not settled and gives [`SeedError::NotPeriodic`].
+pub fn find_attractor(
+    params: &Params,
+    omega: f64,
+    z0: SVector<f64, 6>,
+    t_settle: f64,
+    window: f64,
+    opts: &Options,
+    tol: f64,
+) -> Result<Seed, SeedError> {
+    let sys = Filippov::exact(FullStationary {
+        params: *params,
+        omega,
+    });
+    // A settling run may take far more steps than one shot (whose cap catches a
+    // chattering shot early): bounded by the time asked for, not by the shot's cap.
+    let opts = Options {
+        variational: false,
+        max_steps: ((t_settle + window) * 2000.0) as u64 + 100_000,
+        ..*opts
+    };
+    let settled = crate::dynamics::integrate(&sys, 0.0, z0, t_settle, &opts, &mut NoObserver)?;
+    let mut obs = Crossings::default();
+    crate::dynamics::integrate(&sys, 0.0, settled.z, window, &opts, &mut obs)?;
+    let r_min = obs.r_min;
+    if r_min < 1e-6 * params.clearance() {
+        return Err(SeedError::AtCentre(r_min));
+    }
+    let pts: Vec<(f64, [f64; 5])> = obs.points.iter().map(|(t, z)| (*t, polar(z))).collect();
+    if pts.len() < 3 {
+        return Err(SeedError::NoReturns(pts.len()));
+    }
+    let v = params.values();
+    let ws = omega.abs().max(1.0);
+    let scale = [
+        params.clearance(),
+        params.clearance() * ws,
+        1.0 / ws,
+        v.t0 / v.k_phi,
+        ws,
+    ];
+    let (k, err) = smallest_period(&pts, &scale)?;
+    if err > tol {
+        return Err(SeedError::NotPeriodic(err, tol));
+    }
+    let last = pts.len() - 1;
+    let (t_last, z) = pts[last];
+    let period = t_last - pts[last - k].0;
+    let mut u = DVector::from_column_slice(&z);
+    u = u.push(period);
+    Ok(Seed {
+        omega,
+        u,
+        returns: k,
+        simulated_period: period,
+        repeat_error: err,
+    })
+}
+
+/// The smallest k ≤ [`MAX_RETURNS`] for which the last section point repeats k returns
+/// earlier, with the scaled difference; the best k and its difference if none is within
+/// reach of a period test (at least k + 1 points needed).
+fn smallest_period(pts: &[(f64, [f64; 5])], scale: &[f64; 5]) -> Result<(usize, f64), SeedError> {
+    let last = pts.len() - 1;
+    let diff = |k: usize| {
+        (0..5)
+            .map(|i| (pts[last].1[i] - pts[last - k].1[i]).abs() / scale[i])
+            .fold(0.0, f64::max)
+    };
+    let diffs: Vec<(usize, f64)> = (1..=MAX_RETURNS.min(last)).map(|k| (k, diff(k))).collect();
+    // The first k that repeats to within ten times the best one: a period-k orbit also
+    // repeats after 2k returns, and that must not be taken for its period.
+    let best = diffs
+        .iter()
+        .map(|d| d.1)
+        .fold(f64::INFINITY, f64::min)
+        .max(1e-300);
+    diffs
+        .into_iter()
+        .find(|d| d.1 <= 10.0 * best)
+        .ok_or(SeedError::NoReturns(pts.len()))
+}
+
+/// (r, ṙ, Ω, φ, φ̇) of a stationary state (x, y, ẋ, ẏ, φ, φ̇) off the centre.
+pub fn polar(z: &SVector<f64, 6>) -> [f64; 5] {
+    let r = z[0].hypot(z[1]);
+    let rd = (z[0] * z[2] + z[1] * z[3]) / r;
+    let om = (z[0] * z[3] - z[1] * z[2]) / (r * r);
+    [r, rd, om, z[4], z[5]]
+}
+
+/// Section points φ̇ = c crossed upwards, and the smallest r, along a run.
+#[derive(Default)]
+struct Crossings {
+    points: Vec<(f64, SVector<f64, 6>)>,
+    r_min: f64,
+    started: bool,
+}
+
+impl Observer<6> for Crossings {
+    fn on_step(&mut self, step: &StepView<'_, 6>) {
+        let r = step.z1[0].hypot(step.z1[1]);
+        self.r_min = if self.started { self.r_min.min(r) } else { r };
+        self.started = true;
+        let k = PHIDOT_STATIONARY;
+        if !(step.z0[k] < SECTION_SPEED && step.z1[k] >= SECTION_SPEED) {
+            return;
+        }
+        let (mut a, mut b) = (step.t0, step.t1);
+        for _ in 0..80 {
+            let m = 0.5 * (a + b);
+            if step.at(m)[k] < SECTION_SPEED {
+                a = m
+            } else {
+                b = m
+            }
+        }
+        self.points.push((b, step.at(b)));
+    }
+}
+
+/// Solve the shooting problem from a seed (Newton at its ω), checking that the converged
+/// orbit is the simulated one: its period within `period_tol` of the simulated period.
+pub fn converge(
+    params: &Params,
+    seed: Seed,
+    opts: Options,
+    cont: &Settings,
+    period_tol: f64,
+) -> Result<Seeded<impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>>, SeedError> {
+    let problem = polar_problem(params, opts);
+    let point = solve_at(&problem, &seed.u, seed.omega, cont)
+        .map_err(|e| SeedError::Shooting(format!("{e:?}")))?;
+    let period = point.u[5];
+    if (period - seed.simulated_period).abs() > period_tol {
+        return Err(SeedError::Shooting(format!(
+            "Newton converged to an orbit of period {period:.10} s, not the simulated \
+             {:.10} s",
+            seed.simulated_period
+        )));
+    }
+    if problem.residual(&point.u, point.lambda).amax() > 1e-6 {
+        return Err(SeedError::Shooting(
+            "the converged residual is large".into(),
+        ));
+    }
+    Ok(Seeded {
+        problem,
+        point,
+        seed,
+    })
+}
+
+/// The branch through a converged seed, continued both ways in ω within the settings'
+/// window, named by event structure (`class`, primed after the pieces the figure has),
+/// with its bifurcations located and its period-doubled branches: added to `fig`. The
+/// bifurcations are labelled after the piece that holds the seed.
+pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
+    seeded: &Seeded<M>,
+    cont: &Settings,
+    class: impl Fn(&super::PointData) -> &'static str + Copy,
+    fig: &mut super::Figure,
+) {
+    let problem = &seeded.problem;
+    let n = seeded.point.u.len();
+    let mut t = DVector::zeros(n + 1);
+    t[n] = 1.0;
+    let (make, opts) = (problem.make, problem.opts);
+    let u0 = &seeded.point.u;
+    let omega0 = seeded.point.lambda;
+    let half = |t: DVector<f64>| {
+        crate::continuation::continue_branch(
+            &upward(make, opts),
+            u0,
+            omega0,
+            &t,
+            cont,
+            &mut crate::continuation::Quiet,
+        )
+    };
+    let (up, down) = rayon::join(|| half(t.clone()), || half(-t.clone()));
+    let joined = join_both_ways(&down, &up);
+    let junctions: Vec<super::Bifurcation> = [&down, &up]
+        .into_iter()
+        .filter(|b| {
+            matches!(
+                b.stop,
+                crate::continuation::StopReason::CorrectorFailed { .. }
+            )
+        })
+        .filter_map(|b| junction(problem, b.points.last()?, fig))
+        .collect();
+    let seen = pieces_by_class(fig, class);
+    let pieces = super::fig9::chain_after(problem, &joined, class, seen);
+    let label = pieces
+        .iter()
+        .find(|b| b.points.iter().any(|q| q.omega == omega0))
+        .map_or_else(|| "seeded".to_string(), |b| b.label.clone());
+    let y = |q: &Point| {
+        problem
+            .measures(&q.u, q.lambda)
+            .map(|m| m.r_max)
+            .unwrap_or(f64::NAN)
+    };
+    for b in [&down, &up] {
+        super::fig7::periodic_bifurcations(problem, b, &label, y, &mut fig.bifurcations);
+    }
+    for mut j in junctions {
+        let n = fig
+            .bifurcations
+            .iter()
+            .filter(|x| x.branch.starts_with(&label))
+            .count();
+        j.label = format!("{label}.{}", n + 1);
+        j.branch = format!("{} → {label}", j.branch);
+        fig.bifurcations.push(j);
+    }
+    fig.branches.extend(pieces);
+    for b in [&down, &up] {
+        super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig);
+    }
+}
+
+/// How near (in state, period and ω; max norm) the end of a seeded half must come to a
+/// point of another branch for the two to meet there: the corrector's last converged
+/// point lies within a step of ds_min (1e-7) of the corner it cannot pass, and so does
+/// the other branch's; 1e-6 is ten times that, far below the distance of distinct
+/// orbits.
+pub const JUNCTION: f64 = 1e-6;
+
+/// Where a seeded half that stopped (its corrector failed at a corner) meets the end of a
+/// branch of `fig`: at a point where the event structure changes and both sides lie on
+/// the same side in ω — a corner that neither continuation can pass, as where the chain
+/// from P1 gains a stick phase at ω = 1.99386 — the two branches are one, joined there.
+/// The junction is a discontinuous point: its spectra before (the figure's branch) and
+/// after (the seeded one), the jump path between their monodromy matrices and its type.
+/// `branch` holds the figure's branch label; the caller names the point.
+fn junction<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
+    problem: &Periodic<FullPolar, 5, M>,
+    end: &Point,
+    fig: &super::Figure,
+) -> Option<super::Bifurcation> {
+    let names = ["r", "rdot", "Omega", "phi", "phidot", "T"];
+    let (label, other) = fig
+        .branches
+        .iter()
+        .filter(|b| b.kind == super::SolutionKind::Periodic)
+        .flat_map(|b| b.points.iter().map(move |q| (b.label.as_str(), q)))
+        .find(|(_, q)| {
+            (q.omega - end.lambda).abs() < JUNCTION
+                && names.iter().enumerate().all(|(i, n)| {
+                    q.state
+                        .0
+                        .iter()
+                        .find(|(k, _)| k == n)
+                        .is_some_and(|(_, v)| (v - end.u[i]).abs() < JUNCTION)
+                })
+        })?;
+    let u = DVector::from_iterator(
+        6,
+        names.iter().map(|n| {
+            other
+                .state
+                .0
+                .iter()
+                .find(|(k, _)| k == n)
+                .map_or(f64::NAN, |(_, v)| *v)
+        }),
+    );
+    let m0 = problem.stability_matrix(&u, other.omega)?;
+    let m1 = problem.stability_matrix(&end.u, end.lambda)?;
+    let path = super::jump::jump_path(
+        &m0,
+        &m1,
+        crate::continuation::SpectrumKind::Multipliers,
+        100,
+    )
+    .ok()?;
+    let kind = path.classify();
+    let gap = (&u - &end.u).amax().max((other.omega - end.lambda).abs());
+    let (omega, miss) = corner(problem, &u, other.omega, end)?;
+    Some(super::Bifurcation {
+        label: String::new(),
+        kind,
+        discontinuous: kind.is_discontinuous(),
+        omega,
+        y: other.r_max.unwrap_or(f64::NAN),
+        branch: label.to_string(),
+        // Located to the tolerance of the other points (1e-8 in ω) when the two pieces'
+        // tangent lines meet that closely.
+        converged: miss <= 1e-8,
+        before: other.multipliers.clone(),
+        after: Some(super::pairs(&end.spectrum.values)),
+        jump_path: Some(path),
+        events_before: Some(other.events.clone()),
+        events_after: Some(super::event_names(&end.signature)),
+        details: super::NamedValues(vec![
+            ("junction".into(), 1.0),
+            ("junction_gap".into(), gap),
+            ("corner_miss".into(), miss),
+        ]),
+    })
+}
+
+/// The corner where two pieces of branch meet, from their last points (u_a, ω_a) and `b`:
+/// the point where their tangent lines come closest (each piece is straight to second
+/// order within the few 1e-7 from its last point to the corner), and how far apart the
+/// two lines stay there (the location's error). `None` where the lines are parallel or
+/// meet farther than [`JUNCTION`] from the points.
+fn corner<P: Problem>(
+    problem: &P,
+    u_a: &DVector<f64>,
+    omega_a: f64,
+    b: &Point,
+) -> Option<(f64, f64)> {
+    let join = |u: &DVector<f64>, l: f64| {
+        DVector::from_iterator(u.len() + 1, u.iter().copied().chain([l]))
+    };
+    let (xa, xb) = (join(u_a, omega_a), join(&b.u, b.lambda));
+    let ta = crate::continuation::palc::tangent(problem, &xa, &b.tangent)?;
+    let tb = &b.tangent;
+    // Closest points xa + α ta and xb + β tb (ta, tb unit vectors).
+    let (c, d) = (ta.dot(tb), &xa - &xb);
+    let det = 1.0 - c * c;
+    if det < 1e-12 {
+        return None;
+    }
+    let alpha = (c * d.dot(tb) - d.dot(&ta)) / det;
+    let beta = (d.dot(tb) - c * d.dot(&ta)) / det;
+    if alpha.abs() > JUNCTION || beta.abs() > JUNCTION {
+        return None;
+    }
+    let (pa, pb) = (&xa + &ta * alpha, &xb + tb * beta);
+    let n = pa.len() - 1;
+    Some((0.5 * (pa[n] + pb[n]), (&pa - &pb).amax()))
+}
+
+/// The classes of the figure's periodic pieces, one entry a piece (the parts of a piece
+/// split by stability share its class and follow one another).
+fn pieces_by_class(
+    fig: &super::Figure,
+    class: impl Fn(&super::PointData) -> &'static str,
+) -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    let mut last: Option<&'static str> = None;
+    for b in fig
+        .branches
+        .iter()
+        .filter(|b| b.kind == super::SolutionKind::Periodic)
+    {
+        let Some(p) = b.points.last() else { continue };
+        let c = class(p);
+        if last != Some(c) {
+            out.push(c);
+        }
+        last = Some(c);
+    }
+    out
+}
+
+/// The periodic branch of `fig` that an orbit at `omega` with this period and max r lies
+/// on, and how far from it: the largest of the relative differences in period and in
+/// max r (over R_c) from the branch's points linearly interpolated in ω; `None` if no
+/// branch spans `omega`. The interpolation between continuation points (steps ≤ 0.1 in
+/// arclength) is what limits the accuracy: see [`ON_BRANCH`].
+pub fn nearest_branch(
+    fig: &super::Figure,
+    omega: f64,
+    period: f64,
+    r_max: f64,
+    clearance: f64,
+) -> Option<(&str, f64)> {
+    fig.branches
+        .iter()
+        .filter(|b| b.kind == super::SolutionKind::Periodic)
+        .flat_map(|b| {
+            b.points.windows(2).filter_map(move |w| {
+                let (a, c) = (&w[0], &w[1]);
+                let (lo, hi) = (a.omega.min(c.omega), a.omega.max(c.omega));
+                if omega < lo || omega > hi || hi == lo {
+                    return None;
+                }
+                let s = (omega - a.omega) / (c.omega - a.omega);
+                let at = |x: Option<f64>, y: Option<f64>| Some(x? + s * (y? - x?));
+                let t = at(a.period, c.period)?;
+                let r = at(a.r_max, c.r_max)?;
+                let d = ((t - period).abs() / period).max((r - r_max).abs() / clearance);
+                Some((b.label.as_str(), d))
+            })
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The equilibrium branch of `fig` nearest to an equilibrium of radius `r` at `omega`,
+/// and the difference of r over R_c (interpolated linearly in ω between the branch's
+/// points); `None` if no equilibrium branch spans `omega`.
+pub fn nearest_equilibrium(
+    fig: &super::Figure,
+    omega: f64,
+    r: f64,
+    clearance: f64,
+) -> Option<(&str, f64)> {
+    fig.branches
+        .iter()
+        .filter(|b| b.kind == super::SolutionKind::Equilibrium)
+        .flat_map(|b| {
+            b.points.windows(2).filter_map(move |w| {
+                let (a, c) = (&w[0], &w[1]);
+                let (lo, hi) = (a.omega.min(c.omega), a.omega.max(c.omega));
+                if omega < lo || omega > hi || hi == lo {
+                    return None;
+                }
+                let s = (omega - a.omega) / (c.omega - a.omega);
+                let at = a.r? + s * (c.r? - a.r?);
+                Some((b.label.as_str(), (at - r).abs() / clearance))
+            })
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// How close (see [`nearest_branch`]) an orbit must be to a branch to lie on it: 1e-3,
+/// well above the error of linear interpolation between continuation points (measured:
+/// ≤ 2e-4 on the stable oscillatory whirl at ds ≤ 0.1) and well below the distance
+/// between distinct branches at one ω (≥ 0.1 in max r between the chain from P1 and
+/// the oscillatory whirl).
+pub const ON_BRANCH: f64 = 1e-3;
+
+/// How far the converged period may lie from the simulated one [s]: the simulated period
+/// is off by the distance still to go to the attractor (≤ 1e-4 in the section).
+pub const PERIOD_AGREEMENT: f64 = 1e-3;
+
+/// How closely a simulated motion must repeat on the section (scaled units) to count as
+/// settled: far looser than the integration (1e-10), far tighter than the distance between
+/// distinct orbits; Newton then converges the rest.
+pub const SETTLED: f64 = 1e-4;
+
+/// How far past a loss of stability (in ω) the motion is simulated for a seed: beyond
+/// the finite-stiffness layer of a wall contact (1e-3) and the slow passage next to the
+/// point, within the ω range of the branch the motion jumps to.
+pub const JUMP: f64 = 0.02;
+
+/// How long a motion is simulated past a loss of stability before its attractor is read
+/// [s]: the oscillatory whirl at ω = 2.38–2.4 contracts by e per ~58 s (its leading
+/// multiplier ≈ 0.97), so 800 s bring a jump from P3 to within 1e-5 of it.
+pub const JUMP_SETTLE: f64 = 800.0;
+
+/// The starts of the jumps of `fig`: wherever a polar periodic piece loses stability
+/// along the branch, the state of its last stable orbit in stationary coordinates and
+/// the ω [`JUMP`] past the change, on the side where it is unstable.
+pub fn jump_starts(fig: &super::Figure) -> Vec<(f64, SVector<f64, 6>)> {
+    fig.branches
+        .iter()
+        .filter(|b| b.kind == super::SolutionKind::Periodic)
+        .flat_map(|b| b.points.windows(2))
+        .filter(|w| w[0].stable && !w[1].stable)
+        .filter_map(|w| {
+            let get = |name: &str| {
+                w[0].state
+                    .0
+                    .iter()
+                    .find(|(k, _)| k == name)
+                    .map(|(_, v)| *v)
+            };
+            let (r, rd, om) = (get("r")?, get("rdot")?, get("Omega")?);
+            let z = SVector::from([r, 0.0, rd, r * om, get("phi")?, get("phidot")?]);
+            let dir = (w[1].omega - w[0].omega).signum();
+            Some((w[0].omega + dir * JUMP, z))
+        })
+        .collect()
+}
+
+/// Complete `fig` with the branches through the attractors its jumps land on: each
+/// start of [`jump_starts`] simulated for [`JUMP_SETTLE`], and the periodic attractor it
+/// settles on, unless it lies on a branch of the figure already, continued both ways
+/// ([`add_seeded`]). Starts that settle on no periodic motion (an equilibrium, a motion
+/// at the centre, or one still drifting) seed nothing.
+pub fn add_jump_branches(
+    params: &Params,
+    s: &super::fig7::PeriodicSettings,
+    cont: &Settings,
+    fig: &mut super::Figure,
+) {
+    for (omega, z0) in jump_starts(fig) {
+        if omega < s.omega_min || omega > s.omega_max {
+            continue;
+        }
+        let Ok(found) = find_attractor(
+            params,
+            omega,
+            z0,
+            JUMP_SETTLE,
+            60.0,
+            &s.integration,
+            SETTLED,
+        ) else {
+            continue;
+        };
+        let Ok(seeded) = converge(params, found, s.integration, cont, PERIOD_AGREEMENT) else {
+            continue;
+        };
+        let Some(m) = seeded.problem.measures(&seeded.point.u, omega) else {
+            continue;
+        };
+        let clearance = params.clearance();
+        if nearest_branch(fig, omega, m.period, m.r_max, clearance)
+            .is_some_and(|(_, d)| d < ON_BRANCH)
+        {
+            continue;
+        }
+        add_seeded(&seeded, cont, super::fig9::stick_slip_whirl_piece, fig);
+    }
+}
+
+/// One branch from the two halves continued from a common start: `down` reversed, then
+/// `up` (the start once), with the detections' indices moved along.
+fn join_both_ways(
+    down: &crate::continuation::Branch,
+    up: &crate::continuation::Branch,
+) -> crate::continuation::Branch {
+    let nd = down.points.len();
+    let mut points: Vec<Point> = down.points.iter().skip(1).rev().cloned().collect();
+    points.extend(up.points.iter().cloned());
+    let mut detections: Vec<_> = down
+        .detections
+        .iter()
+        .rev()
+        .map(|d| crate::continuation::Detection {
+            after_index: nd.saturating_sub(2 + d.after_index),
+            ..d.clone()
+        })
+        .collect();
+    detections.extend(
+        up.detections
+            .iter()
+            .map(|d| crate::continuation::Detection {
+                after_index: d.after_index + nd.saturating_sub(1),
+                ..d.clone()
+            }),
+    );
+    crate::continuation::Branch {
+        points,
+        detections,
+        stop: up.stop.clone(),
+    }
+}
+
+/// Why a seed was not added to a figure.
+#[derive(Debug, thiserror::Error)]
+pub enum ContinueError {
+    #[error(transparent)]
+    Seed(#[from] SeedError),
+    #[error("the attractor lies on branch {0} of the diagram already ({1:.1e} from it)")]
+    Known(String, f64),
+}
+
+/// The branch through the periodic attractor that the full model settles onto at `omega`
+/// from `z0` (stationary coordinates) after `t_settle`, added to `fig` (see
+/// [`add_seeded`]) unless the attractor lies on one of its branches already: what
+/// `stickwhirl continue` and the notebook's `c` do.
+pub fn continue_into(
+    params: &Params,
+    s: &super::fig7::PeriodicSettings,
+    fig: &mut super::Figure,
+    omega: f64,
+    z0: SVector<f64, 6>,
+    t_settle: f64,
+) -> Result<Seed, ContinueError> {
+    let found = find_attractor(params, omega, z0, t_settle, 60.0, &s.integration, SETTLED)?;
+    let seeded = converge(
+        params,
+        found,
+        s.integration,
+        &s.continuation,
+        PERIOD_AGREEMENT,
+    )?;
+    if let Some(m) = seeded.problem.measures(&seeded.point.u, omega)
+        && let Some((label, d)) = nearest_branch(fig, omega, m.period, m.r_max, params.clearance())
+        && d < ON_BRANCH
+    {
+        return Err(ContinueError::Known(label.to_string(), d));
+    }
+    let mut cont = s.continuation;
+    (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
+    add_seeded(&seeded, &cont, super::fig9::stick_slip_whirl_piece, fig);
+    Ok(seeded.seed)
+}

@@ -1,0 +1,168 @@
+//! Attractors as seeds (issue 10): a periodic motion found by simulation is converged by
+//! shooting and continued; Fig. 9 holds the stable oscillatory whirl the sweep up lands on.
+
+use nalgebra::SVector;
+use std::sync::OnceLock;
+use stickwhirl::diagram::fig7::PeriodicSettings;
+use stickwhirl::diagram::fig9::figure9;
+use stickwhirl::diagram::seed::{self, ON_BRANCH, PERIOD_AGREEMENT, SETTLED};
+use stickwhirl::diagram::{Figure, SolutionKind};
+use stickwhirl::model::Params;
+
+/// The last stable orbit of P3 at the wall (ω = 2.3630980, on the section φ̇ = 0.03), in
+/// stationary coordinates: where the sweep up leaves the chain from P1 (an input, from a
+/// Fig. 9 run; the tests below do not depend on its last digits).
+const P3_AT_WALL: [f64; 6] = [
+    0.5417200466100253,
+    0.0,
+    -0.4135098621123492,
+    0.36601913316615664,
+    -2.525612029238124,
+    0.03,
+];
+
+fn fig9() -> &'static Figure {
+    static FIG: OnceLock<Figure> = OnceLock::new();
+    FIG.get_or_init(|| figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap())
+}
+
+/// The period the shooting converges to is the simulated one, to 1e-8 s: after 1500 s the
+/// oscillatory whirl at ω = 2.4 (leading multiplier ≈ 0.97 per 1.75 s period, so e⁻²⁶
+/// of the initial distance is left) repeats to the integration accuracy, and the time
+/// between section crossings, found by bisection on the dense output, is as accurate as
+/// the integration (rtol 1e-11) — far below 1e-8 s.
+#[test]
+fn a_seed_converges_to_the_simulated_period() {
+    let p = Params::leine2002();
+    let s = PeriodicSettings::default();
+    let found = seed::find_attractor(
+        &p,
+        2.4,
+        SVector::from(P3_AT_WALL),
+        1500.0,
+        30.0,
+        &s.integration,
+        SETTLED,
+    )
+    .expect("an attractor");
+    assert_eq!(found.returns, 1, "one crossing of the section per period");
+    let seeded = seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT)
+        .expect("shooting converges");
+    let diff = (seeded.point.u[5] - seeded.seed.simulated_period).abs();
+    assert!(
+        diff < 1e-8,
+        "converged period {} s, simulated {} s: {diff:e} apart",
+        seeded.point.u[5],
+        seeded.seed.simulated_period
+    );
+    // The issue's measurement: the motion repeats every 1.7547 s, max r ≈ 1.355.
+    assert!((seeded.point.u[5] - 1.7547).abs() < 1e-4);
+    assert!(seeded.point.spectrum.stable(), "the attractor is stable");
+}
+
+/// A motion that has not settled is refused with the reason, not taken as a seed.
+#[test]
+fn an_unsettled_motion_is_no_seed() {
+    let p = Params::leine2002();
+    let s = PeriodicSettings::default();
+    let r = seed::find_attractor(
+        &p,
+        2.4,
+        SVector::from(P3_AT_WALL),
+        0.0,
+        30.0,
+        &s.integration,
+        SETTLED,
+    );
+    assert!(matches!(r, Err(seed::SeedError::NotPeriodic(..))), "{r:?}");
+}
+
+/// Fig. 9 holds a stable periodic branch through the oscillatory whirl that the sweep up
+/// lands on at ω = 2.4, found by its own jump rule from the loss of stability of P3 at
+/// the wall; and the attractor simulated there lies on it (the same branch reached from
+/// the bifurcation and from the seed).
+#[test]
+fn fig9_holds_the_oscillatory_whirl_the_sweep_lands_on() {
+    let p = Params::leine2002();
+    let s = PeriodicSettings::default();
+    let found = seed::find_attractor(
+        &p,
+        2.4,
+        SVector::from(P3_AT_WALL),
+        800.0,
+        30.0,
+        &s.integration,
+        SETTLED,
+    )
+    .unwrap();
+    let seeded =
+        seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT).unwrap();
+    let m = seeded.problem.measures(&seeded.point.u, 2.4).unwrap();
+    assert!((m.r_max - 1.355).abs() < 0.01, "max r {}", m.r_max);
+    let (label, d) = seed::nearest_branch(fig9(), 2.4, m.period, m.r_max, p.clearance())
+        .expect("a branch spans ω = 2.4");
+    assert!(d < ON_BRANCH, "nearest branch {label} is {d:e} away");
+    let branch = fig9().branches.iter().find(|b| b.label == label).unwrap();
+    assert_eq!(branch.kind, SolutionKind::Periodic);
+    assert!(
+        branch.points.iter().skip(1).all(|q| q.stable),
+        "{label} is stable"
+    );
+}
+
+/// The stable oscillatory whirl ends, going up in ω, at a fold of periodic orbits near
+/// ω = 2.4357 (located): past it the sweep up has no whirl with slip to stay on and jumps
+/// to the rolling backward whirl E4.
+#[test]
+fn the_oscillatory_whirl_ends_at_a_fold() {
+    let fig = fig9();
+    let top = fig
+        .branches
+        .iter()
+        .filter(|b| b.kind == SolutionKind::Periodic && b.points.iter().skip(1).all(|q| q.stable))
+        .filter(|b| b.points.iter().any(|q| (q.omega - 2.4).abs() < 0.05))
+        .flat_map(|b| b.points.iter())
+        .map(|q| q.omega)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let fold = fig
+        .bifurcations
+        .iter()
+        .filter(|x| x.kind == stickwhirl::diagram::BifurcationType::Fold && x.converged)
+        .map(|x| x.omega)
+        .filter(|w| (w - top).abs() < 2e-3)
+        .collect::<Vec<_>>();
+    assert!(
+        !fold.is_empty(),
+        "no located fold at the top of the stable whirl (ω = {top})"
+    );
+    assert!((fold[0] - 2.4357).abs() < 1e-3, "fold at {}", fold[0]);
+}
+
+/// Where the orbit becomes tangent to the section (its crossings of φ̇ = 0.03 merge), the
+/// seeded branch ends at a located section tangency instead of turning back onto the
+/// same orbits through their other crossing; there the crossing rate is zero to the
+/// location's accuracy.
+#[test]
+fn the_seeded_branch_ends_at_the_section_tangency() {
+    let fig = fig9();
+    let ends: Vec<_> = fig
+        .bifurcations
+        .iter()
+        .filter(|x| x.details.0.iter().any(|(k, _)| k == "section_tangency"))
+        .collect();
+    assert_eq!(ends.len(), 1, "one section tangency");
+    assert!(ends[0].converged);
+    assert!(
+        (ends[0].omega - 0.4506).abs() < 1e-3,
+        "at {}",
+        ends[0].omega
+    );
+    // The branch does not come back: no other located point of it repeats the fold at
+    // the top of the whirl (the second pass would locate it again, to 1e-10).
+    let near_top = fig
+        .bifurcations
+        .iter()
+        .filter(|x| (x.omega - 2.43572).abs() < 1e-4)
+        .count();
+    assert_eq!(near_top, 1, "the fold at the top is found once");
+}
