@@ -216,7 +216,10 @@ fn hostile_yaml_is_refused_with_a_clear_error() {
     assert!(e.contains("unknown field `tolerance`"), "{e}");
     // Bad notebook entries.
     let e = refused(&format!("{good}view:\n  figure: 13\n"));
-    assert!(e.contains("view.figure = 13"), "{e}");
+    assert!(
+        e.contains("view.figure") && e.contains("figure = 13") && e.contains("line 27"),
+        "{e}"
+    );
     let e = refused(&format!("{good}figures:\n  5: null\n"));
     assert!(e.contains("figures"), "{e}");
     // Not text.
@@ -242,4 +245,161 @@ fn a_save_is_atomic_and_leaves_no_temporary_file() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(names, vec![std::ffi::OsString::from("s.yaml")]);
+}
+
+/// Through a file, and in well under a second: the bound is a hang guard (the refusals
+/// measured take milliseconds; before the gate these cases took 85 s or hung).
+fn refused_quickly(path: &Path) -> String {
+    let start = std::time::Instant::now();
+    let e = session::load(path).expect_err("refused").to_string();
+    assert!(
+        start.elapsed() < std::time::Duration::from_secs(1),
+        "{} took {:?}",
+        path.display(),
+        start.elapsed()
+    );
+    e
+}
+
+#[test]
+fn the_nesting_guard_follows_yaml_quoting() {
+    let good = shipped("leine2002.yaml");
+    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    let dir = tempfile::tempdir().unwrap();
+    // An apostrophe in a plain key is not a quote: the brackets after it are counted.
+    for (name, text) in [
+        ("apostrophe.yaml", format!("it's: {deep}\n{good}")),
+        ("quote-in-flow.yaml", format!("x: [a 'b {deep}\n{good}")),
+        ("keys.yaml", format!("{}x\n", "? ".repeat(100_000))),
+        ("dashes.yaml", format!("{}x\n", "- ".repeat(100_000))),
+        ("braces.yaml", format!("a: {}\n", "{b: ".repeat(100_000))),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, &text).unwrap();
+        let e = refused_quickly(&path);
+        assert!(e.contains("nested deeper than 64"), "{name}: {e}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text, "{name}");
+    }
+    // Brackets inside real quoted strings and comments are text, not nesting.
+    let quoted = format!(
+        "{}description: '{}'\n# {}\nnotes:\n- time: x\n  text: \"{}\"\n",
+        good.replace("description: ", "# description: "),
+        "[".repeat(1000),
+        "{".repeat(1000),
+        "[".repeat(1000)
+    );
+    assert!(session::parse(&quoted, Path::new("q.yaml")).is_ok());
+}
+
+#[test]
+fn devices_fifos_and_folders_are_refused_at_once() {
+    for dev in ["/dev/zero", "/dev/urandom", "/dev/null"] {
+        let e = refused_quickly(Path::new(dev));
+        assert!(e.contains("is a device, not a regular file"), "{e}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let e = refused_quickly(dir.path());
+    assert!(e.contains("is a folder"), "{e}");
+    let fifo = dir.path().join("fifo.yaml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipped the FIFO case: mkfifo is not available");
+        return;
+    }
+    let e = refused_quickly(&fifo);
+    assert!(e.contains("FIFO"), "{e}");
+}
+
+#[test]
+fn a_file_over_the_cap_is_refused_whatever_it_holds() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("big.yaml");
+    let f = std::fs::File::create(&path).unwrap();
+    f.set_len(session::MAX_FILE_BYTES + 1).unwrap();
+    let e = session::load(&path).unwrap_err().to_string();
+    assert!(e.contains("larger than 67108864 bytes"), "{e}");
+}
+
+/// `bad` is refused with `want` in the message, at the line that holds `needle`.
+fn refused_at(bad: &str, needle: &str, want: &str) {
+    let e = refused(bad);
+    let line = bad.lines().position(|l| l.contains(needle)).unwrap() + 1;
+    let at = format!("line {line}");
+    assert!(
+        e.contains(want) && e.contains(&at),
+        "{needle}: {e} (wanted {at})"
+    );
+}
+
+#[test]
+fn every_field_is_checked_where_it_stands() {
+    let good = shipped("leine2002.yaml");
+    let cases = [
+        // (replace, by, expected in the message)
+        (
+            "  m: 1.0 ",
+            "  m: 1e-320 ",
+            "`m` = 1e-320 is outside its physical range",
+        ),
+        (
+            "  k: 1.0 ",
+            "  k: 1e308 ",
+            "`k` = 1e308 is outside its physical range",
+        ),
+        ("  mu_b: 0.5", "  mu_b: 11", "`mu_b` = 11 is outside"),
+        ("  k_b: 50.0", "  k_b: -50.0", "`k_b` = -50 must be > 0"),
+        (
+            "omega: 1.0 ",
+            "omega: 1e308 ",
+            "omega = 1e308 must be a finite number in [0, 100]",
+        ),
+        (
+            "omega_max: 6.0",
+            "omega_max: 0",
+            "continuation.omega_max = 0 must be",
+        ),
+    ];
+    for (from, to, want) in cases {
+        refused_at(&good.replacen(from, to, 1), to.trim(), want);
+    }
+    // The clearance rule is between two values: the line of R_b.
+    let bad = good.replace("  R_b: 3.0", "  R_b: 1.5");
+    let e = refused(&bad);
+    assert!(
+        e.contains("must exceed `R`") && e.contains("line 13"),
+        "{e}"
+    );
+    // Notes, bookmarks and the view: figure numbers, indices and ω.
+    let point = |p: &str| format!("{good}bookmarks:\n- time: x\n  point:\n{p}");
+    let ok = "    figure: 6\n    branch: E1\n    index: 3\n    omega: 1.0\n";
+    assert!(session::parse(&point(ok), Path::new("ok.yaml")).is_ok());
+    for (from, to, want) in [
+        (
+            "figure: 6",
+            "figure: 99",
+            "figure = 99 must be a whole number from 5 to 12",
+        ),
+        (
+            "omega: 1.0",
+            "omega: .nan",
+            "omega = NaN must be a finite number",
+        ),
+        ("omega: 1.0", "omega: 1e9", "omega = 1e9 must be"),
+        ("index: 3", "index: -1", "index = -1 must be a whole number"),
+        (
+            "index: 3",
+            "index: 99999999999",
+            "index = 99999999999 must be",
+        ),
+    ] {
+        refused_at(&point(&ok.replace(from, to)), to, want);
+    }
+    let note = format!(
+        "{good}notes:\n- time: x\n  text: y\n  point: {{figure: 99, branch: a, index: 0, omega: 1}}\n"
+    );
+    let e = refused(&note);
+    assert!(e.contains("figure = 99") && e.contains("line 29"), "{e}");
+    let view = format!("{good}view:\n  figure: 6\n  zoom: [1, 0, 0, 1]\n");
+    let e = refused(&view);
+    assert!(e.contains("view.zoom") && e.contains("line 28"), "{e}");
 }

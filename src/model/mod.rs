@@ -13,4 +13,4 @@ pub use forms::{
     Closure, Contacts, Coordinates, Form, FullPolar, FullStationary, ModelKind, StickSlip,
     WhirlPolar, WhirlStationary,
 };
-pub use params::{ParamError, ParamValues, Params};
+pub use params::{ParamError, ParamValues, Params, physical_range, shown};

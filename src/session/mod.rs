@@ -11,6 +11,8 @@
 //! file so a crash or a dropped SSH connection loses nothing.
 
 pub mod autosave;
+mod checked;
+pub mod gate;
 mod notebook;
 
 pub use notebook::{Bookmark, Note, PointRef, Projection, Settings, ViewState, now_utc};
@@ -30,9 +32,9 @@ pub const READS_VERSIONS: [u32; 2] = [1, 2];
 /// The shipped default session (the paper's set-up), relative to the repository root.
 pub const DEFAULT_SESSION: &str = "sessions/leine2002.yaml";
 
-/// Files larger than this are refused before parsing (a session with every figure of the
-/// paper is a few MB).
-pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+/// Files larger than this are refused, and never more than this plus one byte is read (a
+/// session with every figure of the paper and a sweep is a few MB).
+pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
 
 /// A session file's contents.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -47,6 +49,7 @@ pub struct Session {
     /// The model parameters (Appendix C names).
     pub params: Params,
     /// The rotary-table speed ω [rad/s] a simulation uses unless told otherwise.
+    #[serde(deserialize_with = "checked::omega")]
     pub omega: f64,
     /// Continuation settings the notebook exposes.
     #[serde(default)]
@@ -163,11 +166,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
         line,
         message,
     };
-    let invalid = |e: yaml_serde::Error| invalid_at(e.location().map(|l| l.line()), e.to_string());
+    let invalid = |e: yaml_serde::Error| invalid_at(e.location().map(|l| l.line()), bare(&e));
     if text.trim().is_empty() {
         return Err(invalid_at(None, "the file is empty".into()));
     }
-    check_nesting(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
+    check_indent(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
+    gate::check_nesting(text, MAX_NESTING).map_err(|r| refusal(path, r))?;
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
     match version.schema_version {
         Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => {}
@@ -179,22 +183,46 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
         }
         None => return Err(invalid_at(None, "missing field `schema_version`".into())),
     }
-    let mut session: Session = yaml_serde::from_str(text).map_err(invalid)?;
+    let mut session: Session = match yaml_serde::from_str(text) {
+        Ok(s) => s,
+        Err(e) => {
+            return Err(clearance_error(text).map_or_else(|| invalid(e), |(l, m)| invalid_at(l, m)));
+        }
+    };
     session.schema_version = SCHEMA_VERSION;
-    validate(&session).map_err(|m| invalid_at(None, m))?;
+    validate(&session).map_err(|(key, m)| invalid_at(line_of(text, &key), m))?;
     Ok(session)
 }
 
-/// Deepest nesting of flow collections (`[`, `{`) and of indentation a session may have;
-/// a session with every figure needs about ten levels.
+/// A yaml_serde message without its own "at line L column C" (the line is given once, by
+/// [`SessionError::Invalid`]).
+fn bare(e: &yaml_serde::Error) -> String {
+    let s = e.to_string();
+    match s.rfind(" at line ") {
+        Some(i) if e.location().is_some() => s[..i].to_string(),
+        _ => s,
+    }
+}
+
+/// The rule no single value breaks: R_b > R. Every value has been checked where it stands
+/// (with its line); when the whole session does not deserialise, the parameters alone
+/// are read again to tell whether the clearance is what failed, and where R_b is.
+fn clearance_error(text: &str) -> Option<(Option<usize>, String)> {
+    #[derive(Deserialize)]
+    struct ParamsOnly {
+        params: crate::model::ParamValues,
+    }
+    let probe: ParamsOnly = yaml_serde::from_str(text).ok()?;
+    let e = Params::new(probe.params).err()?;
+    Some((line_of(text, &["params", "R_b"]), e.to_string()))
+}
+
+/// Deepest nesting of collections (flow `[`, `{` and block sequences and mappings) a
+/// session may have; a session with every figure needs about ten levels.
 pub const MAX_NESTING: usize = 64;
 const MAX_INDENT: usize = 256;
 
-/// Refuse pathological nesting before the parser sees it: the parser's time grows with
-/// the square of the depth (100 000 brackets take minutes), so a hostile file would hang
-/// the notebook. Quoted strings and comments are skipped.
-fn check_nesting(text: &str) -> Result<(), (usize, String)> {
-    let mut depth = 0usize;
+fn check_indent(text: &str) -> Result<(), (usize, String)> {
     for (i, line) in text.lines().enumerate() {
         let indent = line.len() - line.trim_start_matches(' ').len();
         if indent > MAX_INDENT {
@@ -203,74 +231,102 @@ fn check_nesting(text: &str) -> Result<(), (usize, String)> {
                 format!("indented {indent} columns; more than {MAX_INDENT} is refused"),
             ));
         }
-        let (mut single, mut double, mut prev) = (false, false, ' ');
-        let mut chars = line.chars();
-        while let Some(c) = chars.next() {
-            match c {
-                '\\' if double => {
-                    chars.next();
-                }
-                '"' if !single => double = !double,
-                '\'' if !double => single = !single,
-                '#' if !single && !double && prev.is_whitespace() => break,
-                '[' | '{' if !single && !double => {
-                    depth += 1;
-                    if depth > MAX_NESTING {
-                        return Err((
-                            i + 1,
-                            format!(
-                                "collections nested deeper than {MAX_NESTING} levels are refused"
-                            ),
-                        ));
-                    }
-                }
-                ']' | '}' if !single && !double => depth = depth.saturating_sub(1),
-                _ => {}
-            }
-            prev = c;
-        }
     }
     Ok(())
 }
 
-/// The rules serde cannot state: finite numbers in range, figure keys that match.
-fn validate(s: &Session) -> Result<(), String> {
-    if !(s.omega.is_finite() && s.omega >= 0.0) {
-        return Err(format!("omega = {} must be a finite number >= 0", s.omega));
+fn refusal(path: &Path, r: gate::Refusal) -> SessionError {
+    match r {
+        gate::Refusal::Io(source) => SessionError::Io {
+            path: path.to_owned(),
+            source,
+        },
+        gate::Refusal::Invalid { line, message } => SessionError::Invalid {
+            path: path.to_owned(),
+            line,
+            message,
+        },
     }
-    s.continuation.validate()?;
+}
+
+/// The line of a block-style key, `["params", "R_b"]` for `R_b:` inside `params:` (the
+/// style this program writes), else the line of the top-level key; none if neither is
+/// found (a flow-style or unusual file: the message still names the field).
+fn line_of(text: &str, key: &[&str]) -> Option<usize> {
+    let (mut want, mut parent): (usize, Option<usize>) = (0, None);
+    let mut found_top = None;
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim_start_matches(' ');
+        if key.is_empty() || t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        let indent = line.len() - t.len();
+        if parent.is_some_and(|p| indent <= p) {
+            break;
+        }
+        let is_key = t
+            .strip_prefix(key[want])
+            .is_some_and(|rest| rest.starts_with(':'));
+        if is_key && (parent.is_some() || indent == 0) {
+            if want + 1 == key.len() {
+                return Some(i + 1);
+            }
+            found_top.get_or_insert(i + 1);
+            (want, parent) = (want + 1, Some(indent));
+        }
+    }
+    found_top
+}
+
+type Located = (Vec<&'static str>, String);
+
+/// The rules serde cannot state: figure keys that match, finite branch points, ordered
+/// zoom windows, sweep settings. Each refusal names the key whose line is reported.
+fn validate(s: &Session) -> Result<(), Located> {
+    let at = |key: &[&'static str]| {
+        let key = key.to_vec();
+        move |m: String| (key, m)
+    };
+    s.continuation
+        .validate()
+        .map_err(at(&["continuation", "omega_max"]))?;
     for (&n, fig) in &s.figures {
-        if !(6..=9).contains(&n) {
-            return Err(format!(
-                "figures: key {n} is not a stored figure; figures 6 to 9 are stored (10-12 are zooms of 9)"
-            ));
-        }
-        if fig.figure != n {
-            return Err(format!(
-                "figures: the figure under key {n} says it is figure {}",
-                fig.figure
-            ));
-        }
-        if let Some(bad) = fig
-            .branches
-            .iter()
-            .flat_map(|b| b.points.iter().map(move |p| (b, p)))
-            .find(|(_, p)| !p.omega.is_finite())
-        {
-            return Err(format!(
-                "figures: figure {n}, branch {}: omega = {} is not a finite number",
-                bad.0.label, bad.1.omega
-            ));
-        }
+        validate_figure(n, fig).map_err(at(&["figures"]))?;
     }
     if let Some(sw) = &s.sweep {
-        validate_sweep(sw)?;
+        validate_sweep(sw).map_err(at(&["sweep"]))?;
     }
-    s.view.validate()?;
+    s.view.validate().map_err(at(&["view", "zoom"]))?;
     for n in &s.notes {
-        n.validate()?;
+        n.validate().map_err(at(&["notes"]))?;
     }
     Ok(())
+}
+
+fn validate_figure(n: u32, fig: &Figure) -> Result<(), String> {
+    if !(6..=9).contains(&n) {
+        return Err(format!(
+            "figures: key {n} is not a stored figure; figures 6 to 9 are stored (10-12 are zooms of 9)"
+        ));
+    }
+    if fig.figure != n {
+        return Err(format!(
+            "figures: the figure under key {n} says it is figure {}",
+            fig.figure
+        ));
+    }
+    match fig
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter().map(move |p| (b, p)))
+        .find(|(_, p)| !p.omega.is_finite())
+    {
+        Some(bad) => Err(format!(
+            "figures: figure {n}, branch {}: omega = {} is not a finite number",
+            bad.0.label, bad.1.omega
+        )),
+        None => Ok(()),
+    }
 }
 
 /// A stored sweep must have settings a sweep could run with and finite ω at every step and
@@ -287,28 +343,10 @@ fn validate_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
     }
 }
 
-/// Read a session file.
+/// Read a session file through the input gate ([`gate::read_text`]): a regular file of
+/// at most [`MAX_FILE_BYTES`], then [`parse`].
 pub fn load(path: &Path) -> Result<Session, SessionError> {
-    let io = |source| SessionError::Io {
-        path: path.to_owned(),
-        source,
-    };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > MAX_FILE_BYTES {
-        return Err(SessionError::Invalid {
-            path: path.to_owned(),
-            line: None,
-            message: format!(
-                "the file is {len} bytes; sessions larger than {MAX_FILE_BYTES} bytes are refused"
-            ),
-        });
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
-    let text = String::from_utf8(bytes).map_err(|e| SessionError::Invalid {
-        path: path.to_owned(),
-        line: None,
-        message: format!("the file is not UTF-8 text: {e}"),
-    })?;
+    let text = gate::read_text(path, MAX_FILE_BYTES).map_err(|r| refusal(path, r))?;
     parse(&text, path)
 }
 

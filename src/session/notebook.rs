@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct Settings {
     /// The branches are followed up to this rotary speed ω [rad/s].
+    #[serde(deserialize_with = "super::checked::omega_max")]
     pub omega_max: f64,
 }
 
@@ -20,11 +21,12 @@ impl Default for Settings {
 
 impl Settings {
     pub fn validate(&self) -> Result<(), String> {
-        if self.omega_max.is_finite() && self.omega_max > 0.0 && self.omega_max <= 100.0 {
+        use super::checked::{OMEGA_LIMIT, OMEGA_MAX_MIN};
+        if self.omega_max.is_finite() && (OMEGA_MAX_MIN..=OMEGA_LIMIT).contains(&self.omega_max) {
             Ok(())
         } else {
             Err(format!(
-                "continuation.omega_max = {} must be a finite number in (0, 100]",
+                "continuation.omega_max = {} must be a finite number in [{OMEGA_MAX_MIN}, {OMEGA_LIMIT}]",
                 self.omega_max
             ))
         }
@@ -37,9 +39,12 @@ impl Settings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointRef {
+    #[serde(deserialize_with = "super::checked::figure")]
     pub figure: u32,
     pub branch: String,
+    #[serde(deserialize_with = "super::checked::point_index")]
     pub index: usize,
+    #[serde(deserialize_with = "super::checked::point_omega")]
     pub omega: f64,
 }
 
@@ -106,6 +111,7 @@ impl Projection {
 #[serde(deny_unknown_fields)]
 pub struct ViewState {
     /// The figure shown (6–12, or 5: the sweep).
+    #[serde(deserialize_with = "super::checked::figure")]
     pub figure: u32,
     #[serde(default)]
     pub projection: Projection,

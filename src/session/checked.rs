@@ -1,0 +1,143 @@
+//! Deserialisers that check a value while the YAML parser stands on it, so that a refusal
+//! carries the line of that value (a check after the whole file is read knows no line).
+//! The ranges are those docs/sessions.md states.
+
+use crate::model::shown;
+use serde::Deserializer;
+use serde::de::{Error, Visitor};
+
+/// The rotary speed ω of a session and of a point of a figure lies in [0, 100] rad/s:
+/// the branches are followed up to `continuation.omega_max` ≤ 100.
+pub const OMEGA_LIMIT: f64 = 100.0;
+
+/// The smallest `continuation.omega_max` [rad/s]: a window narrower than this holds no
+/// continuation step.
+pub const OMEGA_MAX_MIN: f64 = 1e-3;
+
+/// A point index beyond any branch the continuation computes (a few thousand points).
+pub const MAX_POINT_INDEX: u64 = 1_000_000;
+
+/// The figures a note, a bookmark or the view can show: 5 (the sweep) and 6–12.
+pub const FIGURES: std::ops::RangeInclusive<u32> = 5..=12;
+
+struct Real {
+    what: &'static str,
+    lo: f64,
+    hi: f64,
+}
+
+impl Visitor<'_> for Real {
+    type Value = f64;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "a number for {}", self.what)
+    }
+    fn visit_f64<E: Error>(self, v: f64) -> Result<f64, E> {
+        if v.is_finite() && (self.lo..=self.hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(E::custom(format!(
+                "{} = {} must be a finite number in [{}, {}]",
+                self.what,
+                shown(v),
+                shown(self.lo),
+                shown(self.hi)
+            )))
+        }
+    }
+    fn visit_i64<E: Error>(self, v: i64) -> Result<f64, E> {
+        self.visit_f64(v as f64)
+    }
+    fn visit_u64<E: Error>(self, v: u64) -> Result<f64, E> {
+        self.visit_f64(v as f64)
+    }
+}
+
+struct Whole {
+    what: &'static str,
+    lo: u64,
+    hi: u64,
+}
+
+impl Whole {
+    fn refuse<E: Error>(&self, v: impl std::fmt::Display) -> E {
+        E::custom(format!(
+            "{} = {v} must be a whole number from {} to {}",
+            self.what, self.lo, self.hi
+        ))
+    }
+}
+
+impl Visitor<'_> for Whole {
+    type Value = u64;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "a whole number for {}", self.what)
+    }
+    fn visit_u64<E: Error>(self, v: u64) -> Result<u64, E> {
+        match (self.lo..=self.hi).contains(&v) {
+            true => Ok(v),
+            false => Err(self.refuse(v)),
+        }
+    }
+    fn visit_i64<E: Error>(self, v: i64) -> Result<u64, E> {
+        self.visit_i128(i128::from(v))
+    }
+    fn visit_i128<E: Error>(self, v: i128) -> Result<u64, E> {
+        match u64::try_from(v) {
+            Ok(u) => self.visit_u64(u),
+            Err(_) => Err(self.refuse(v)),
+        }
+    }
+    fn visit_u128<E: Error>(self, v: u128) -> Result<u64, E> {
+        match u64::try_from(v) {
+            Ok(u) => self.visit_u64(u),
+            Err(_) => Err(self.refuse(v)),
+        }
+    }
+}
+
+/// The session's ω.
+pub fn omega<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Real {
+        what: "omega",
+        lo: 0.0,
+        hi: OMEGA_LIMIT,
+    })
+}
+
+/// `continuation.omega_max`.
+pub fn omega_max<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Real {
+        what: "continuation.omega_max",
+        lo: OMEGA_MAX_MIN,
+        hi: OMEGA_LIMIT,
+    })
+}
+
+/// ω of a point a note, a bookmark or the cursor refers to.
+pub fn point_omega<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Real {
+        what: "the point's omega",
+        lo: -OMEGA_LIMIT,
+        hi: OMEGA_LIMIT,
+    })
+}
+
+/// The index of a point on its branch.
+pub fn point_index<'de, D: Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    let v = d.deserialize_any(Whole {
+        what: "the point's index",
+        lo: 0,
+        hi: MAX_POINT_INDEX,
+    })?;
+    Ok(v as usize)
+}
+
+/// A figure number of a note, a bookmark or the view.
+pub fn figure<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+    let v = d.deserialize_any(Whole {
+        what: "figure",
+        lo: u64::from(*FIGURES.start()),
+        hi: u64::from(*FIGURES.end()),
+    })?;
+    Ok(v as u32)
+}
