@@ -7,7 +7,8 @@ fn main() -> std::process::ExitCode {
     match stickwhirl::cli::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            let message = format!("{e:#}");
+            eprintln!("error: {}", stickwhirl::cli::out::printable(&message));
             std::process::ExitCode::FAILURE
         }
     }

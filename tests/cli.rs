@@ -367,3 +367,152 @@ fn a_short_sweep_writes_steps_jumps_and_a_figure() {
         &text[..100]
     );
 }
+
+#[test]
+fn outputs_and_caps_are_checked_before_the_work() {
+    let csv = tmp("caps.csv");
+    let csv = csv.to_str().unwrap();
+    let refused = |args: &[&str], want: &str| {
+        let start = std::time::Instant::now();
+        let (ok, _, err) = stickwhirl(args);
+        assert!(!ok && err.contains(want), "{args:?}: {err}");
+        // Up front: no computation ran (a hang guard; these take milliseconds).
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(5),
+            "{args:?}"
+        );
+    };
+    refused(
+        &["simulate", "--t-end", "10", "--dt", "1e-12", "--csv", csv],
+        "would write about 1.000e13 CSV rows",
+    );
+    refused(
+        &["simulate", "--csv", "/proc/x.csv"],
+        "--csv /proc/x.csv: cannot be created",
+    );
+    let dir = std::env::temp_dir();
+    refused(
+        &["simulate", "--csv", dir.to_str().unwrap()],
+        "is a folder; give a file name",
+    );
+    refused(
+        &["simulate", "--csv", csv, "--svg", "/no/such/dir/x.svg"],
+        "--svg /no/such/dir/x.svg: the folder /no/such/dir does not exist",
+    );
+    refused(
+        &["diagram", "--figure", "6", "--yaml", "/proc/x.yaml"],
+        "--yaml /proc/x.yaml: cannot be created",
+    );
+    refused(
+        &["simulate", "--initial", "x=0.1,x=0.2", "--csv", csv],
+        "--initial: `x` is given twice",
+    );
+    refused(
+        &["sweep", "--from", "3", "--to", "0.3"],
+        "--from 3 is not below --to 0.3",
+    );
+    refused(
+        &["diagram", "--figure", "6", "--omega-max", "1e308"],
+        "--omega-max = 1e308 is out of range",
+    );
+    refused(
+        &["sweep", "--step", "1e-3"],
+        "the sweep would simulate about 1.350e6 s",
+    );
+    // A run with no --dt stops at the cap of kept rows or steps instead of growing.
+    let (ok, _, err) = stickwhirl(&[
+        "simulate",
+        "--model",
+        "stick-slip",
+        "--t-end",
+        "1e12",
+        "--quiet",
+        "--csv",
+        csv,
+    ]);
+    assert!(
+        !ok && err.contains("passed the cap of 1000000 rows"),
+        "{err}"
+    );
+    assert!(!std::path::Path::new(csv).exists(), "nothing written");
+}
+
+#[test]
+fn a_failed_write_on_stdout_is_an_error_exit() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("skipped: no /dev/full");
+        return;
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+        .args(["diagram", "--figure", "6"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "exit 0 with the output lost");
+    assert!(err.contains("could not be written to stdout"), "{err}");
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+}
+
+/// The shipped session with `from` replaced by `to`, written to a temporary file.
+fn shipped_with(name: &str, from: &str, to: &str) -> std::path::PathBuf {
+    let path = tmp(name);
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
+    )
+    .unwrap()
+    .replace(from, to);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn the_sessions_omega_max_bounds_the_diagram() {
+    let path = shipped_with("omega-max-3.yaml", "omega_max: 6.0", "omega_max: 3");
+    let yaml = tmp("fig6-3.yaml");
+    let (ok, _, err) = stickwhirl(&[
+        "--session",
+        path.to_str().unwrap(),
+        "diagram",
+        "--figure",
+        "6",
+        "--yaml",
+        yaml.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let fig: stickwhirl::diagram::Figure =
+        yaml_serde::from_str(&std::fs::read_to_string(&yaml).unwrap()).unwrap();
+    let top = fig
+        .branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .map(|p| p.omega)
+        .fold(0.0, f64::max);
+    // The continuation stops at the first step past omega_max (ds = 0.05 or less).
+    assert!(top > 2.9 && top < 3.1, "branches reach omega = {top}");
+}
+
+#[test]
+fn control_characters_from_a_session_never_reach_the_output() {
+    let path = shipped_with(
+        "hostile-name.yaml",
+        "name: leine2002",
+        "name: \"\\e]0;pwned\\a\\e[2J\\x9b31m\"",
+    );
+    let p = path.to_str().unwrap();
+    for args in [vec!["--session", p], vec!["--session", p, "analytics"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{args:?}");
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        assert!(stdout.contains("\\u{1b}]0;pwned"), "{args:?}: {stdout}");
+        let bad = stdout
+            .chars()
+            .find(|&c| c.is_control() && c != '\n' && c != '\t');
+        assert_eq!(bad, None, "{args:?}: {stdout:?}");
+    }
+}

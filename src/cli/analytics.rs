@@ -76,9 +76,10 @@ pub fn analytics(session: &Session, a: &AnalyticsArgs) -> anyhow::Result<()> {
             a.omega_step
         );
     }
+    super::check_outputs(&[("--yaml", a.yaml.as_deref())])?;
     let w = whirl_parameters(&session.params);
     let forms = an::closed_forms(&w);
-    let mut out = std::io::stdout();
+    let mut out = super::out::stdout();
     let _ = writeln!(out, "closed forms for session `{}`:", session.name);
     let mut map = serde_yaml_map();
     for f in &forms {
@@ -136,7 +137,7 @@ pub fn analytics(session: &Session, a: &AnalyticsArgs) -> anyhow::Result<()> {
         };
         let text = yaml_serde::to_string(&doc).context("serialising the closed forms")?;
         write_atomically(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+            .with_context(|| format!("--yaml: cannot write {}", path.display()))?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     Ok(())
@@ -162,8 +163,9 @@ impl<T: Serialize> Serialize for Ordered<T> {
 
 /// `stickwhirl check`.
 pub fn check_command(session: &Session, a: &CheckArgs) -> anyhow::Result<()> {
+    super::check_outputs(&[("--yaml", a.yaml.as_deref())])?;
     let rows = check(&session.params).context("the cross-validation could not run")?;
-    let mut out = std::io::stdout();
+    let mut out = super::out::stdout();
     let _ = writeln!(
         out,
         "{:<15} {:>18} {:>18} {:>10} {:>6}  {:<6} assumption / method",
@@ -190,7 +192,7 @@ pub fn check_command(session: &Session, a: &CheckArgs) -> anyhow::Result<()> {
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&rows).context("serialising the check table")?;
         write_atomically(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+            .with_context(|| format!("--yaml: cannot write {}", path.display()))?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     let failed: Vec<&str> = rows

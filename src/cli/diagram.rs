@@ -21,9 +21,10 @@ pub struct DiagramArgs {
     /// Which figure of the paper.
     #[arg(long, value_name = "N")]
     pub figure: u32,
-    /// Upper end of the ω window [rad/s].
-    #[arg(long, default_value_t = 6.0)]
-    pub omega_max: f64,
+    /// Upper end of the ω window [rad/s], at most 100 (default: the session's
+    /// `continuation.omega_max`).
+    #[arg(long, value_name = "W")]
+    pub omega_max: Option<f64>,
     /// YAML file of the branches and bifurcations.
     #[arg(long, value_name = "FILE")]
     pub yaml: Option<PathBuf>,
@@ -34,10 +35,12 @@ pub struct DiagramArgs {
 
 /// Compute the figure a user asked for.
 pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
-    if !(a.omega_max.is_finite() && a.omega_max > 0.0) {
+    let omega_max = a.omega_max.unwrap_or(session.continuation.omega_max);
+    let limit = crate::session::OMEGA_LIMIT;
+    if !(omega_max.is_finite() && omega_max > 0.0 && omega_max <= limit) {
         bail!(
-            "--omega-max = {} is out of range: it must be a finite number > 0",
-            a.omega_max
+            "--omega-max = {} is out of range: it must be a finite number in (0, {limit}]",
+            crate::model::shown(omega_max)
         );
     }
     if !(6..=12).contains(&a.figure) {
@@ -49,24 +52,25 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
     Ok(compute_figure(
         a.figure,
         &session.params,
-        a.omega_max,
+        omega_max,
         &Control::new(),
     )?)
 }
 
 /// `stickwhirl diagram`.
 pub fn diagram(session: &Session, a: &DiagramArgs) -> anyhow::Result<()> {
+    super::check_outputs(&[("--yaml", a.yaml.as_deref()), ("--svg", a.svg.as_deref())])?;
     let fig = compute(session, a)?;
-    let mut out = std::io::stdout();
+    let mut out = super::out::stdout();
     let _ = print(&fig, &mut out);
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&fig).context("serialising the figure")?;
         crate::session::write_atomically(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+            .with_context(|| format!("--yaml: cannot write {}", path.display()))?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
-        figure_svg(&fig, path)?;
+        figure_svg(&fig, path).context("--svg")?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     Ok(())

@@ -5,6 +5,7 @@
 
 mod analytics;
 mod diagram;
+pub mod out;
 mod simulate;
 mod sweep;
 
@@ -62,10 +63,58 @@ pub fn session(path: Option<&Path>) -> anyhow::Result<Session> {
     }
 }
 
+/// Check the output files of a command before any work, so that a bad path (a folder,
+/// a missing folder, `/proc/x.csv`, a read-only place) is reported at once and by its
+/// flag, not after the whole computation.
+pub(crate) fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> anyhow::Result<()> {
+    for (flag, path) in outputs {
+        if let Some(path) = path {
+            check_output(flag, path)?;
+        }
+    }
+    Ok(())
+}
+
+fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
+    let shown = path.display();
+    if path.is_dir() {
+        anyhow::bail!("{flag} {shown}: is a folder; give a file name");
+    }
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "{flag} {shown}: the folder {} does not exist",
+            dir.display()
+        );
+    }
+    if path.exists() {
+        // Opened for appending: nothing of the file changes until the real write.
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .with_context(|| format!("{flag} {shown}: cannot be written"))?;
+        return Ok(());
+    }
+    // A probe file beside the target, removed at once.
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+    let probe = dir.join(format!(
+        ".{}.probe-{}",
+        name.unwrap_or_default(),
+        std::process::id()
+    ));
+    std::fs::File::create(&probe).with_context(|| format!("{flag} {shown}: cannot be created"))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 /// Entry point of the binary.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     let Some(command) = cli.command else {
-        return notebook(cli.session);
+        notebook(cli.session)?;
+        return out::finish();
     };
     let session = session(cli.session.as_deref())?;
     match command {
@@ -74,7 +123,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analytics(args) => analytics(&session, &args),
         Command::Check(args) => check_command(&session, &args),
         Command::Sweep(args) => sweep_command(&session, &args),
-    }
+    }?;
+    out::finish()
 }
 
 /// No command: the notebook in a terminal; in a pipe or CI (no terminal on stdin and
@@ -90,7 +140,7 @@ fn notebook(path: Option<PathBuf>) -> anyhow::Result<()> {
         return crate::tui::run(path);
     }
     let session = &session(path.as_deref())?;
-    let mut out = std::io::stdout();
+    let mut out = out::stdout();
     let figures: Vec<String> = session.figures.keys().map(|k| k.to_string()).collect();
     let _ = writeln!(
         out,

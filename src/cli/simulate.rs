@@ -2,11 +2,11 @@
 //! SVG figure.
 
 use crate::dynamics::{
-    Event, Filippov, IntegrationError, Options, Outcome, Policy, Record, Recorder, integrate,
+    Event, Filippov, IntegrationError, Limit, Options, Outcome, Policy, Record, Recorder, integrate,
 };
 use crate::model::{
     Coordinates, Form, FullPolar, FullStationary, ModelKind, Params, StickSlip, WhirlPolar,
-    WhirlStationary,
+    WhirlStationary, shown,
 };
 use crate::plot::{SimulationTrace, simulation_svg};
 use crate::session::Session;
@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 /// Print a line on stdout, ignoring a closed pipe (`stickwhirl … | head`).
 macro_rules! say {
     ($($arg:tt)*) => {{
-        let _ = writeln!(std::io::stdout(), $($arg)*);
+        let _ = writeln!(super::out::stdout(), $($arg)*);
     }};
 }
 
@@ -106,7 +106,17 @@ pub struct SimulateArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Run even when the run would pass the caps (1 000 000 CSV rows, 10 000 000 steps).
+    #[arg(long)]
+    pub force: bool,
 }
+
+/// The caps of a run without `--force`: rows kept (samples and events; a CSV row is about
+/// 20 bytes a column) and integrator steps (time: about a million steps a minute).
+pub const LIMIT: Limit = Limit {
+    rows: 1_000_000,
+    steps: 10_000_000,
+};
 
 /// What a run needs besides the form: settings resolved from the arguments.
 struct RunSpec<'a> {
@@ -122,6 +132,7 @@ struct RunSpec<'a> {
     events: Option<&'a Path>,
     svg: Option<&'a Path>,
     progress: bool,
+    limit: Option<Limit>,
 }
 
 /// `stickwhirl simulate`.
@@ -150,6 +161,24 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
         }
         None => Record::Steps,
     };
+    if let Some(dt) = a.dt {
+        let rows = a.t_end / dt + 1.0;
+        if rows > LIMIT.rows as f64 && !a.force {
+            bail!(
+                "--t-end {} with --dt {} would write about {rows:.3e} CSV rows (about {:.1e} bytes), \
+                 more than the cap of {} rows; give a larger --dt or a shorter --t-end, or --force",
+                shown(a.t_end),
+                shown(dt),
+                rows * 20.0 * 9.0,
+                LIMIT.rows
+            );
+        }
+    }
+    super::check_outputs(&[
+        ("--csv", Some(&a.csv)),
+        ("--events", a.events.as_deref()),
+        ("--svg", a.svg.as_deref()),
+    ])?;
     let spec = RunSpec {
         model: match a.model {
             ModelArg::Full => ModelKind::Full,
@@ -174,6 +203,7 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
         events: a.events.as_deref(),
         svg: a.svg.as_deref(),
         progress: !a.quiet,
+        limit: (!a.force).then_some(LIMIT),
     };
     dispatch(&session.params, &spec)
 }
@@ -185,7 +215,10 @@ pub(super) fn check_number(
     rule: &str,
 ) -> anyhow::Result<()> {
     if !v.is_finite() || !ok(v) {
-        bail!("{flag} = {v} is out of range: it must be a finite number {rule}");
+        bail!(
+            "{flag} = {} is out of range: it must be a finite number {rule}",
+            crate::model::shown(v)
+        );
     }
     Ok(())
 }
@@ -237,6 +270,7 @@ pub fn parse_initial<const N: usize>(
         Ok(v)
     };
     if parts.iter().all(|p| p.contains('=')) {
+        let mut given = [false; N];
         for part in parts {
             let (name, value) = part.split_once('=').expect("checked");
             let Some(i) = names.iter().position(|n| *n == name.trim()) else {
@@ -246,6 +280,9 @@ pub fn parse_initial<const N: usize>(
                     names.join(", ")
                 );
             };
+            if std::mem::replace(&mut given[i], true) {
+                bail!("--initial: `{}` is given twice", names[i]);
+            }
             z[i] = number(value.trim())?;
         }
     } else if parts.len() == N {
@@ -281,23 +318,36 @@ fn run_form<F: Form<N>, const N: usize>(
     );
     let mut rec =
         Recorder::new(s.record).with_progress(|t| bar.set_position((t / s.t_end * 1000.0) as u64));
+    if let Some(limit) = s.limit {
+        rec = rec.with_limit(limit);
+    }
     let result = integrate(&sys, 0.0, z0, s.t_end, &s.options, &mut rec);
     bar.finish_and_clear();
+    if let (Err(IntegrationError::Cancelled { t }), true) = (&result, rec.over_limit()) {
+        bail!(
+            "the simulation stopped at t = {t:.6} s of --t-end {} s: it passed the cap of {} rows \
+             or {} steps; give --dt, a shorter --t-end, or --force",
+            shown(s.t_end),
+            LIMIT.rows,
+            LIMIT.steps
+        );
+    }
     let out = result.map_err(|e| explain(e, s))?;
     let summary = Summary::new::<F, N>(s, &z0, &out, &rec.events);
-    let _ = summary.print(&mut std::io::stdout());
+    let _ = summary.print(&mut super::out::stdout());
     let mut wrote = Vec::new();
     if let Some(path) = s.csv {
-        write_csv(&sys, &rec.samples, path)?;
+        write_csv(&sys, &rec.samples, path).context("--csv")?;
         wrote.push(format!("{} ({} rows)", path.display(), rec.samples.len()));
     }
     if let Some(path) = s.events {
         let text = yaml_serde::to_string(&summary).context("serialising the event log")?;
-        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        std::fs::write(path, text)
+            .with_context(|| format!("--events: cannot write {}", path.display()))?;
         wrote.push(path.display().to_string());
     }
     if let Some(path) = s.svg {
-        simulation_svg(&trace(&sys, &rec.samples, s), path)?;
+        simulation_svg(&trace(&sys, &rec.samples, s), path).context("--svg")?;
         wrote.push(path.display().to_string());
     }
     if !wrote.is_empty() {

@@ -10,7 +10,7 @@ use crate::model::{Form, FullStationary};
 use crate::plot::sweep_svg;
 use crate::session::Session;
 use crate::sweep::{Direction, Sweep, SweepSettings, sweep};
-use anyhow::Context;
+use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
@@ -79,7 +79,15 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Run even when the sweep would simulate more than 1 000 000 s in all (about a
+    /// minute and a half of work).
+    #[arg(long)]
+    pub force: bool,
 }
+
+/// The most simulated time a sweep runs without `--force` [s]: steps × (transient +
+/// dwell); the default sweep simulates 27 500 s.
+pub const MAX_SIMULATED_SECONDS: f64 = 1e6;
 
 impl SweepArgs {
     /// The settings, every number checked with its flag named.
@@ -97,6 +105,21 @@ impl SweepArgs {
             "in [1e-15, 1)",
         )?;
         check_number("--atol", self.atol, |v| v > 0.0, "> 0")?;
+        let limit = crate::session::OMEGA_LIMIT;
+        if self.to > limit {
+            bail!(
+                "--to = {} is out of range: it must be at most {limit}",
+                crate::model::shown(self.to)
+            );
+        }
+        if self.from >= self.to {
+            bail!(
+                "--from {} is not below --to {}: give the range low to high; --direction \
+                 chooses which way it is swept",
+                self.from,
+                self.to
+            );
+        }
         let initial = match &self.initial {
             Some(text) => Some(parse_initial(text, &FullStationary::NAMES, [0.0; 6])?.into()),
             None => None,
@@ -121,6 +144,16 @@ impl SweepArgs {
             },
         };
         s.validate()?;
+        let simulated = crate::sweep::step_count(&s) as f64 * (s.transient + s.dwell);
+        if simulated > MAX_SIMULATED_SECONDS && !self.force {
+            bail!(
+                "the sweep would simulate about {simulated:.3e} s ({} steps of {} s), more than \
+                 the cap of {MAX_SIMULATED_SECONDS:e} s; give a larger --step or a shorter \
+                 --dwell/--transient, or --force",
+                crate::sweep::step_count(&s),
+                s.transient + s.dwell
+            );
+        }
         Ok(s)
     }
 }
@@ -134,6 +167,7 @@ pub fn diagram_omega_max(s: &SweepSettings) -> f64 {
 /// `stickwhirl sweep`.
 pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
     let settings = a.settings()?;
+    super::check_outputs(&[("--yaml", a.yaml.as_deref()), ("--svg", a.svg.as_deref())])?;
     let total = crate::sweep::step_count(&settings) as u64;
     let bar = progress_bar(
         !a.quiet,
@@ -166,16 +200,16 @@ pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
     if let Some(f) = &figure {
         result.match_to(&[f]);
     }
-    let mut out = std::io::stdout();
+    let mut out = super::out::stdout();
     let _ = print(&result, &mut out);
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&result).context("serialising the sweep")?;
         crate::session::write_atomically(path, text.as_bytes())
-            .with_context(|| format!("writing {}", path.display()))?;
+            .with_context(|| format!("--yaml: cannot write {}", path.display()))?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
-        sweep_svg(&result, figure.as_ref(), path)?;
+        sweep_svg(&result, figure.as_ref(), path).context("--svg")?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     Ok(())

@@ -21,4 +21,4 @@ pub use integrate::{
     Event, IntegrationError, NoObserver, Observer, Options, Outcome, Stats, StepView, integrate,
 };
 pub use mode::{Boundary, ContactId, EventKind, Friction, Mode, Wall};
-pub use record::{Record, Recorder};
+pub use record::{Limit, Record, Recorder};

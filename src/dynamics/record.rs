@@ -28,6 +28,16 @@ pub struct Recorder<'a, const N: usize> {
     t_first: f64,
     progress: Option<Box<dyn FnMut(f64) + 'a>>,
     cancel: Option<Arc<AtomicBool>>,
+    limit: Option<Limit>,
+    steps: u64,
+}
+
+/// The most a run may keep: samples plus events, and integrator steps. A run that would
+/// pass either stops as cancelled, and [`Recorder::over_limit`] says why.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limit {
+    pub rows: usize,
+    pub steps: u64,
 }
 
 impl<'a, const N: usize> Recorder<'a, N> {
@@ -41,7 +51,23 @@ impl<'a, const N: usize> Recorder<'a, N> {
             t_first: 0.0,
             progress: None,
             cancel: None,
+            limit: None,
+            steps: 0,
         }
+    }
+
+    /// Stop the run once it keeps more than `limit.rows` samples and events or takes
+    /// more than `limit.steps` steps (memory and time stay bounded whatever t_end is).
+    pub fn with_limit(mut self, limit: Limit) -> Self {
+        self.limit = Some(limit);
+        self
+    }
+
+    /// Whether the run passed its [`Limit`].
+    pub fn over_limit(&self) -> bool {
+        self.limit.is_some_and(|l| {
+            self.samples.len() + self.events.len() > l.rows || self.steps > l.steps
+        })
     }
 
     /// Call `f(t)` after every step.
@@ -59,6 +85,7 @@ impl<'a, const N: usize> Recorder<'a, N> {
 
 impl<const N: usize> Observer<N> for Recorder<'_, N> {
     fn on_step(&mut self, step: &StepView<'_, N>) {
+        self.steps += 1;
         if !self.started {
             self.started = true;
             self.t_first = step.t0;
@@ -71,7 +98,8 @@ impl<const N: usize> Observer<N> for Recorder<'_, N> {
             Record::Steps => self.samples.push((step.t1, *step.z1)),
             Record::Every(dt) => loop {
                 let t = self.t_first + self.next_index as f64 * dt;
-                if t > step.t1 {
+                // A tiny dt puts any number of samples into one step: stop at the limit.
+                if t > step.t1 || self.over_limit() {
                     break;
                 }
                 self.samples.push((t, step.at(t)));
@@ -88,8 +116,10 @@ impl<const N: usize> Observer<N> for Recorder<'_, N> {
     }
 
     fn cancelled(&self) -> bool {
-        self.cancel
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
+        self.over_limit()
+            || self
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(Ordering::Relaxed))
     }
 }

@@ -15,6 +15,7 @@ mod checked;
 pub mod gate;
 mod notebook;
 
+pub use checked::OMEGA_LIMIT;
 pub use notebook::{Bookmark, Note, PointRef, Projection, Settings, ViewState, now_utc};
 
 use crate::diagram::Figure;
