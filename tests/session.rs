@@ -403,3 +403,24 @@ fn every_field_is_checked_where_it_stands() {
     let e = refused(&view);
     assert!(e.contains("view.zoom") && e.contains("line 28"), "{e}");
 }
+
+#[test]
+fn a_save_onto_a_device_writes_into_it_and_never_replaces_it() {
+    use std::os::unix::fs::FileTypeExt;
+    session::write_atomically(Path::new("/dev/null"), b"x").unwrap();
+    let kind = std::fs::metadata("/dev/null").unwrap().file_type();
+    assert!(kind.is_char_device(), "/dev/null is still the device");
+    if std::fs::metadata("/dev/full").is_ok() {
+        let e = session::write_atomically(Path::new("/dev/full"), b"x").unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::StorageFull, "{e}");
+        let kind = std::fs::metadata("/dev/full").unwrap().file_type();
+        assert!(kind.is_char_device(), "/dev/full is still the device");
+    }
+    // An error names what failed once, and a failed save is a write error.
+    let dir = tempfile::tempdir().unwrap();
+    let e = session::save(&Session::leine2002(), &dir.path().join("no/s.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("cannot write session file"), "{e}");
+    assert_eq!(e.matches("os error").count(), 1, "{e}");
+}

@@ -932,3 +932,42 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn esc_applies_a_typed_value_and_keeps_a_bad_one_with_its_error() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "p");
+    dispatch(&mut a, &mut w, code(KeyCode::Down));
+    for _ in 0..3 {
+        dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    }
+    // A bad value: Esc does not drop it silently, the editor stays with the reason.
+    press(&mut a, &mut w, "-1");
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let Mode::Params(e) = &a.mode else {
+        panic!("the editor stays open")
+    };
+    assert_eq!(e.error.as_deref(), Some("parameter `c` = -1 must be >= 0"));
+    dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    dispatch(&mut a, &mut w, code(KeyCode::Backspace));
+    // A good value typed and not accepted with Enter: Esc applies it.
+    press(&mut a, &mut w, "0.4");
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    assert_eq!(a.mode, Mode::Normal);
+    assert_eq!(a.session.params.c, 0.4);
+}
+
+#[test]
+fn a_failed_save_says_it_could_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("no-such-folder").join("s.yaml");
+    let (mut a, mut w) = (
+        App::with_session(session(), Some(path), PLAIN),
+        Worker::new(),
+    );
+    press(&mut a, &mut w, "s");
+    let shown = &a.status.1;
+    assert!(shown.contains("cannot write session file"), "{shown}");
+    assert!(!shown.contains("cannot read"), "{shown}");
+    assert_eq!(shown.matches("os error").count(), 1, "{shown}");
+}

@@ -135,10 +135,17 @@ impl Session {
 /// Why a session file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
-    #[error("cannot read session file {path}: {source}")]
+    // The OS error is part of the message and deliberately not a `source`: a chain would
+    // print it twice ("…: No such file (os error 2): No such file (os error 2)").
+    #[error("cannot read session file {path}: {error}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
+    },
+    #[error("cannot write session file {path}: {error}")]
+    Write {
+        path: PathBuf,
+        error: std::io::Error,
     },
     #[error("{path}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     Invalid {
@@ -199,9 +206,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
 /// [`SessionError::Invalid`]).
 fn bare(e: &yaml_serde::Error) -> String {
     let s = e.to_string();
-    match s.rfind(" at line ") {
-        Some(i) if e.location().is_some() => s[..i].to_string(),
-        _ => s,
+    let suffix = e
+        .location()
+        .map(|l| format!(" at line {} column {}", l.line(), l.column()));
+    match suffix.and_then(|x| s.strip_suffix(&x).map(str::to_string)) {
+        Some(stripped) => stripped,
+        None => s,
     }
 }
 
@@ -238,9 +248,9 @@ fn check_indent(text: &str) -> Result<(), (usize, String)> {
 
 fn refusal(path: &Path, r: gate::Refusal) -> SessionError {
     match r {
-        gate::Refusal::Io(source) => SessionError::Io {
+        gate::Refusal::Io(error) => SessionError::Io {
             path: path.to_owned(),
-            source,
+            error,
         },
         gate::Refusal::Invalid { line, message } => SessionError::Invalid {
             path: path.to_owned(),
@@ -354,16 +364,30 @@ pub fn load(path: &Path) -> Result<Session, SessionError> {
 /// Write the session to `path` atomically.
 pub fn save(session: &Session, path: &Path) -> Result<(), SessionError> {
     let text = session.to_yaml()?;
-    write_atomically(path, text.as_bytes()).map_err(|source| SessionError::Io {
+    write_atomically(path, text.as_bytes()).map_err(|error| SessionError::Write {
         path: path.to_owned(),
-        source,
+        error,
     })
 }
 
 /// Write a file atomically: a temporary sibling is written and synced, then renamed over
-/// the target, so a reader (or a crash) never sees half a file.
+/// the target, so a reader (or a crash) never sees half a file. A target that exists and
+/// is not a regular file (`/dev/stdout`, `/dev/full`, a FIFO) is written in place: a
+/// rename would replace the device node itself with a file.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        if meta.is_dir() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "is a folder",
+            ));
+        }
+        let mut f = std::fs::OpenOptions::new().write(true).open(path)?;
+        return f.write_all(bytes).and_then(|()| f.flush());
+    }
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -372,12 +396,18 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "file".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(bytes)?;
-    f.sync_all()?;
-    drop(f);
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
+    let tmp = dir.join(format!(".{name}{TMP_MARK}{}", std::process::id()));
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        f.write_all(bytes)?;
+        f.sync_all()
+    });
+    // A failed write (a full disk) or rename leaves no temporary file behind.
+    written
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp);
+        })
 }
+
+/// The temporary sibling of a save: `.NAME.tmp-PID`.
+const TMP_MARK: &str = ".tmp-";

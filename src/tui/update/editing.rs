@@ -108,6 +108,16 @@ pub(super) fn params_key(app: &mut App, mut e: ParamEditor, k: KeyEvent) -> Vec<
     };
     match k.code {
         KeyCode::Esc => {
+            // A value typed but not yet accepted with Enter is applied too, as the title
+            // says ("Esc apply & close"); an invalid one keeps the editor open with its
+            // error rather than being dropped without a word.
+            if e.input.trim() != e.value_text(e.selected).trim()
+                && let Err(err) = accept(&mut e, &fields)
+            {
+                e.error = Some(err);
+                app.mode = Mode::Params(e);
+                return vec![];
+            }
             app.mode = Mode::Normal;
             return apply_params(app, e);
         }
