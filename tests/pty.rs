@@ -180,6 +180,57 @@ fn a_session_in_the_notebook_end_to_end() {
     assert!(t.wait_exit());
 }
 
+/// The local modes of the pseudo-terminal, as the program left them.
+fn local_modes(t: &Tui) -> libc::tcflag_t {
+    let fd = t.master.as_raw_fd().expect("a unix pty");
+    let mut modes: libc::termios = unsafe { std::mem::zeroed() };
+    // SAFETY: tcgetattr fills the termios of an open terminal descriptor.
+    assert_eq!(unsafe { libc::tcgetattr(fd, &mut modes) }, 0);
+    modes.c_lflag
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_keeps_the_unsaved_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let session = dir.path().join("paper.yaml");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
+        &session,
+    )
+    .unwrap();
+    let before = std::fs::read_to_string(&session).unwrap();
+    let mut t = Tui::start(dir.path(), &session);
+    t.wait_for("Fig. 6 computed");
+    let raw = local_modes(&t);
+    assert_eq!(
+        raw & (libc::ICANON | libc::ECHO),
+        0,
+        "the notebook runs raw"
+    );
+    t.keys("a");
+    t.wait_for("note (Enter adds");
+    t.keys("kept through a kill\r");
+    t.wait_for("[modified]");
+    // At once, before the two-second autosave could have run.
+    let pid = t.child.process_id().unwrap() as libc::pid_t;
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+    assert!(!t.wait_exit(), "a signal is an error exit");
+    let modes = local_modes(&t);
+    assert_eq!(
+        modes & (libc::ICANON | libc::ECHO | libc::ISIG),
+        libc::ICANON | libc::ECHO | libc::ISIG,
+        "canonical mode, echo and signals are back"
+    );
+    let auto = stickwhirl::session::autosave::path_for(&session);
+    let kept = std::fs::read_to_string(&auto).expect("an autosave");
+    assert!(kept.contains("kept through a kill"), "{kept}");
+    assert_eq!(
+        std::fs::read_to_string(&session).unwrap(),
+        before,
+        "the file is unchanged"
+    );
+}
+
 mod session {
     pub fn autosave_exists(p: &std::path::Path) -> bool {
         stickwhirl::session::autosave::path_for(p).exists()

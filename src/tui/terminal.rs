@@ -9,6 +9,7 @@ use super::action::Msg;
 use super::app::App;
 use super::effects::{autosave_if_due, dispatch, perform};
 use super::worker::Worker;
+use anyhow::Context;
 use ratatui::crossterm::event::{self, Event};
 use std::time::{Duration, Instant};
 
@@ -17,19 +18,64 @@ const AUTOSAVE_AFTER: Duration = Duration::from_secs(2);
 
 /// Run the notebook until the user quits.
 pub fn run(mut app: App, first: Vec<super::action::Effect>) -> anyhow::Result<()> {
+    let signals = Signals::register()?;
     let mut terminal = ratatui::try_init()?;
     main_thread_panics_restore();
-    let result = event_loop(&mut terminal, &mut app, first);
+    let result = event_loop(&mut terminal, &mut app, first, &signals);
     ratatui::restore();
-    // The terminal went away (a dropped SSH connection ends reads with an error): the
-    // unsaved work goes to the autosave before the error is reported.
+    // The terminal went away (a dropped SSH connection ends reads with an error) or a
+    // signal asked the notebook to stop: the unsaved work goes to the autosave before the
+    // error is reported.
     if result.is_err()
         && app.dirty
         && let Some(path) = &app.path
     {
-        let _ = crate::session::autosave::write(&app.session_to_save(), path);
+        return match crate::session::autosave::write(&app.session_to_save(), path) {
+            Ok(auto) => {
+                result.with_context(|| format!("the unsaved work is kept in {}", auto.display()))
+            }
+            Err(e) => result.with_context(|| format!("the unsaved work could not be kept: {e}")),
+        };
     }
     result
+}
+
+/// SIGTERM, SIGHUP (the terminal or SSH connection closed) and SIGINT (`kill -INT`; Ctrl-C
+/// is a key in raw mode): each sets a flag the event loop reads every 100 ms, and the
+/// notebook then leaves as on an error — terminal restored, unsaved work autosaved. A
+/// second signal while the first is pending ends the process at once (exit status 1), so
+/// a stuck notebook can still be stopped.
+struct Signals {
+    received: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+}
+
+impl Signals {
+    const HANDLED: [(i32, &'static str); 3] = [
+        (signal_hook::consts::SIGTERM, "SIGTERM"),
+        (signal_hook::consts::SIGHUP, "SIGHUP"),
+        (signal_hook::consts::SIGINT, "SIGINT"),
+    ];
+
+    fn register() -> anyhow::Result<Signals> {
+        use std::sync::atomic::{AtomicBool, AtomicUsize};
+        let received = std::sync::Arc::new(AtomicUsize::new(0));
+        let pending = std::sync::Arc::new(AtomicBool::new(false));
+        for (sig, _) in Self::HANDLED {
+            signal_hook::flag::register_conditional_shutdown(sig, 1, pending.clone())?;
+            signal_hook::flag::register(sig, pending.clone())?;
+            signal_hook::flag::register_usize(sig, received.clone(), sig as usize)?;
+        }
+        Ok(Signals { received })
+    }
+
+    /// The signal received, if any.
+    fn pending(&self) -> Option<&'static str> {
+        let sig = self.received.load(std::sync::atomic::Ordering::Relaxed);
+        Self::HANDLED
+            .iter()
+            .find(|(s, _)| *s as usize == sig)
+            .map(|(_, name)| *name)
+    }
 }
 
 /// `ratatui::try_init` installs a panic hook that restores the terminal — on a panic of
@@ -50,6 +96,7 @@ fn event_loop(
     terminal: &mut ratatui::DefaultTerminal,
     app: &mut App,
     first: Vec<super::action::Effect>,
+    signals: &Signals,
 ) -> anyhow::Result<()> {
     let mut worker = Worker::new();
     let mut autosaved = 0u64;
@@ -62,6 +109,10 @@ fn event_loop(
         }
     }
     loop {
+        if let Some(name) = signals.pending() {
+            worker.cancel();
+            anyhow::bail!("the notebook was stopped by {name}");
+        }
         terminal.draw(|f| super::view::draw(f, app))?;
         if app.quit {
             worker.cancel();
