@@ -118,8 +118,8 @@ impl Tui {
     }
 }
 
-#[test]
-fn a_session_in_the_notebook_end_to_end() {
+/// A temporary folder with a copy of the default session, `paper.yaml`.
+fn copy_of_the_default_session() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let session = dir.path().join("paper.yaml");
     std::fs::copy(
@@ -127,6 +127,12 @@ fn a_session_in_the_notebook_end_to_end() {
         &session,
     )
     .unwrap();
+    (dir, session)
+}
+
+#[test]
+fn a_session_in_the_notebook_end_to_end() {
+    let (dir, session) = copy_of_the_default_session();
 
     let mut t = Tui::start(dir.path(), &session);
     // Fig. 6 is not stored in the shipped session: computed in the background.
@@ -191,13 +197,7 @@ fn local_modes(t: &Tui) -> libc::tcflag_t {
 
 #[test]
 fn sigterm_restores_the_terminal_and_keeps_the_unsaved_note() {
-    let dir = tempfile::tempdir().unwrap();
-    let session = dir.path().join("paper.yaml");
-    std::fs::copy(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
-        &session,
-    )
-    .unwrap();
+    let (dir, session) = copy_of_the_default_session();
     let before = std::fs::read_to_string(&session).unwrap();
     let mut t = Tui::start(dir.path(), &session);
     t.wait_for("Fig. 6 computed");

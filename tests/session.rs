@@ -424,3 +424,31 @@ fn a_save_onto_a_device_writes_into_it_and_never_replaces_it() {
     assert!(e.starts_with("cannot write session file"), "{e}");
     assert_eq!(e.matches("os error").count(), 1, "{e}");
 }
+
+#[test]
+fn an_open_removes_the_temporaries_of_dead_saves_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.yaml");
+    session::save(&Session::leine2002(), &path).unwrap();
+    let mut done = std::process::Command::new("true").spawn().unwrap();
+    let dead = done.id();
+    done.wait().unwrap();
+    let live = std::process::id();
+    let names = [
+        format!(".s.yaml.tmp-{dead}"),
+        format!(".s.yaml.tmp-{live}"),
+        format!("notes.tmp-{dead}"),
+        format!(".s.yaml.tmp-{dead}x"),
+    ];
+    for n in &names {
+        std::fs::write(dir.path().join(n), "partial").unwrap();
+    }
+    session::load(&path).unwrap();
+    let left = |n: &String| dir.path().join(n).exists();
+    assert!(!left(&names[0]), "a dead save's temporary is removed");
+    assert!(left(&names[1]), "a running process may be saving: kept");
+    assert!(
+        left(&names[2]) && left(&names[3]),
+        "other names are not touched"
+    );
+}

@@ -358,7 +358,54 @@ fn validate_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
 /// at most [`MAX_FILE_BYTES`], then [`parse`].
 pub fn load(path: &Path) -> Result<Session, SessionError> {
     let text = gate::read_text(path, MAX_FILE_BYTES).map_err(|r| refusal(path, r))?;
+    if let Some(dir) = path.parent() {
+        remove_stale_temporaries(if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        });
+    }
     parse(&text, path)
+}
+
+/// Remove the temporary files (`.NAME.tmp-PID`) that saves killed between write and
+/// rename left in `dir`: only regular files of processes that no longer run (a live pid
+/// may be saving right now). Returns what was removed.
+pub fn remove_stale_temporaries(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut removed = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = temporary_pid(&name) else {
+            continue;
+        };
+        let regular = entry.file_type().is_ok_and(|t| t.is_file());
+        if regular && !process_runs(pid) && std::fs::remove_file(entry.path()).is_ok() {
+            removed.push(entry.path());
+        }
+    }
+    removed
+}
+
+/// The pid in a temporary file's name `.NAME.tmp-PID`.
+fn temporary_pid(name: &str) -> Option<i32> {
+    let (head, pid) = name.rsplit_once(TMP_MARK)?;
+    let digits = !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit());
+    (name.starts_with('.') && head.len() > 1 && digits)
+        .then(|| pid.parse().ok())
+        .flatten()
+}
+
+/// Whether process `pid` runs on this machine (signal 0 checks without sending).
+pub fn process_runs(pid: i32) -> bool {
+    if pid <= 0 {
+        return false;
+    }
+    // SAFETY: kill with signal 0 only checks that the process exists.
+    let r = unsafe { libc::kill(pid, 0) };
+    r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
 }
 
 /// Write the session to `path` atomically.
