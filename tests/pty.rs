@@ -236,3 +236,69 @@ mod session {
         stickwhirl::session::autosave::path_for(p).exists()
     }
 }
+
+#[test]
+fn two_notebooks_on_one_file_never_lose_a_note() {
+    let (dir, session) = copy_of_the_default_session();
+    let mut a = Tui::start(dir.path(), &session);
+    a.wait_for("Fig. 6 computed");
+    let lock = stickwhirl::session::lock::path_for(&session);
+    assert!(lock.exists(), "the first notebook holds the lock");
+    let mut b = Tui::start(dir.path(), &session);
+    b.wait_for("open in another notebook");
+    b.wait_for("read-only");
+    b.keys(" ");
+    // Each adds a note; A saves, then B tries to.
+    a.keys("a");
+    a.wait_for("note (Enter adds");
+    a.keys("from A\r");
+    a.wait_for("[modified]");
+    a.keys("s");
+    a.wait_for("saved");
+    b.keys("a");
+    b.wait_for("note (Enter adds");
+    b.keys("from B\r");
+    b.wait_for("[modified]");
+    b.keys("s");
+    b.wait_for("has this file open; w saves a copy");
+    b.keys("q");
+    b.wait_for("quit without saving (they stay in the autosave)");
+    b.keys("y");
+    assert!(b.wait_exit());
+    a.keys("q");
+    assert!(a.wait_exit());
+    let text = std::fs::read_to_string(&session).unwrap();
+    assert!(
+        text.contains("from A") && !text.contains("from B"),
+        "{text}"
+    );
+    // B's note is in B's own autosave; A's is not overwritten by it.
+    let b_auto = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.to_string_lossy().contains(".autosave-"))
+        .expect("the read-only notebook's own autosave");
+    assert!(std::fs::read_to_string(&b_auto).unwrap().contains("from B"));
+    assert!(
+        !session::autosave_exists(&session),
+        "A saved: no autosave of A"
+    );
+    assert!(!lock.exists(), "the lock is released at exit");
+}
+
+#[test]
+fn a_stale_lock_is_taken_over_with_a_note() {
+    let (dir, session) = copy_of_the_default_session();
+    let mut gone = std::process::Command::new("true").spawn().unwrap();
+    let dead = gone.id();
+    gone.wait().unwrap();
+    let lock = stickwhirl::session::lock::path_for(&session);
+    let host = stickwhirl::session::lock::host();
+    std::fs::write(&lock, format!("{dead} {host}\n")).unwrap();
+    let mut t = Tui::start(dir.path(), &session);
+    t.wait_for("took over the lock");
+    t.keys(" ");
+    t.keys("q");
+    assert!(t.wait_exit());
+    assert!(!lock.exists());
+}

@@ -17,13 +17,27 @@ pub fn path_for(session_file: &Path) -> PathBuf {
 
 /// Whether `path` is itself an autosave file (its autosave would be `x.autosave.autosave`).
 pub fn is_autosave(path: &Path) -> bool {
-    path.file_name()
-        .is_some_and(|n| n.to_string_lossy().ends_with(".autosave.yaml"))
+    path.file_name().is_some_and(|n| {
+        let n = n.to_string_lossy();
+        n.ends_with(".autosave.yaml") || (n.contains(".autosave-") && n.ends_with(".yaml"))
+    })
 }
 
 /// Write the autosave of `session_file`.
 pub fn write(session: &Session, session_file: &Path) -> Result<PathBuf, SessionError> {
     let path = path_for(session_file);
+    super::save(session, &path)?;
+    Ok(path)
+}
+
+/// Write the autosave of a notebook that has `session_file` open read-only (another one
+/// holds the file and its autosave): `NAME.autosave-PID.yaml`.
+pub fn write_for_reader(session: &Session, session_file: &Path) -> Result<PathBuf, SessionError> {
+    let stem = session_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "session".into());
+    let path = session_file.with_file_name(format!("{stem}.autosave-{}.yaml", std::process::id()));
     super::save(session, &path)?;
     Ok(path)
 }

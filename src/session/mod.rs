@@ -13,6 +13,7 @@
 pub mod autosave;
 mod checked;
 pub mod gate;
+pub mod lock;
 mod notebook;
 
 pub use checked::OMEGA_LIMIT;

@@ -223,6 +223,8 @@ pub enum Msg {
         template: bool,
         result: Result<Session, String>,
         newer_autosave: Option<PathBuf>,
+        /// Who else has the file open (then this notebook opens it read-only).
+        held_by: Option<String>,
     },
     Recovered(Result<Session, String>),
     Exported(Result<String, String>),

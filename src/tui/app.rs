@@ -171,6 +171,9 @@ pub struct App {
     pub refused: Vec<PathBuf>,
     /// The file is a shipped session (a template): `s` asks for a new name.
     pub template: bool,
+    /// The file is open in another notebook (its lock names who): this one does not
+    /// write it; `w` saves a copy under another name.
+    pub read_only: Option<(PathBuf, String)>,
     /// The time (UTC) as of the last tick, for the timestamps of notes; the runtime keeps
     /// it current so that `update` reads no clock.
     pub now: String,
@@ -208,6 +211,7 @@ impl App {
             projection: session.view.projection,
             zoom: session.view.zoom,
             session,
+            read_only: None,
             path,
             refused: Vec::new(),
             template: false,

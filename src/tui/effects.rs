@@ -31,8 +31,19 @@ pub fn startup(path: Option<PathBuf>, theme: Theme) -> (App, Vec<Effect>) {
                 let newer = newer_autosave(&p);
                 let mut app = App::with_session(s, Some(p.clone()), theme);
                 app.template = is_shipped(&p);
-                if let Some(a) = newer {
-                    app.mode = Mode::Recover(a);
+                match take_lock(&p, app.template) {
+                    // The autosave is the other notebook's: not offered here.
+                    Err(holder) => super::update::read_only(&mut app, p, holder),
+                    Ok(note) => {
+                        if let Some(note) = note {
+                            app.info(note.clone());
+                            app.mode = Mode::Message(note);
+                        }
+                        // Recovery comes first: after a kill, the autosave is the work.
+                        if let Some(a) = newer {
+                            app.mode = Mode::Recover(a);
+                        }
+                    }
                 }
                 app
             }
@@ -70,21 +81,39 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 path.display()
             ))))
         }
+        Effect::Save(path)
+            if app
+                .read_only
+                .as_ref()
+                .is_some_and(|(p, _)| same_file(p, &path)) =>
+        {
+            let holder = app.read_only.as_ref().map(|(_, h)| h.as_str());
+            Some(Msg::Saved(Err(format!(
+                "not saved: {} has this file open; w saves a copy",
+                holder.unwrap_or_default()
+            ))))
+        }
         Effect::Save(path) => Some(Msg::Saved(save(app, &path))),
         Effect::Open(path) => {
             // The work of the session being left is kept in its autosave.
-            if app.dirty
-                && let Some(old) = &app.path
-            {
-                let _ = autosave::write(&app.session_to_save(), old);
+            if app.dirty {
+                let _ = keep_unsaved(app);
             }
             let result = session::load(&path).map_err(|e| e.to_string());
-            let newer_autosave = result.as_ref().ok().and_then(|_| newer_autosave(&path));
+            let held_by = match &result {
+                Ok(_) => take_lock(&path, is_shipped(&path)).err(),
+                Err(_) => None,
+            };
+            let newer_autosave = match (&result, &held_by) {
+                (Ok(_), None) => newer_autosave(&path),
+                _ => None,
+            };
             Some(Msg::Opened {
                 template: is_shipped(&path),
                 path,
                 result,
                 newer_autosave,
+                held_by,
             })
         }
         Effect::Recover(auto) => Some(Msg::Recovered(
@@ -280,9 +309,60 @@ pub fn autosave_if_due(app: &App, written: &mut u64) -> Option<Msg> {
     if !app.dirty || app.revision == *written {
         return None;
     }
-    let path = app.path.as_ref()?;
+    app.path.as_ref()?;
     *written = app.revision;
     Some(Msg::Autosaved(
-        autosave::write(&app.session_to_save(), path).map_err(|e| e.to_string()),
+        keep_unsaved(app)?.map_err(|e| e.to_string()),
     ))
+}
+
+/// Write the unsaved work to the autosave: `NAME.autosave.yaml`, or, when the file is
+/// open read-only (another notebook holds it and its autosave), `NAME.autosave-PID.yaml`,
+/// so that two notebooks never write one autosave. None without a file.
+pub fn keep_unsaved(app: &App) -> Option<Result<PathBuf, session::SessionError>> {
+    let path = app.path.as_ref()?;
+    let session = app.session_to_save();
+    Some(match &app.read_only {
+        Some((p, _)) if same_file(p, path) => autosave::write_for_reader(&session, path),
+        _ => autosave::write(&session, path),
+    })
+}
+
+/// The lock of the file open in this notebook: released when another file is opened and
+/// when the notebook ends ([`release_lock`]); a notebook killed with -9 leaves a stale
+/// lock that the next one takes over.
+static HELD: std::sync::Mutex<Option<session::lock::Lock>> = std::sync::Mutex::new(None);
+
+/// Take the lock of `path` for this notebook: Ok(a note when a stale lock was taken
+/// over), or Err(who holds it) when another notebook has the file.
+/// A shipped session (a template, never written by `s`) is not locked.
+fn take_lock(path: &Path, template: bool) -> Result<Option<String>, String> {
+    use session::lock::{Acquired, acquire};
+    let mut held = HELD.lock().unwrap_or_else(|p| p.into_inner());
+    if template {
+        *held = None;
+        return Ok(None);
+    }
+    match acquire(path) {
+        Ok(Acquired::Held(lock)) => {
+            *held = Some(lock);
+            Ok(None)
+        }
+        Ok(Acquired::TakenOver(lock, old)) => {
+            *held = Some(lock);
+            Ok(Some(format!(
+                "took over the lock of {} left by {old}, which no longer runs",
+                path.display()
+            )))
+        }
+        Ok(Acquired::Busy(holder)) => Err(holder.to_string()),
+        // No lock can be written there (a read-only folder): nothing can be saved there
+        // either, and a save will say why.
+        Err(_) => Ok(None),
+    }
+}
+
+/// Remove this notebook's lock (at exit).
+pub fn release_lock() {
+    HELD.lock().unwrap_or_else(|p| p.into_inner()).take();
 }

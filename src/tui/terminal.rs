@@ -26,11 +26,13 @@ pub fn run(mut app: App, first: Vec<super::action::Effect>) -> anyhow::Result<()
     // The terminal went away (a dropped SSH connection ends reads with an error) or a
     // signal asked the notebook to stop: the unsaved work goes to the autosave before the
     // error is reported.
-    if result.is_err()
-        && app.dirty
-        && let Some(path) = &app.path
-    {
-        return match crate::session::autosave::write(&app.session_to_save(), path) {
+    let kept = match result.is_err() && app.dirty {
+        true => super::effects::keep_unsaved(&app),
+        false => None,
+    };
+    super::effects::release_lock();
+    if let Some(kept) = kept {
+        return match kept {
             Ok(auto) => {
                 result.with_context(|| format!("the unsaved work is kept in {}", auto.display()))
             }

@@ -118,11 +118,20 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             template,
             result,
             newer_autosave,
-        } => opened(app, path, template, result, newer_autosave),
+            held_by,
+        } => {
+            let effects = opened(app, path.clone(), template, result, newer_autosave);
+            if let Some(holder) = held_by {
+                read_only(app, path, holder);
+            }
+            effects
+        }
         Msg::Recovered(Ok(s)) => {
             let (path, theme, template) = (app.path.clone(), app.theme, app.template);
+            let held = app.read_only.take();
             *app = App::with_session(s, path, theme);
             app.template = template;
+            app.read_only = held;
             app.touch();
             app.info("recovered the autosave; s saves it into the session file");
             missing_figure(app)
@@ -132,6 +141,21 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             vec![]
         }
     }
+}
+
+/// The file is open in another notebook: this one shows it and never writes it.
+pub fn read_only(app: &mut App, path: PathBuf, holder: String) {
+    let message = format!(
+        "{} is open in another notebook ({holder}): it is opened read-only here, so that \
+         neither loses work. s is refused; w saves a copy under another name.",
+        path.display()
+    );
+    app.error(format!(
+        "read-only: {} is open in another notebook ({holder})",
+        path.display()
+    ));
+    app.mode = Mode::Message(message);
+    app.read_only = Some((path, holder));
 }
 
 /// Whether a worker result belongs to the job shown (not to one replaced since).
