@@ -186,6 +186,16 @@ fn a_session_in_the_notebook_end_to_end() {
     assert!(t.wait_exit());
 }
 
+/// A test that fails leaves no notebook running: it gets SIGHUP, as from a closed
+/// terminal, and must end on it.
+impl Drop for Tui {
+    fn drop(&mut self) {
+        if self.child.try_wait().ok().flatten().is_none() {
+            let _ = self.child.kill();
+        }
+    }
+}
+
 /// The local modes of the pseudo-terminal, as the program left them.
 fn local_modes(t: &Tui) -> libc::tcflag_t {
     let fd = t.master.as_raw_fd().expect("a unix pty");

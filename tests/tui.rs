@@ -970,4 +970,11 @@ fn a_failed_save_says_it_could_not_write() {
     assert!(shown.contains("cannot write session file"), "{shown}");
     assert!(!shown.contains("cannot read"), "{shown}");
     assert_eq!(shown.matches("os error").count(), 1, "{shown}");
+    // "save and quit" whose save fails does not quit.
+    press(&mut a, &mut w, "a");
+    press(&mut a, &mut w, "x");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    press(&mut a, &mut w, "qs");
+    assert!(!a.quit, "stays after a failed save");
+    assert!(a.status.1.contains("cannot write session file"));
 }

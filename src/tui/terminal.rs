@@ -67,6 +67,18 @@ impl Signals {
             signal_hook::flag::register(sig, pending.clone())?;
             signal_hook::flag::register_usize(sig, received.clone(), sig as usize)?;
         }
+        // A watchdog: after a hang-up crossterm's poll can spin without returning (the
+        // terminal reports input it cannot read), so the loop never sees the flag. The
+        // notebook then ends two seconds after the signal; the work is what the last
+        // autosave (two seconds after each change) holds.
+        let watched = received.clone();
+        std::thread::spawn(move || {
+            while watched.load(std::sync::atomic::Ordering::Relaxed) == 0 {
+                std::thread::sleep(Duration::from_millis(100));
+            }
+            std::thread::sleep(Duration::from_secs(2));
+            std::process::exit(1);
+        });
         Ok(Signals { received })
     }
 
@@ -129,7 +141,9 @@ fn event_loop(
                 if let Event::Key(k) = event::read()? {
                     dispatch(app, &mut worker, Msg::Key(k));
                 }
-                if app.quit || !event::poll(Duration::ZERO)? {
+                // A signal is checked here too: after a hangup the terminal may report
+                // input without end, and this loop must not spin on it.
+                if app.quit || signals.pending().is_some() || !event::poll(Duration::ZERO)? {
                     break;
                 }
             }

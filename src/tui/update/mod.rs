@@ -100,6 +100,8 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             vec![]
         }
         Msg::Saved(Err(e)) | Msg::Exported(Err(e)) => {
+            // "save and quit" whose save failed stays, showing why.
+            app.quit = false;
             app.error(e);
             vec![]
         }
