@@ -118,8 +118,8 @@ impl Tui {
     }
 }
 
-#[test]
-fn a_session_in_the_notebook_end_to_end() {
+/// A temporary folder with a copy of the default session, `paper.yaml`.
+fn copy_of_the_default_session() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let session = dir.path().join("paper.yaml");
     std::fs::copy(
@@ -127,6 +127,12 @@ fn a_session_in_the_notebook_end_to_end() {
         &session,
     )
     .unwrap();
+    (dir, session)
+}
+
+#[test]
+fn a_session_in_the_notebook_end_to_end() {
+    let (dir, session) = copy_of_the_default_session();
 
     let mut t = Tui::start(dir.path(), &session);
     // Fig. 6 is not stored in the shipped session: computed in the background.
@@ -180,8 +186,129 @@ fn a_session_in_the_notebook_end_to_end() {
     assert!(t.wait_exit());
 }
 
+/// A test that fails leaves no notebook running: it gets SIGHUP, as from a closed
+/// terminal, and must end on it.
+impl Drop for Tui {
+    fn drop(&mut self) {
+        if self.child.try_wait().ok().flatten().is_none() {
+            let _ = self.child.kill();
+        }
+    }
+}
+
+/// The local modes of the pseudo-terminal, as the program left them.
+fn local_modes(t: &Tui) -> libc::tcflag_t {
+    let fd = t.master.as_raw_fd().expect("a unix pty");
+    let mut modes: libc::termios = unsafe { std::mem::zeroed() };
+    // SAFETY: tcgetattr fills the termios of an open terminal descriptor.
+    assert_eq!(unsafe { libc::tcgetattr(fd, &mut modes) }, 0);
+    modes.c_lflag
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_keeps_the_unsaved_note() {
+    let (dir, session) = copy_of_the_default_session();
+    let before = std::fs::read_to_string(&session).unwrap();
+    let mut t = Tui::start(dir.path(), &session);
+    t.wait_for("Fig. 6 computed");
+    let raw = local_modes(&t);
+    assert_eq!(
+        raw & (libc::ICANON | libc::ECHO),
+        0,
+        "the notebook runs raw"
+    );
+    t.keys("a");
+    t.wait_for("note (Enter adds");
+    t.keys("kept through a kill\r");
+    t.wait_for("[modified]");
+    // At once, before the two-second autosave could have run.
+    let pid = t.child.process_id().unwrap() as libc::pid_t;
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+    assert!(!t.wait_exit(), "a signal is an error exit");
+    let modes = local_modes(&t);
+    assert_eq!(
+        modes & (libc::ICANON | libc::ECHO | libc::ISIG),
+        libc::ICANON | libc::ECHO | libc::ISIG,
+        "canonical mode, echo and signals are back"
+    );
+    let auto = stickwhirl::session::autosave::path_for(&session);
+    let kept = std::fs::read_to_string(&auto).expect("an autosave");
+    assert!(kept.contains("kept through a kill"), "{kept}");
+    assert_eq!(
+        std::fs::read_to_string(&session).unwrap(),
+        before,
+        "the file is unchanged"
+    );
+}
+
 mod session {
     pub fn autosave_exists(p: &std::path::Path) -> bool {
         stickwhirl::session::autosave::path_for(p).exists()
     }
+}
+
+#[test]
+fn two_notebooks_on_one_file_never_lose_a_note() {
+    let (dir, session) = copy_of_the_default_session();
+    let mut a = Tui::start(dir.path(), &session);
+    a.wait_for("Fig. 6 computed");
+    let lock = stickwhirl::session::lock::path_for(&session);
+    assert!(lock.exists(), "the first notebook holds the lock");
+    let mut b = Tui::start(dir.path(), &session);
+    b.wait_for("open in another notebook");
+    b.wait_for("read-only");
+    b.keys(" ");
+    // Each adds a note; A saves, then B tries to.
+    a.keys("a");
+    a.wait_for("note (Enter adds");
+    a.keys("from A\r");
+    a.wait_for("[modified]");
+    a.keys("s");
+    a.wait_for("saved");
+    b.keys("a");
+    b.wait_for("note (Enter adds");
+    b.keys("from B\r");
+    b.wait_for("[modified]");
+    b.keys("s");
+    b.wait_for("has this file open; w saves a copy");
+    b.keys("q");
+    b.wait_for("quit without saving (they stay in the autosave)");
+    b.keys("y");
+    assert!(b.wait_exit());
+    a.keys("q");
+    assert!(a.wait_exit());
+    let text = std::fs::read_to_string(&session).unwrap();
+    assert!(
+        text.contains("from A") && !text.contains("from B"),
+        "{text}"
+    );
+    // B's note is in B's own autosave; A's is not overwritten by it.
+    let b_auto = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.to_string_lossy().contains(".autosave-"))
+        .expect("the read-only notebook's own autosave");
+    assert!(std::fs::read_to_string(&b_auto).unwrap().contains("from B"));
+    assert!(
+        !session::autosave_exists(&session),
+        "A saved: no autosave of A"
+    );
+    assert!(!lock.exists(), "the lock is released at exit");
+}
+
+#[test]
+fn a_stale_lock_is_taken_over_with_a_note() {
+    let (dir, session) = copy_of_the_default_session();
+    let mut gone = std::process::Command::new("true").spawn().unwrap();
+    let dead = gone.id();
+    gone.wait().unwrap();
+    let lock = stickwhirl::session::lock::path_for(&session);
+    let host = stickwhirl::session::lock::host();
+    std::fs::write(&lock, format!("{dead} {host}\n")).unwrap();
+    let mut t = Tui::start(dir.path(), &session);
+    t.wait_for("took over the lock");
+    t.keys(" ");
+    t.keys("q");
+    assert!(t.wait_exit());
+    assert!(!lock.exists());
 }

@@ -70,9 +70,10 @@ pub fn continue_command(session: &Session, a: &ContinueArgs) -> anyhow::Result<(
     if !(a.t_settle.is_finite() && a.t_settle >= 0.0 && a.t_settle <= 1e5) {
         bail!("--t-settle = {} must lie in [0, 1e5] s", a.t_settle);
     }
+    super::check_outputs(&[("--yaml", a.yaml.as_deref()), ("--svg", a.svg.as_deref())])?;
     let z0 = start_state(a)?;
     let fig = compute(session, a.omega, z0, a.t_settle)?;
-    let mut out = std::io::stdout();
+    let mut out = super::out::stdout();
     super::diagram::print(&fig, &mut out).context("writing to stdout")?;
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&fig).context("serialising the branch")?;
@@ -118,8 +119,27 @@ pub fn compute(
 
 fn start_state(a: &ContinueArgs) -> anyhow::Result<SVector<f64, 6>> {
     if let Some(path) = &a.from_sweep {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("--from-sweep: reading {}", path.display()))?;
+        // Through the sessions' input gate: a bounded read of a regular file only, and
+        // YAML nesting counted before parsing.
+        use crate::session::{MAX_FILE_BYTES, MAX_NESTING, gate};
+        let text = gate::read_text(path, MAX_FILE_BYTES)
+            .and_then(|t| gate::check_nesting(&t, MAX_NESTING).map(|()| t))
+            .map_err(|e| {
+                let why = match e {
+                    gate::Refusal::Io(e) => e.to_string(),
+                    gate::Refusal::Invalid {
+                        line: Some(l),
+                        message,
+                    } => {
+                        format!("line {l}: {message}")
+                    }
+                    gate::Refusal::Invalid {
+                        line: None,
+                        message,
+                    } => message,
+                };
+                anyhow::anyhow!("--from-sweep: {}: {why}", path.display())
+            })?;
         let sweep: Sweep = yaml_serde::from_str(&text)
             .with_context(|| format!("--from-sweep: {} is not a sweep file", path.display()))?;
         let wanted: Vec<Direction> = match a.direction {

@@ -11,8 +11,12 @@
 //! file so a crash or a dropped SSH connection loses nothing.
 
 pub mod autosave;
+mod checked;
+pub mod gate;
+pub mod lock;
 mod notebook;
 
+pub use checked::OMEGA_LIMIT;
 pub use notebook::{Bookmark, Note, PointRef, Projection, Settings, ViewState, now_utc};
 
 use crate::diagram::Figure;
@@ -30,9 +34,9 @@ pub const READS_VERSIONS: [u32; 2] = [1, 2];
 /// The shipped default session (the paper's set-up), relative to the repository root.
 pub const DEFAULT_SESSION: &str = "sessions/leine2002.yaml";
 
-/// Files larger than this are refused before parsing (a session with every figure of the
-/// paper is a few MB).
-pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+/// Files larger than this are refused, and never more than this plus one byte is read (a
+/// session with every figure of the paper and a sweep is a few MB).
+pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
 
 /// A session file's contents.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -47,6 +51,7 @@ pub struct Session {
     /// The model parameters (Appendix C names).
     pub params: Params,
     /// The rotary-table speed ω [rad/s] a simulation uses unless told otherwise.
+    #[serde(deserialize_with = "checked::omega")]
     pub omega: f64,
     /// Continuation settings the notebook exposes.
     #[serde(default)]
@@ -131,10 +136,17 @@ impl Session {
 /// Why a session file could not be read.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
-    #[error("cannot read session file {path}: {source}")]
+    // The OS error is part of the message and deliberately not a `source`: a chain would
+    // print it twice ("…: No such file (os error 2): No such file (os error 2)").
+    #[error("cannot read session file {path}: {error}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
+    },
+    #[error("cannot write session file {path}: {error}")]
+    Write {
+        path: PathBuf,
+        error: std::io::Error,
     },
     #[error("{path}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
     Invalid {
@@ -163,11 +175,12 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
         line,
         message,
     };
-    let invalid = |e: yaml_serde::Error| invalid_at(e.location().map(|l| l.line()), e.to_string());
+    let invalid = |e: yaml_serde::Error| invalid_at(e.location().map(|l| l.line()), bare(&e));
     if text.trim().is_empty() {
         return Err(invalid_at(None, "the file is empty".into()));
     }
-    check_nesting(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
+    check_indent(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
+    gate::check_nesting(text, MAX_NESTING).map_err(|r| refusal(path, r))?;
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
     match version.schema_version {
         Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => {}
@@ -179,22 +192,49 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
         }
         None => return Err(invalid_at(None, "missing field `schema_version`".into())),
     }
-    let mut session: Session = yaml_serde::from_str(text).map_err(invalid)?;
+    let mut session: Session = match yaml_serde::from_str(text) {
+        Ok(s) => s,
+        Err(e) => {
+            return Err(clearance_error(text).map_or_else(|| invalid(e), |(l, m)| invalid_at(l, m)));
+        }
+    };
     session.schema_version = SCHEMA_VERSION;
-    validate(&session).map_err(|m| invalid_at(None, m))?;
+    validate(&session).map_err(|(key, m)| invalid_at(line_of(text, &key), m))?;
     Ok(session)
 }
 
-/// Deepest nesting of flow collections (`[`, `{`) and of indentation a session may have;
-/// a session with every figure needs about ten levels.
+/// A yaml_serde message without its own "at line L column C" (the line is given once, by
+/// [`SessionError::Invalid`]).
+fn bare(e: &yaml_serde::Error) -> String {
+    let s = e.to_string();
+    let suffix = e
+        .location()
+        .map(|l| format!(" at line {} column {}", l.line(), l.column()));
+    match suffix.and_then(|x| s.strip_suffix(&x).map(str::to_string)) {
+        Some(stripped) => stripped,
+        None => s,
+    }
+}
+
+/// The rule no single value breaks: R_b > R. Every value has been checked where it stands
+/// (with its line); when the whole session does not deserialise, the parameters alone
+/// are read again to tell whether the clearance is what failed, and where R_b is.
+fn clearance_error(text: &str) -> Option<(Option<usize>, String)> {
+    #[derive(Deserialize)]
+    struct ParamsOnly {
+        params: crate::model::ParamValues,
+    }
+    let probe: ParamsOnly = yaml_serde::from_str(text).ok()?;
+    let e = Params::new(probe.params).err()?;
+    Some((line_of(text, &["params", "R_b"]), e.to_string()))
+}
+
+/// Deepest nesting of collections (flow `[`, `{` and block sequences and mappings) a
+/// session may have; a session with every figure needs about ten levels.
 pub const MAX_NESTING: usize = 64;
 const MAX_INDENT: usize = 256;
 
-/// Refuse pathological nesting before the parser sees it: the parser's time grows with
-/// the square of the depth (100 000 brackets take minutes), so a hostile file would hang
-/// the notebook. Quoted strings and comments are skipped.
-fn check_nesting(text: &str) -> Result<(), (usize, String)> {
-    let mut depth = 0usize;
+fn check_indent(text: &str) -> Result<(), (usize, String)> {
     for (i, line) in text.lines().enumerate() {
         let indent = line.len() - line.trim_start_matches(' ').len();
         if indent > MAX_INDENT {
@@ -203,74 +243,102 @@ fn check_nesting(text: &str) -> Result<(), (usize, String)> {
                 format!("indented {indent} columns; more than {MAX_INDENT} is refused"),
             ));
         }
-        let (mut single, mut double, mut prev) = (false, false, ' ');
-        let mut chars = line.chars();
-        while let Some(c) = chars.next() {
-            match c {
-                '\\' if double => {
-                    chars.next();
-                }
-                '"' if !single => double = !double,
-                '\'' if !double => single = !single,
-                '#' if !single && !double && prev.is_whitespace() => break,
-                '[' | '{' if !single && !double => {
-                    depth += 1;
-                    if depth > MAX_NESTING {
-                        return Err((
-                            i + 1,
-                            format!(
-                                "collections nested deeper than {MAX_NESTING} levels are refused"
-                            ),
-                        ));
-                    }
-                }
-                ']' | '}' if !single && !double => depth = depth.saturating_sub(1),
-                _ => {}
-            }
-            prev = c;
-        }
     }
     Ok(())
 }
 
-/// The rules serde cannot state: finite numbers in range, figure keys that match.
-fn validate(s: &Session) -> Result<(), String> {
-    if !(s.omega.is_finite() && s.omega >= 0.0) {
-        return Err(format!("omega = {} must be a finite number >= 0", s.omega));
+fn refusal(path: &Path, r: gate::Refusal) -> SessionError {
+    match r {
+        gate::Refusal::Io(error) => SessionError::Io {
+            path: path.to_owned(),
+            error,
+        },
+        gate::Refusal::Invalid { line, message } => SessionError::Invalid {
+            path: path.to_owned(),
+            line,
+            message,
+        },
     }
-    s.continuation.validate()?;
+}
+
+/// The line of a block-style key, `["params", "R_b"]` for `R_b:` inside `params:` (the
+/// style this program writes), else the line of the top-level key; none if neither is
+/// found (a flow-style or unusual file: the message still names the field).
+fn line_of(text: &str, key: &[&str]) -> Option<usize> {
+    let (mut want, mut parent): (usize, Option<usize>) = (0, None);
+    let mut found_top = None;
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim_start_matches(' ');
+        if key.is_empty() || t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        let indent = line.len() - t.len();
+        if parent.is_some_and(|p| indent <= p) {
+            break;
+        }
+        let is_key = t
+            .strip_prefix(key[want])
+            .is_some_and(|rest| rest.starts_with(':'));
+        if is_key && (parent.is_some() || indent == 0) {
+            if want + 1 == key.len() {
+                return Some(i + 1);
+            }
+            found_top.get_or_insert(i + 1);
+            (want, parent) = (want + 1, Some(indent));
+        }
+    }
+    found_top
+}
+
+type Located = (Vec<&'static str>, String);
+
+/// The rules serde cannot state: figure keys that match, finite branch points, ordered
+/// zoom windows, sweep settings. Each refusal names the key whose line is reported.
+fn validate(s: &Session) -> Result<(), Located> {
+    let at = |key: &[&'static str]| {
+        let key = key.to_vec();
+        move |m: String| (key, m)
+    };
+    s.continuation
+        .validate()
+        .map_err(at(&["continuation", "omega_max"]))?;
     for (&n, fig) in &s.figures {
-        if !(6..=9).contains(&n) {
-            return Err(format!(
-                "figures: key {n} is not a stored figure; figures 6 to 9 are stored (10-12 are zooms of 9)"
-            ));
-        }
-        if fig.figure != n {
-            return Err(format!(
-                "figures: the figure under key {n} says it is figure {}",
-                fig.figure
-            ));
-        }
-        if let Some(bad) = fig
-            .branches
-            .iter()
-            .flat_map(|b| b.points.iter().map(move |p| (b, p)))
-            .find(|(_, p)| !p.omega.is_finite())
-        {
-            return Err(format!(
-                "figures: figure {n}, branch {}: omega = {} is not a finite number",
-                bad.0.label, bad.1.omega
-            ));
-        }
+        validate_figure(n, fig).map_err(at(&["figures"]))?;
     }
     if let Some(sw) = &s.sweep {
-        validate_sweep(sw)?;
+        validate_sweep(sw).map_err(at(&["sweep"]))?;
     }
-    s.view.validate()?;
+    s.view.validate().map_err(at(&["view", "zoom"]))?;
     for n in &s.notes {
-        n.validate()?;
+        n.validate().map_err(at(&["notes"]))?;
     }
     Ok(())
+}
+
+fn validate_figure(n: u32, fig: &Figure) -> Result<(), String> {
+    if !(6..=9).contains(&n) {
+        return Err(format!(
+            "figures: key {n} is not a stored figure; figures 6 to 9 are stored (10-12 are zooms of 9)"
+        ));
+    }
+    if fig.figure != n {
+        return Err(format!(
+            "figures: the figure under key {n} says it is figure {}",
+            fig.figure
+        ));
+    }
+    match fig
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter().map(move |p| (b, p)))
+        .find(|(_, p)| !p.omega.is_finite())
+    {
+        Some(bad) => Err(format!(
+            "figures: figure {n}, branch {}: omega = {} is not a finite number",
+            bad.0.label, bad.1.omega
+        )),
+        None => Ok(()),
+    }
 }
 
 /// A stored sweep must have settings a sweep could run with and finite ω at every step and
@@ -287,44 +355,87 @@ fn validate_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
     }
 }
 
-/// Read a session file.
+/// Read a session file through the input gate ([`gate::read_text`]): a regular file of
+/// at most [`MAX_FILE_BYTES`], then [`parse`].
 pub fn load(path: &Path) -> Result<Session, SessionError> {
-    let io = |source| SessionError::Io {
-        path: path.to_owned(),
-        source,
-    };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > MAX_FILE_BYTES {
-        return Err(SessionError::Invalid {
-            path: path.to_owned(),
-            line: None,
-            message: format!(
-                "the file is {len} bytes; sessions larger than {MAX_FILE_BYTES} bytes are refused"
-            ),
+    let text = gate::read_text(path, MAX_FILE_BYTES).map_err(|r| refusal(path, r))?;
+    if let Some(dir) = path.parent() {
+        remove_stale_temporaries(if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
         });
     }
-    let bytes = std::fs::read(path).map_err(io)?;
-    let text = String::from_utf8(bytes).map_err(|e| SessionError::Invalid {
-        path: path.to_owned(),
-        line: None,
-        message: format!("the file is not UTF-8 text: {e}"),
-    })?;
     parse(&text, path)
+}
+
+/// Remove the temporary files (`.NAME.tmp-PID`) that saves killed between write and
+/// rename left in `dir`: only regular files of processes that no longer run (a live pid
+/// may be saving right now). Returns what was removed.
+pub fn remove_stale_temporaries(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut removed = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = temporary_pid(&name) else {
+            continue;
+        };
+        let regular = entry.file_type().is_ok_and(|t| t.is_file());
+        if regular && !process_runs(pid) && std::fs::remove_file(entry.path()).is_ok() {
+            removed.push(entry.path());
+        }
+    }
+    removed
+}
+
+/// The pid in a temporary file's name `.NAME.tmp-PID`.
+fn temporary_pid(name: &str) -> Option<i32> {
+    let (head, pid) = name.rsplit_once(TMP_MARK)?;
+    let digits = !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit());
+    (name.starts_with('.') && head.len() > 1 && digits)
+        .then(|| pid.parse().ok())
+        .flatten()
+}
+
+/// Whether process `pid` runs on this machine (signal 0 checks without sending).
+pub fn process_runs(pid: i32) -> bool {
+    if pid <= 0 {
+        return false;
+    }
+    // SAFETY: kill with signal 0 only checks that the process exists.
+    let r = unsafe { libc::kill(pid, 0) };
+    r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
 }
 
 /// Write the session to `path` atomically.
 pub fn save(session: &Session, path: &Path) -> Result<(), SessionError> {
     let text = session.to_yaml()?;
-    write_atomically(path, text.as_bytes()).map_err(|source| SessionError::Io {
+    write_atomically(path, text.as_bytes()).map_err(|error| SessionError::Write {
         path: path.to_owned(),
-        source,
+        error,
     })
 }
 
 /// Write a file atomically: a temporary sibling is written and synced, then renamed over
-/// the target, so a reader (or a crash) never sees half a file.
+/// the target, so a reader (or a crash) never sees half a file. A target that exists and
+/// is not a regular file (`/dev/stdout`, `/dev/full`, a FIFO) is written in place: a
+/// rename would replace the device node itself with a file.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        if meta.is_dir() {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "is a folder",
+            ));
+        }
+        let mut f = std::fs::OpenOptions::new().write(true).open(path)?;
+        return f.write_all(bytes).and_then(|()| f.flush());
+    }
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -333,12 +444,18 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "file".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(bytes)?;
-    f.sync_all()?;
-    drop(f);
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
+    let tmp = dir.join(format!(".{name}{TMP_MARK}{}", std::process::id()));
+    let written = std::fs::File::create(&tmp).and_then(|mut f| {
+        f.write_all(bytes)?;
+        f.sync_all()
+    });
+    // A failed write (a full disk) or rename leaves no temporary file behind.
+    written
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&tmp);
+        })
 }
+
+/// The temporary sibling of a save: `.NAME.tmp-PID`.
+const TMP_MARK: &str = ".tmp-";
