@@ -367,3 +367,96 @@ fn a_short_sweep_writes_steps_jumps_and_a_figure() {
         &text[..100]
     );
 }
+
+/// The columns of an aligned table: where each header word starts.
+fn column_starts(header: &str) -> Vec<usize> {
+    let cs: Vec<char> = header.chars().collect();
+    (0..cs.len())
+        .filter(|&i| cs[i] != ' ' && (i == 0 || cs[i - 1] == ' ' && i >= 2 && cs[i - 2] == ' '))
+        .collect()
+}
+
+#[test]
+fn branch_tables_keep_their_columns_and_print_as_markdown_or_csv() {
+    // Fig. 8's modes are long (`wall slip+ | bit slip+ …`): every row's cells must still
+    // end under their header's column, whatever the longest mode.
+    let (ok, out, err) = stickwhirl(&["diagram", "--figure", "8"]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    let header = lines[1];
+    assert!(header.starts_with("branch"), "{out}");
+    let starts = column_starts(header);
+    assert_eq!(starts.len(), 8, "{header}");
+    let rows: Vec<&str> = lines[2..]
+        .iter()
+        .take_while(|l| !l.starts_with("bifurcations:"))
+        .copied()
+        .collect();
+    assert!(rows.len() >= 4, "{out}");
+    let width = |s: &str| s.chars().count();
+    for r in &rows {
+        // Right-aligned stability column: every row ends where the header ends.
+        assert_eq!(width(r), width(header), "`{r}` against `{header}`");
+        // The mode column starts at the same place in every row.
+        let second = r.chars().skip(starts[1]).collect::<String>();
+        assert!(
+            !second.starts_with(' ') && r.chars().nth(starts[1] - 1) == Some(' '),
+            "`{r}`: mode not at column {}",
+            starts[1]
+        );
+    }
+    let (ok, md, err) = stickwhirl(&["diagram", "--figure", "6", "--table", "md"]);
+    assert!(ok, "{err}");
+    assert!(md.contains("| branch | mode | points |"), "{md}");
+    assert!(md.contains("|---|---|---:|"), "{md}");
+    assert!(
+        md.contains("| f | discontinuous_fold | 2.6532998323 |"),
+        "{md}"
+    );
+    let (ok, csv, err) = stickwhirl(&["diagram", "--figure", "6", "--table", "csv"]);
+    assert!(ok, "{err}");
+    let tables: Vec<&str> = csv.split("\n\n").collect();
+    assert_eq!(tables.len(), 2, "{csv}");
+    assert!(tables[0].starts_with("branch,mode,points,"), "{csv}");
+    assert!(
+        tables[1].starts_with("label,type,omega [rad/s],on,"),
+        "{csv}"
+    );
+    // Every record has as many fields as its header.
+    for t in tables {
+        let n = t.lines().next().unwrap().split(',').count();
+        assert!(t.lines().all(|l| l.split(',').count() == n), "{t}");
+    }
+}
+
+#[test]
+fn svg_size_and_font_flags_set_the_figure_and_are_checked() {
+    let svg = tmp("f6-column.svg");
+    let (ok, _, err) = stickwhirl(&[
+        "diagram",
+        "--figure",
+        "6",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--width-mm",
+        "85",
+        "--height-mm",
+        "60",
+        "--font-pt",
+        "7",
+    ]);
+    assert!(ok, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // 85 mm at 96 px per inch is 321 px.
+    assert!(
+        text.starts_with("<svg width=\"85mm\" height=\"60mm\" viewBox=\"0 0 321 227\""),
+        "{}",
+        &text[..120]
+    );
+    // 7 pt is 9.33 px.
+    assert!(text.contains("font-size=\"9.33"), "no 7 pt text");
+    let (ok, _, err) = stickwhirl(&["diagram", "--figure", "6", "--width-mm", "10"]);
+    assert!(!ok && err.contains("--width-mm"), "{err}");
+    let (ok, _, err) = stickwhirl(&["diagram", "--figure", "6", "--font-pt", "NaN"]);
+    assert!(!ok && err.contains("--font-pt"), "{err}");
+}

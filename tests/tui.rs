@@ -113,9 +113,18 @@ fn n_puts_the_cursor_on_the_next_bifurcation_and_the_inspector_shows_its_spectra
     let s = screen(&a, 120, 40);
     let bif = &fig.bifurcations[disc];
     assert!(s.contains(&format!(" {} ", bif.label)), "{s}");
-    assert!(s.contains("before (×):") && s.contains("after (+):"), "{s}");
+    // Fig. 6 has equilibria only: the lists are eigenvalues, and the jump path is that of
+    // the Jacobians.
+    assert!(
+        s.contains("eigenvalues before (×):") && s.contains("eigenvalues after (+):"),
+        "{s}"
+    );
     let cross = &bif.jump_path.as_ref().unwrap().crossings[0];
-    assert!(s.contains(&format!("crosses at q = {:.4}", cross.q)), "{s}");
+    assert!(s.contains("jump (1−q)J₋+qJ₊, crossings:"), "{s}");
+    assert!(
+        s.contains(&format!(" q = {:.4}: {:+} unstable", cross.q, cross.change)),
+        "{s}"
+    );
     // Moving along the branch leaves the bifurcation.
     press(&mut a, &mut w, "l");
     assert_eq!(a.cursor.unwrap().bifurcation, None);

@@ -1,6 +1,7 @@
 //! `stickwhirl diagram`: compute one of the paper's figures, print its branches and
 //! bifurcations, and write it as YAML and SVG.
 
+use super::table::{Align, Table, TableFormat};
 use crate::continuation::Control;
 use crate::diagram::{Figure, compute_figure};
 use crate::plot::figure_svg;
@@ -27,9 +28,16 @@ pub struct DiagramArgs {
     /// YAML file of the branches and bifurcations.
     #[arg(long, value_name = "FILE")]
     pub yaml: Option<PathBuf>,
-    /// SVG file of the figure.
+    /// SVG file of the figure (when labels must be numbered, their key goes beside it as
+    /// NAME-key.svg).
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure_style: super::FigureArgs,
+    /// How to print the branch and bifurcation tables (md and csv print only the tables;
+    /// the files written are then reported on stderr).
+    #[arg(long, value_enum, default_value = "text")]
+    pub table: TableFormat,
 }
 
 /// Compute the figure a user asked for.
@@ -56,29 +64,52 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
 
 /// `stickwhirl diagram`.
 pub fn diagram(session: &Session, a: &DiagramArgs) -> anyhow::Result<()> {
+    let style = a.figure_style.style()?;
     let fig = compute(session, a)?;
-    let mut out = std::io::stdout();
-    let _ = print(&fig, &mut out);
+    let _ = print(&fig, a.table, &mut std::io::stdout());
+    let say = |line: String| {
+        if a.table == TableFormat::Text {
+            let _ = writeln!(std::io::stdout(), "{line}");
+        } else {
+            eprintln!("{line}");
+        }
+    };
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&fig).context("serialising the figure")?;
         crate::session::write_atomically(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
-        let _ = writeln!(out, "wrote {}", path.display());
+        say(format!("wrote {}", path.display()));
     }
     if let Some(path) = &a.svg {
-        figure_svg(&fig, path)?;
-        let _ = writeln!(out, "wrote {}", path.display());
+        let w = figure_svg(&fig, path, &style)?;
+        let files: Vec<String> = w.files.iter().map(|p| p.display().to_string()).collect();
+        say(format!("wrote {}", files.join(", ")));
+        if w.numbered > 0 {
+            say(format!(
+                "  {} labels had no room in the figure: numbered there and listed in the key",
+                w.numbered
+            ));
+        }
     }
     Ok(())
 }
 
-fn print(fig: &Figure, out: &mut impl Write) -> std::io::Result<()> {
-    writeln!(out, "Fig. {} — {}", fig.figure, fig.title)?;
-    writeln!(
-        out,
-        "{:<6} {:<16} {:>6} {:>22} {:>22} {:>9}",
-        "branch", "mode", "points", "omega [rad/s]", "y", "stability"
-    )?;
+/// The branch table: label, mode, points, ω and y at both ends, stability.
+pub fn branch_table(fig: &Figure) -> Table {
+    let (y_from, y_to) = match fig.y_axis {
+        crate::diagram::YAxis::Radius => ("r from [m]", "r to"),
+        crate::diagram::YAxis::WMin => ("min ϕ̇ from", "min ϕ̇ to"),
+    };
+    let mut t = Table::new(&[
+        ("branch", Align::Left),
+        ("mode", Align::Left),
+        ("points", Align::Right),
+        ("omega from [rad/s]", Align::Right),
+        ("omega to", Align::Right),
+        (y_from, Align::Right),
+        (y_to, Align::Right),
+        ("stability", Align::Right),
+    ]);
     for b in &fig.branches {
         let (Some(a), Some(z)) = (b.points.first(), b.points.last()) else {
             continue;
@@ -97,34 +128,67 @@ fn print(fig: &Figure, out: &mut impl Write) -> std::io::Result<()> {
         } else {
             "mixed"
         };
-        writeln!(
-            out,
-            "{:<6} {:<16} {:>6} {:>10.6} → {:>9.6} {:>10.6} → {:>9.6} {:>9}",
-            b.label,
-            b.mode,
-            b.points.len(),
-            a.omega,
-            z.omega,
-            fig.y_axis.of(a),
-            fig.y_axis.of(z),
-            stability
-        )?;
+        t.push(vec![
+            b.label.clone(),
+            b.mode.clone(),
+            b.points.len().to_string(),
+            format!("{:.6}", a.omega),
+            format!("{:.6}", z.omega),
+            format!("{:.6}", fig.y_axis.of(a)),
+            format!("{:.6}", fig.y_axis.of(z)),
+            stability.into(),
+        ]);
     }
-    writeln!(out, "bifurcations:")?;
+    t
+}
+
+/// The bifurcation table: label, type, ω, branch, and where a value crosses along the jump
+/// path of a discontinuous one.
+pub fn bifurcation_table(fig: &Figure) -> Table {
+    let mut t = Table::new(&[
+        ("label", Align::Left),
+        ("type", Align::Left),
+        ("omega [rad/s]", Align::Right),
+        ("on", Align::Left),
+        ("jump crossing q", Align::Right),
+    ]);
     for x in &fig.bifurcations {
         let kind = yaml_serde::to_string(&x.kind).unwrap_or_default();
-        write!(
-            out,
-            "  {:<4} {:<20} omega = {:.10}  on {}",
-            x.label,
-            kind.trim(),
-            x.omega,
-            x.branch
-        )?;
-        if let Some(c) = x.jump_path.as_ref().and_then(|p| p.crossings.first()) {
-            write!(out, "  (jump: eigenvalue crosses at q = {:.6})", c.q)?;
-        }
-        writeln!(out)?;
+        let q = x
+            .jump_path
+            .as_ref()
+            .and_then(|p| p.crossings.first())
+            .map_or(String::new(), |c| format!("{:.6}", c.q));
+        t.push(vec![
+            x.label.clone(),
+            kind.trim().to_string(),
+            format!("{:.10}", x.omega),
+            x.branch.clone(),
+            q,
+        ]);
     }
-    Ok(())
+    t
+}
+
+fn print(fig: &Figure, format: TableFormat, out: &mut impl Write) -> std::io::Result<()> {
+    let (branches, bifurcations) = (branch_table(fig), bifurcation_table(fig));
+    match format {
+        TableFormat::Text => {
+            writeln!(out, "Fig. {} — {}", fig.figure, fig.title)?;
+            branches.write(format, out)?;
+            writeln!(out, "bifurcations:")?;
+            bifurcations.write(format, out)
+        }
+        TableFormat::Md => {
+            writeln!(out, "### Fig. {} — {}: branches\n", fig.figure, fig.title)?;
+            branches.write(format, out)?;
+            writeln!(out, "\n### Fig. {}: bifurcations\n", fig.figure)?;
+            bifurcations.write(format, out)
+        }
+        TableFormat::Csv => {
+            branches.write(format, out)?;
+            writeln!(out)?;
+            bifurcations.write(format, out)
+        }
+    }
 }

@@ -7,6 +7,7 @@ mod analytics;
 mod diagram;
 mod simulate;
 mod sweep;
+mod table;
 
 use crate::session::{self, Session};
 use anyhow::Context;
@@ -18,6 +19,7 @@ pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
 pub use diagram::{DiagramArgs, diagram};
 pub use simulate::{SimulateArgs, simulate};
 pub use sweep::{SweepArgs, sweep_command};
+pub use table::{Align, Table, TableFormat};
 
 /// stickwhirl — bifurcation analysis of the Stick-slip Whirl Model of drillstring dynamics
 /// (Leine, van Campen & Keultjes, J. Vib. Acoust. 2002).
@@ -47,6 +49,28 @@ pub enum Command {
     Check(CheckArgs),
     /// Sweep ω quasi-statically up and down; classify each step, find and match the jumps.
     Sweep(SweepArgs),
+}
+
+/// Size and font of a written SVG figure (every command that writes one takes these).
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub struct FigureArgs {
+    /// Width of the SVG figure on paper [mm] (85 fits one column of a two-column article).
+    #[arg(long, value_name = "MM", default_value_t = 170.0)]
+    pub width_mm: f64,
+    /// Height of the SVG figure on paper [mm].
+    #[arg(long, value_name = "MM", default_value_t = 120.0)]
+    pub height_mm: f64,
+    /// Size of the SVG figure's text [pt].
+    #[arg(long, value_name = "PT", default_value_t = 9.0)]
+    pub font_pt: f64,
+}
+
+impl FigureArgs {
+    /// The style, or which flag is out of range.
+    pub fn style(&self) -> anyhow::Result<crate::plot::FigureStyle> {
+        crate::plot::FigureStyle::new(self.width_mm, self.height_mm, self.font_pt)
+            .map_err(anyhow::Error::msg)
+    }
 }
 
 /// The session a command works on: the given file, else the shipped default, else the

@@ -100,9 +100,11 @@ pub struct SimulateArgs {
     /// YAML file of the run: settings, final state, counters and every event.
     #[arg(long, value_name = "FILE.yaml")]
     pub events: Option<PathBuf>,
-    /// SVG figure: w(t), r(t) and the (φ, dϕ/dt) phase portrait.
+    /// SVG figure: ϕ̇(t), r(t) and the (φ, ϕ̇) phase portrait.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: super::FigureArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -121,6 +123,7 @@ struct RunSpec<'a> {
     csv: Option<&'a Path>,
     events: Option<&'a Path>,
     svg: Option<&'a Path>,
+    style: crate::plot::FigureStyle,
     progress: bool,
 }
 
@@ -173,6 +176,7 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
         csv: Some(&a.csv),
         events: a.events.as_deref(),
         svg: a.svg.as_deref(),
+        style: a.figure.style()?,
         progress: !a.quiet,
     };
     dispatch(&session.params, &spec)
@@ -297,7 +301,7 @@ fn run_form<F: Form<N>, const N: usize>(
         wrote.push(path.display().to_string());
     }
     if let Some(path) = s.svg {
-        simulation_svg(&trace(&sys, &rec.samples, s), path)?;
+        simulation_svg(&trace(&sys, &rec.samples, s), path, &s.style)?;
         wrote.push(path.display().to_string());
     }
     if !wrote.is_empty() {

@@ -76,6 +76,8 @@ pub struct SweepArgs {
     /// SVG file: mean r against ω up and down over the stable branches of Fig. 9.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: super::FigureArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -134,6 +136,7 @@ pub fn diagram_omega_max(s: &SweepSettings) -> f64 {
 /// `stickwhirl sweep`.
 pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
     let settings = a.settings()?;
+    let style = a.figure.style()?;
     let total = crate::sweep::step_count(&settings) as u64;
     let bar = progress_bar(
         !a.quiet,
@@ -175,7 +178,7 @@ pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
         let _ = writeln!(out, "wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
-        sweep_svg(&result, figure.as_ref(), path)?;
+        sweep_svg(&result, figure.as_ref(), path, &style)?;
         let _ = writeln!(out, "wrote {}", path.display());
     }
     Ok(())

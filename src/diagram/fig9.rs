@@ -492,8 +492,10 @@ fn by_event_structure(
 }
 
 /// Figs. 10–12: zooms of Fig. 9 (the paper's figures are lost, so the windows are chosen
-/// from the data: Fig. 10 frames the periodic branches P2–P6, Figs. 11 and 12 close in on
-/// the junction f, where P4 and P5 attach).
+/// from the data and the paper's text): Fig. 10 frames the periodic branches P2–P6; Fig. 11
+/// the junctions of P2–P6 near the wall r = R_c (f lies on the wall), from P2–P3 (ω ≈ 2.36)
+/// to beyond f; Fig. 12 the corner of P5, P6 and f, from where P6 reaches the wall to f,
+/// each with its own r range about R_c.
 pub fn zoom(mut fig: Figure, figure: u32) -> Figure {
     let f = fig
         .bifurcations
@@ -513,8 +515,8 @@ pub fn zoom(mut fig: Figure, figure: u32) -> Figure {
         });
     fig.window = match (figure, f) {
         (10, _) if lo.is_finite() => Some([lo - 0.05, hi + 0.05, 0.0, 1.1]),
-        (11, Some((w, r))) => Some([w - 0.15, w + 0.1, r - 0.15, r + 0.06]),
-        (12, Some((w, r))) => Some([w - 0.05, w + 0.03, r - 0.05, r + 0.02]),
+        (11, Some((w, r))) => Some([w - 0.32, w + 0.07, 0.97 * r, 1.045 * r]),
+        (12, Some((w, r))) => Some([w - 0.11, w + 0.012, 0.99 * r, 1.015 * r]),
         _ => None,
     };
     fig.title = format!("{} (zoom)", fig.title);

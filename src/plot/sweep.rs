@@ -2,7 +2,14 @@
 //! Fig. 4) against ω, the sweep up and the sweep down, over the stable branches of the
 //! diagram (r for equilibria, max r for periodic solutions) drawn light underneath.
 
-use super::PlotError;
+use super::annotate::titled;
+use super::axes::{axes, plot_area};
+use super::key::KeyRow;
+use super::labels::{Layout, Request};
+use super::legend::{Symbol, legend_height, legend_strip};
+use super::style::FigureStyle;
+use super::text::Rect;
+use super::{PlotError, Written, draw_labels, finish};
 use crate::diagram::Figure;
 use crate::sweep::{Direction, Sweep};
 use plotters::prelude::*;
@@ -11,13 +18,30 @@ use std::path::Path;
 const UP: RGBColor = RGBColor(214, 39, 40);
 const DOWN: RGBColor = RGBColor(31, 119, 180);
 const BRANCH: RGBColor = RGBColor(170, 170, 170);
+/// Branch labels a shade darker than their lines, to be read on white.
+const BRANCH_TEXT: RGBColor = RGBColor(110, 110, 110);
 
-/// Write the sweep as SVG; `figure`, if given, is drawn underneath (its stable parts).
-pub fn sweep_svg(sweep: &Sweep, figure: Option<&Figure>, path: &Path) -> Result<(), PlotError> {
-    draw(sweep, figure, path).map_err(|e| PlotError {
+/// Write the sweep as SVG at `style`'s size; `figure`, if given, is drawn underneath (its
+/// stable parts). Labels that find no room are numbered and listed in `NAME-key.svg`.
+pub fn sweep_svg(
+    sweep: &Sweep,
+    figure: Option<&Figure>,
+    path: &Path,
+    style: &FigureStyle,
+) -> Result<Written, PlotError> {
+    let mut svg = String::new();
+    let rows = draw(sweep, figure, style, &mut svg).map_err(|e| PlotError {
         path: path.to_owned(),
         message: e.to_string(),
-    })
+    })?;
+    style.write(&svg, path)?;
+    finish(
+        path,
+        "The sweep: the numbered points",
+        "mean r [m]",
+        rows,
+        style,
+    )
 }
 
 /// The stable stretches of the figure's branches inside [x0, x1], as polylines with the
@@ -43,9 +67,11 @@ pub fn stable_runs(fig: &Figure, x0: f64, x1: f64) -> Vec<(String, Vec<(f64, f64
 fn draw(
     sweep: &Sweep,
     figure: Option<&Figure>,
-    path: &Path,
-) -> Result<(), Box<dyn std::error::Error>> {
+    style: &FigureStyle,
+    svg: &mut String,
+) -> Result<Vec<KeyRow>, Box<dyn std::error::Error>> {
     let s = &sweep.settings;
+    let f = style.font_px();
     let (x0, x1) = (s.from.min(s.to), s.from.max(s.to));
     let underneath = figure.map(|f| stable_runs(f, x0, x1)).unwrap_or_default();
     let y1 = sweep
@@ -55,75 +81,99 @@ fn draw(
         .chain(underneath.iter().flat_map(|(_, r)| r.iter().map(|p| p.1)))
         .fold(s.imperfection, f64::max);
     let px = ((x1 - x0) * 0.03).max(1e-3);
-    let root = SVGBackend::new(path, (900, 620)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Quasi-static sweep: mean r up and down (stable branches of Fig. 9 in grey)",
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d((x0 - px)..(x1 + px), 0.0..(y1 * 1.08))?;
-    chart
-        .configure_mesh()
-        .x_desc("rotary-table speed ω [rad/s]")
-        .y_desc("mean r [m] (diagram: r, max r)")
-        .draw()?;
-    for (label, run) in &underneath {
+    let full = SVGBackend::with_string(svg, style.pixels()).into_drawing_area();
+    full.fill(&WHITE)?;
+    let root = titled(&full, style, "Quasi-static sweep of ω: mean r up and down")?;
+    let mut items = vec![
+        (Symbol::Colored(UP), "sweep up (▲ jump)"),
+        (Symbol::Colored(DOWN), "sweep down (▼ jump)"),
+    ];
+    if !underneath.is_empty() {
+        items.push((Symbol::Colored(BRANCH), "stable branches of Fig. 9"));
+    }
+    let width = style.pixels().0 as f64;
+    let (strip, body) = root.split_vertically(legend_height(&items, style, width));
+    legend_strip(&strip, style, &items)?;
+    let mut chart = axes(
+        &body,
+        style,
+        (x0 - px)..(x1 + px),
+        0.0..(y1 * 1.08),
+        "ω [rad/s]",
+        &["mean r [m] (branches: r, max r)", "mean r [m]"],
+    )?;
+    for (_, run) in &underneath {
         chart.draw_series(LineSeries::new(run.clone(), BRANCH.stroke_width(3)))?;
-        let mid = run[run.len() / 2];
-        chart.draw_series(std::iter::once(Text::new(
-            label.clone(),
-            mid,
-            ("sans-serif", 13).into_font().color(&BRANCH),
-        )))?;
     }
-    for (d, color, name) in [
-        (Direction::Up, UP, "sweep up"),
-        (Direction::Down, DOWN, "sweep down"),
-    ] {
-        let pts: Vec<(f64, f64)> = sweep
-            .direction(d)
-            .map(|p| (p.omega, p.measures.r_mean))
-            .collect();
-        if pts.is_empty() {
-            continue;
+    let series: Vec<(RGBColor, Vec<(f64, f64)>)> = [Direction::Up, Direction::Down]
+        .into_iter()
+        .map(|d| {
+            let pts = sweep.direction(d).map(|p| (p.omega, p.measures.r_mean));
+            (color_of(d), pts.collect())
+        })
+        .collect();
+    for (color, pts) in &series {
+        chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
+    }
+    let to_px = |x: f64, y: f64| {
+        let (u, v) = chart.backend_coord(&(x, y));
+        (u as f64, v as f64)
+    };
+    let dot = 2.0;
+    let mut markers = Vec::new();
+    for (color, pts) in series {
+        for (x, y) in pts {
+            let (u, v) = to_px(x, y);
+            full.draw(&Circle::new(
+                (u as i32, v as i32),
+                dot as i32,
+                color.filled(),
+            ))?;
+            markers.push(Rect::around(u, v, dot + 1.0));
         }
-        chart
-            .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?
-            .label(name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))?;
     }
+    let area = plot_area(&chart);
+    let mut requests = Vec::new();
+    let mut rows_of = Vec::new();
     for j in &sweep.jumps {
-        let color = if j.direction == Direction::Up {
-            UP
+        let arrow = if j.direction == Direction::Up {
+            "▲"
         } else {
-            DOWN
+            "▼"
         };
         let text = match &j.bifurcation {
-            Some(b) => format!(" {} ({})", j.to_class.name(), b.label),
-            None => format!(" {}", j.to_class.name()),
+            Some(b) => format!("{arrow} {} ({})", j.to_class.name(), b.label),
+            None => format!("{arrow} {}", j.to_class.name()),
         };
         let y = sweep
             .direction(j.direction)
             .find(|p| p.omega == j.omega)
             .map_or(0.0, |p| p.measures.r_mean);
-        chart.draw_series(std::iter::once(Text::new(
-            text,
-            (j.omega, y),
-            ("sans-serif", 12).into_font().color(&color),
-        )))?;
+        requests.push(Request {
+            text: text.clone(),
+            anchors: vec![to_px(j.omega, y)],
+            marker: dot + 1.0,
+            omega: j.omega,
+        });
+        rows_of.push((text, "jump".to_string(), j.omega, y, color_of(j.direction)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()?;
-    root.present()?;
-    Ok(())
+    for (label, run) in &underneath {
+        let pts: Vec<(f64, f64)> = run.iter().map(|&(x, y)| to_px(x, y)).collect();
+        let mid = run[run.len() / 2];
+        requests.push(Request {
+            text: label.clone(),
+            anchors: super::diagram::along(&pts),
+            marker: 0.0,
+            omega: mid.0,
+        });
+        rows_of.push((label.clone(), "branch".into(), mid.0, mid.1, BRANCH_TEXT));
+    }
+    let outcomes = Layout::new(area, f, markers).place_all(&requests);
+    let rows = draw_labels(&full, style, &outcomes, rows_of)?;
+    full.present()?;
+    Ok(rows)
+}
+
+fn color_of(d: Direction) -> RGBColor {
+    if d == Direction::Up { UP } else { DOWN }
 }

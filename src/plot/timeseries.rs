@@ -1,9 +1,17 @@
-//! The figure of one simulation: time histories of the rotor speed w and the radial
-//! displacement r, and the (φ, ϕ̇) phase portrait (the analogue of the paper's Fig. 7a).
+//! The figure of one simulation: time histories of the rotor speed ϕ̇ and the radial
+//! displacement r (with the wall r = R_c dashed), and the (φ, ϕ̇) phase portrait (the analogue of the paper's Fig. 7a).
 
-use super::PlotError;
+use super::annotate::titled;
+use super::axes::axes;
+use super::legend::{Symbol, legend_height, legend_strip};
+use super::style::FigureStyle;
+use super::{PlotError, Written};
 use plotters::prelude::*;
 use std::path::Path;
+
+const SPEED: RGBColor = RGBColor(31, 119, 180);
+const RADIUS: RGBColor = RGBColor(214, 39, 40);
+const WALL: RGBColor = RGBColor(90, 90, 90);
 
 /// What the simulation figure draws: samples of t, w, r and φ.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -48,74 +56,88 @@ fn range(v: &[f64]) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-/// Write the figure to `path` as SVG.
-pub fn simulation_svg(trace: &SimulationTrace, path: &Path) -> Result<(), PlotError> {
-    draw(trace, path).map_err(|e| PlotError {
+/// Write the figure to `path` as SVG at `style`'s size.
+pub fn simulation_svg(
+    trace: &SimulationTrace,
+    path: &Path,
+    style: &FigureStyle,
+) -> Result<Written, PlotError> {
+    let mut svg = String::new();
+    draw(trace, style, &mut svg).map_err(|e| PlotError {
         path: path.to_owned(),
         message: e.to_string(),
+    })?;
+    style.write(&svg, path)?;
+    Ok(Written {
+        files: vec![path.to_owned()],
+        numbered: 0,
     })
 }
 
-fn draw(tr: &SimulationTrace, path: &Path) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(path, (1000, 700)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let root = root.titled(&tr.title, ("sans-serif", 20))?;
-    let (left, right) = root.split_horizontally(560);
-    let (top, bottom) = left.split_vertically(330);
-    let tr_range = range(&tr.t);
+fn draw(
+    tr: &SimulationTrace,
+    style: &FigureStyle,
+    svg: &mut String,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (w, _) = style.pixels();
+    let full = SVGBackend::with_string(svg, style.pixels()).into_drawing_area();
+    full.fill(&WHITE)?;
+    let root = titled(&full, style, &tr.title)?;
+    let items = [
+        (Symbol::Colored(SPEED), "rotor speed ϕ̇"),
+        (Symbol::Colored(RADIUS), "radial displacement r"),
+        (Symbol::Colored(WALL), "wall, r = R_c"),
+    ];
+    let (strip, body) = root.split_vertically(legend_height(&items, style, w as f64));
+    legend_strip(&strip, style, &items)?;
+    let (left, right) = body.split_horizontally((w as f64 * 0.56) as u32);
+    let (_, h) = left.dim_in_pixel();
+    let (top, bottom) = left.split_vertically(h / 2);
+    let t = range(&tr.t);
 
-    let mut c = ChartBuilder::on(&top)
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(tr_range.clone(), range(&tr.w))?;
-    c.configure_mesh()
-        .x_desc("t [s]")
-        .y_desc("w = dϕ/dt [rad/s]")
-        .draw()?;
+    let mut c = axes(
+        &top,
+        style,
+        t.clone(),
+        range(&tr.w),
+        "t [s]",
+        &["ϕ̇ [rad/s]"],
+    )?;
     c.draw_series(LineSeries::new(
         tr.t.iter().copied().zip(tr.w.iter().copied()),
-        &BLUE,
+        SPEED.stroke_width(1),
     ))?;
 
     let mut r_vals = tr.r.clone();
     r_vals.push(0.0);
     r_vals.push(tr.clearance);
-    let mut c = ChartBuilder::on(&bottom)
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(tr_range.clone(), range(&r_vals))?;
-    c.configure_mesh().x_desc("t [s]").y_desc("r [m]").draw()?;
+    let mut c = axes(
+        &bottom,
+        style,
+        t.clone(),
+        range(&r_vals),
+        "t [s]",
+        &["r [m]"],
+    )?;
     c.draw_series(LineSeries::new(
         tr.t.iter().copied().zip(tr.r.iter().copied()),
-        &RED,
-    ))?
-    .label("r")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
-    let wall = [(tr_range.start, tr.clearance), (tr_range.end, tr.clearance)];
-    c.draw_series(LineSeries::new(wall, BLACK.mix(0.5)))?
-        .label("R_c (wall)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.5)));
-    c.configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.8))
-        .draw()?;
+        RADIUS.stroke_width(1),
+    ))?;
+    let wall = [(t.start, tr.clearance), (t.end, tr.clearance)];
+    c.draw_series(DashedLineSeries::new(wall, 5, 3, WALL.stroke_width(1)))?;
 
-    let mut c = ChartBuilder::on(&right)
-        .margin(10)
-        .caption("phase portrait", ("sans-serif", 16))
-        .x_label_area_size(35)
-        .y_label_area_size(55)
-        .build_cartesian_2d(range(&tr.phi), range(&tr.w))?;
-    c.configure_mesh()
-        .x_desc("twist φ [rad]")
-        .y_desc("dϕ/dt [rad/s]")
-        .draw()?;
+    let mut c = axes(
+        &right,
+        style,
+        range(&tr.phi),
+        range(&tr.w),
+        "φ [rad]",
+        &["ϕ̇ [rad/s]"],
+    )?;
     c.draw_series(LineSeries::new(
         tr.phi.iter().copied().zip(tr.w.iter().copied()),
-        &BLUE,
+        SPEED.stroke_width(1),
     ))?;
-    root.present()?;
+    full.present()?;
     Ok(())
 }

@@ -208,6 +208,11 @@ pub fn is_shipped(path: &Path) -> bool {
     p.parent() == Some(d.as_path()) && !autosave::is_autosave(&p)
 }
 
+/// The notebook writes its figures at the command line's default size and font.
+fn style() -> crate::plot::FigureStyle {
+    crate::plot::FigureStyle::default()
+}
+
 /// The view as SVG: the figure in its projection, in the window shown; the sweep figure
 /// as `stickwhirl sweep --svg` draws it (over Fig. 9's stable branches when stored).
 fn export_view(app: &App, path: &Path) -> Result<String, String> {
@@ -216,7 +221,7 @@ fn export_view(app: &App, path: &Path) -> Result<String, String> {
             return Err("no sweep is stored yet; r runs one".into());
         };
         create_parent(path)?;
-        crate::plot::sweep_svg(sweep, app.session.figures.get(&9), path)
+        crate::plot::sweep_svg(sweep, app.session.figures.get(&9), path, &style())
             .map_err(|e| e.to_string())?;
         return Ok(format!("wrote {}", path.display()));
     }
@@ -231,7 +236,7 @@ fn export_view(app: &App, path: &Path) -> Result<String, String> {
         fig.window = Some(super::update::window(app));
     }
     create_parent(path)?;
-    crate::plot::figure_svg(&fig, path).map_err(|e| e.to_string())?;
+    crate::plot::figure_svg(&fig, path, &style()).map_err(|e| e.to_string())?;
     Ok(format!("wrote {}", path.display()))
 }
 
@@ -253,7 +258,7 @@ fn export_all(app: &App, dir: &Path) -> Result<String, String> {
     for n in 6..=12 {
         match app.session.figure(n) {
             Some(f) => {
-                crate::plot::figure_svg(&f, &dir.join(format!("fig{n}.svg")))
+                crate::plot::figure_svg(&f, &dir.join(format!("fig{n}.svg")), &style())
                     .map_err(|e| e.to_string())?;
                 wrote.push(n.to_string());
             }
@@ -261,8 +266,13 @@ fn export_all(app: &App, dir: &Path) -> Result<String, String> {
         }
     }
     if let Some(sweep) = &app.session.sweep {
-        crate::plot::sweep_svg(sweep, app.session.figures.get(&9), &dir.join("sweep.svg"))
-            .map_err(|e| e.to_string())?;
+        crate::plot::sweep_svg(
+            sweep,
+            app.session.figures.get(&9),
+            &dir.join("sweep.svg"),
+            &style(),
+        )
+        .map_err(|e| e.to_string())?;
         wrote.push("sweep".into());
     }
     if wrote.is_empty() {

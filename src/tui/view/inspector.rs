@@ -6,6 +6,7 @@
 //! (1 − q)Φ₋ + qΦ₊ for q in [0, 1] with the q where a value crosses the boundary.
 
 use super::{kind_name, num};
+use crate::continuation::SpectrumKind;
 use crate::diagram::{Bifurcation, BranchData, Figure, PointData, SolutionKind};
 use crate::tui::app::App;
 use ratatui::Frame;
@@ -189,13 +190,24 @@ fn bifurcation_lines(bif: &Bifurcation, app: &App) -> Vec<Line<'static>> {
             b.join(",")
         )));
     }
+    let multipliers = bif_has_multipliers(bif, app);
+    let (values_name, matrix) = if multipliers {
+        ("Floquet multipliers", "Φ")
+    } else {
+        ("eigenvalues", "J")
+    };
     if let Some(path) = &bif.jump_path {
+        // The set-valued jump between the two sides, and where along it a value crosses
+        // the stability boundary (with the change of the number of unstable values).
+        v.push(Line::from(format!(
+            "jump (1−q){matrix}₋+q{matrix}₊, crossings:"
+        )));
         if path.crossings.is_empty() {
-            v.push(Line::from("jump path: no crossing"));
+            v.push(Line::from(" none"));
         }
         for c in &path.crossings {
             v.push(Line::from(Span::styled(
-                format!("crosses at q = {:.4} ({:+})", c.q, c.change),
+                format!(" q = {:.4}: {:+} unstable", c.q, c.change),
                 th.cursor(),
             )));
         }
@@ -206,8 +218,8 @@ fn bifurcation_lines(bif: &Bifurcation, app: &App) -> Vec<Line<'static>> {
             v.extend(values(s, 3));
         }
     };
-    side("before (×)", &bif.before, &mut v);
-    side("after (+)", &bif.after, &mut v);
+    side(&format!("{values_name} before (×)"), &bif.before, &mut v);
+    side(&format!("{values_name} after (+)"), &bif.after, &mut v);
     for (k, x) in &bif.details.0 {
         v.push(Line::from(format!("{k} = {}", num(*x))));
     }
@@ -222,6 +234,16 @@ fn bifurcation_lines(bif: &Bifurcation, app: &App) -> Vec<Line<'static>> {
         }
     }
     v
+}
+
+/// Whether the bifurcation's spectra are Floquet multipliers (periodic branches) or
+/// eigenvalues (equilibria): the jump path's kind, else the spectrum of the point under the
+/// cursor.
+fn bif_has_multipliers(bif: &Bifurcation, app: &App) -> bool {
+    match &bif.jump_path {
+        Some(p) => p.kind == SpectrumKind::Multipliers,
+        None => point_at(app).is_some_and(|p| p.multipliers.is_some()),
+    }
 }
 
 fn point_at(app: &App) -> Option<&PointData> {
