@@ -2,7 +2,7 @@
 //! key of the labels that had to be numbered: the same for every figure.
 
 use super::key::{KeyRow, key_path, write_key};
-use super::labels::Outcome;
+use super::labels::{Align, Outcome};
 use super::style::FigureStyle;
 use super::text::extent;
 use super::{PlotError, Written};
@@ -30,9 +30,14 @@ pub fn draw_labels<DB: DrawingBackend>(
                     let l = [(a.0 as i32, a.1 as i32), (z.0 as i32, z.1 as i32)];
                     area.draw(&PathElement::new(l, BLACK.mix(0.6).stroke_width(1)))?;
                 }
+                let h = match p.align {
+                    Align::Start => HPos::Left,
+                    Align::Middle => HPos::Center,
+                    Align::End => HPos::Right,
+                };
                 let font = style.font(1.0).into_font().color(&color);
-                let font = font.pos(Pos::new(HPos::Left, VPos::Top));
-                let at = (p.at.0.round() as i32, p.at.1.round() as i32);
+                let font = font.pos(Pos::new(h, VPos::Top));
+                let at = (p.x().round() as i32, p.at.1.round() as i32);
                 area.draw(&Text::new(p.text.clone(), at, font))?;
                 p.number
             }

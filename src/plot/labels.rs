@@ -40,6 +40,30 @@ pub struct Placed {
     pub leader: Option<Segment>,
     /// The number in the key, if the label did not fit.
     pub number: Option<usize>,
+    /// Which edge of the box the text is tied to: the one nearest its point, so that a
+    /// text narrower than its (upper-estimate) box still sits next to the point.
+    pub align: Align,
+    /// Width of the box.
+    pub width: f64,
+}
+
+/// Horizontal alignment of a placed text in its box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Align {
+    Start,
+    Middle,
+    End,
+}
+
+impl Placed {
+    /// The x at which to write the text with [`Self::align`].
+    pub fn x(&self) -> f64 {
+        match self.align {
+            Align::Start => self.at.0,
+            Align::Middle => self.at.0 + self.width / 2.0,
+            Align::End => self.at.0 + self.width,
+        }
+    }
 }
 
 /// The outcome for one request, in the order of the requests.
@@ -97,7 +121,7 @@ impl Layout {
         let mut out: Vec<Option<Outcome>> = vec![None; requests.len()];
         let mut missing = Vec::new();
         for i in order {
-            match self.place(&requests[i].text, &requests[i]) {
+            match self.place(&requests[i].text, &requests[i], LABEL_RINGS) {
                 Some(p) => out[i] = Some(Outcome::Placed(p)),
                 None => missing.push(i),
             }
@@ -105,36 +129,48 @@ impl Layout {
         missing.sort_by(|&a, &b| requests[a].omega.total_cmp(&requests[b].omega));
         for (k, i) in missing.into_iter().enumerate() {
             let number = k + 1;
-            out[i] = Some(match self.place(&number.to_string(), &requests[i]) {
-                Some(p) => Outcome::Placed(Placed {
-                    number: Some(number),
-                    ..p
-                }),
-                None => Outcome::KeyOnly { number },
-            });
+            out[i] = Some(
+                match self.place(&number.to_string(), &requests[i], RINGS.len()) {
+                    Some(p) => Outcome::Placed(Placed {
+                        number: Some(number),
+                        ..p
+                    }),
+                    None => Outcome::KeyOnly { number },
+                },
+            );
         }
         out.into_iter()
             .map(|o| o.expect("every request has an outcome"))
             .collect()
     }
 
-    /// The first free place for `text` about one of the request's anchors, taken.
-    fn place(&mut self, text: &str, r: &Request) -> Option<Placed> {
+    /// The first free place for `text` about one of the request's anchors, within the
+    /// first `rings` rings, taken.
+    fn place(&mut self, text: &str, r: &Request, rings: usize) -> Option<Placed> {
         let (w, h) = extent(text, self.font_px);
-        for ring in 0..RINGS.len() {
+        for ring in 0..rings {
             for &a in &r.anchors {
                 for (at, leader) in candidates(a, r.marker, w, h, ring) {
                     let b = box_at(text, self.font_px, at);
-                    if self.free(&b, leader, a, r.marker) {
+                    if self.free(&b, leader) {
                         self.taken.push(b);
                         if let Some(l) = leader {
                             self.leaders.push(l);
                         }
+                        let align = if b.x1 <= a.0 {
+                            Align::End
+                        } else if b.x0 >= a.0 {
+                            Align::Start
+                        } else {
+                            Align::Middle
+                        };
                         return Some(Placed {
                             text: text.to_string(),
                             at,
                             leader,
                             number: None,
+                            align,
+                            width: w,
                         });
                     }
                 }
@@ -143,9 +179,8 @@ impl Layout {
         None
     }
 
-    fn free(&self, b: &Rect, leader: Option<Segment>, anchor: (f64, f64), marker: f64) -> bool {
+    fn free(&self, b: &Rect, leader: Option<Segment>) -> bool {
         let spaced = b.grown(GAP / 2.0);
-        let own = Rect::around(anchor.0, anchor.1, marker);
         self.area.contains(b)
             && !self.markers.iter().any(|m| m.overlaps(&spaced))
             && !self
@@ -153,20 +188,18 @@ impl Layout {
                 .iter()
                 .any(|t| t.grown(GAP / 2.0).overlaps(&spaced))
             && !self.leaders.iter().any(|&(p, q)| b.crossed_by(p, q))
-            && leader.is_none_or(|(p, q)| {
-                !self.taken.iter().any(|t| t.crossed_by(p, q))
-                    && !self
-                        .markers
-                        .iter()
-                        .filter(|m| **m != own)
-                        .any(|m| m.crossed_by(p, q))
-            })
+            // A leader may pass other markers (in a cluster it must), not other labels.
+            && leader.is_none_or(|(p, q)| !self.taken.iter().any(|t| t.crossed_by(p, q)))
     }
 }
 
 /// Distances of the rings of places with a leader line, in line heights (ring 0: beside
 /// the point).
-const RINGS: [f64; 6] = [0.0, 1.6, 2.6, 3.8, 5.2, 7.0];
+const RINGS: [f64; 9] = [0.0, 1.6, 2.6, 3.8, 5.2, 7.0, 9.0, 12.0, 16.0];
+
+/// Full labels use the nearer rings only (a long leader to a long label clutters more
+/// than a number does); numbers may go out to the last ring.
+const LABEL_RINGS: usize = 6;
 
 /// The places of ring `ring` for a `w`×`h` label about the marker of radius `m` at `a`:
 /// the top-left corner of the text and the leader line, if any.
