@@ -171,3 +171,62 @@ fn the_parser_finds_a_flag_the_cli_lacks() {
         )
     );
 }
+
+/// README's worked examples with the output it shows: the `$ stickwhirl …` line and the
+/// lines after it up to the next command or the end of the block.
+fn examples(text: &str) -> Vec<(Vec<String>, Vec<String>)> {
+    let mut out: Vec<(Vec<String>, Vec<String>)> = Vec::new();
+    for line in code_lines(text) {
+        if line.starts_with("$ ") {
+            if let Some(words) = stickwhirl_words(&line) {
+                out.push((words, Vec::new()));
+                continue;
+            }
+        }
+        if let Some((_, shown)) = out.last_mut() {
+            shown.push(line);
+        }
+    }
+    out
+}
+
+/// The examples that finish in a second or so are re-run and must print what README shows
+/// (a line ending in `[…]` is shown cut: its start must match; a line `[…]` stands for lines
+/// left out). The sweep and Fig. 9 take too long to re-run here; their output was pasted
+/// from a run of the same code.
+#[test]
+fn readme_examples_print_what_readme_shows() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut checked = 0;
+    for (words, shown) in examples(&readme()) {
+        let slow = words.iter().any(|w| w == "sweep" || w == "9");
+        if slow || shown.is_empty() {
+            continue;
+        }
+        let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+            .args(&words)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{words:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let printed = String::from_utf8_lossy(&out.stdout).into_owned();
+        for line in shown.iter().filter(|l| !l.starts_with("[…")) {
+            let ok = match line.strip_suffix(" […]") {
+                Some(start) => printed
+                    .lines()
+                    .any(|p| p.trim_end().starts_with(start.trim())),
+                None => printed.lines().any(|p| p.trim() == line.trim()),
+            };
+            assert!(
+                ok,
+                "README shows `{line}` for {words:?}; the command printed:\n{printed}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 4, "only {checked} examples re-run");
+}

@@ -86,8 +86,9 @@ pub fn diagram(session: &Session, a: &DiagramArgs) -> anyhow::Result<()> {
         say(format!("wrote {}", files.join(", ")));
         if w.numbered > 0 {
             say(format!(
-                "  {} labels had no room in the figure: numbered there and listed in the key",
-                w.numbered
+                "  {} labels had no room in the figure and are listed in the key by number \
+                 ({} of them with no room for the number either: in the key only, with ω and y)",
+                w.numbered, w.key_only
             ));
         }
     }

@@ -178,8 +178,9 @@ pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
         let _ = writeln!(out, "wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
-        sweep_svg(&result, figure.as_ref(), path, &style)?;
-        let _ = writeln!(out, "wrote {}", path.display());
+        let w = sweep_svg(&result, figure.as_ref(), path, &style)?;
+        let files: Vec<String> = w.files.iter().map(|p| p.display().to_string()).collect();
+        let _ = writeln!(out, "wrote {}", files.join(", "));
     }
     Ok(())
 }

@@ -67,6 +67,7 @@ pub fn finish(
     style: &FigureStyle,
 ) -> Result<Written, PlotError> {
     let mut files = vec![path.to_owned()];
+    let key_only = rows.iter().filter(|r| !r.marked).count();
     if !rows.is_empty() {
         let key = key_path(path);
         write_key(title, y_name, &rows, style, &key)?;
@@ -75,6 +76,7 @@ pub fn finish(
     Ok(Written {
         files,
         numbered: rows.len(),
+        key_only,
     })
 }
 

@@ -39,4 +39,6 @@ pub struct Written {
     pub files: Vec<std::path::PathBuf>,
     /// How many points are numbered (listed in the key).
     pub numbered: usize,
+    /// How many of those found no room even for their number: they are in the key only.
+    pub key_only: usize,
 }

@@ -71,6 +71,7 @@ pub fn simulation_svg(
     Ok(Written {
         files: vec![path.to_owned()],
         numbered: 0,
+        key_only: 0,
     })
 }
 
