@@ -177,11 +177,13 @@ fn the_parser_finds_a_flag_the_cli_lacks() {
 fn examples(text: &str) -> Vec<(Vec<String>, Vec<String>)> {
     let mut out: Vec<(Vec<String>, Vec<String>)> = Vec::new();
     for line in code_lines(text) {
-        if line.starts_with("$ ") {
-            if let Some(words) = stickwhirl_words(&line) {
-                out.push((words, Vec::new()));
-                continue;
-            }
+        if let Some(words) = line
+            .starts_with("$ ")
+            .then(|| stickwhirl_words(&line))
+            .flatten()
+        {
+            out.push((words, Vec::new()));
+            continue;
         }
         if let Some((_, shown)) = out.last_mut() {
             shown.push(line);
