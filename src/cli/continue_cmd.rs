@@ -74,7 +74,8 @@ pub fn continue_command(session: &Session, a: &ContinueArgs) -> anyhow::Result<(
     let z0 = start_state(a)?;
     let fig = compute(session, a.omega, z0, a.t_settle)?;
     let mut out = super::out::stdout();
-    super::diagram::print(&fig, &mut out).context("writing to stdout")?;
+    super::diagram::print(&fig, super::table::TableFormat::Text, &mut out)
+        .context("writing to stdout")?;
     if let Some(path) = &a.yaml {
         let text = yaml_serde::to_string(&fig).context("serialising the branch")?;
         crate::session::write_atomically(path, text.as_bytes())
@@ -82,7 +83,8 @@ pub fn continue_command(session: &Session, a: &ContinueArgs) -> anyhow::Result<(
         writeln!(out, "wrote {}", path.display())?;
     }
     if let Some(path) = &a.svg {
-        crate::plot::figure_svg(&fig, path).with_context(|| "--svg")?;
+        crate::plot::figure_svg(&fig, path, &crate::plot::FigureStyle::default())
+            .with_context(|| "--svg")?;
         writeln!(out, "wrote {}", path.display())?;
     }
     Ok(())

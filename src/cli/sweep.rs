@@ -76,6 +76,8 @@ pub struct SweepArgs {
     /// SVG file: mean r against ω up and down over the stable branches of Fig. 9.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: super::FigureArgs,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -168,6 +170,7 @@ pub fn diagram_omega_max(s: &SweepSettings) -> f64 {
 pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
     let settings = a.settings()?;
     super::check_outputs(&[("--yaml", a.yaml.as_deref()), ("--svg", a.svg.as_deref())])?;
+    let style = a.figure.style()?;
     let total = crate::sweep::step_count(&settings) as u64;
     let bar = progress_bar(
         !a.quiet,
@@ -209,8 +212,9 @@ pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
         let _ = writeln!(out, "wrote {}", path.display());
     }
     if let Some(path) = &a.svg {
-        sweep_svg(&result, figure.as_ref(), path).context("--svg")?;
-        let _ = writeln!(out, "wrote {}", path.display());
+        let w = sweep_svg(&result, figure.as_ref(), path, &style).context("--svg")?;
+        let files: Vec<String> = w.files.iter().map(|p| p.display().to_string()).collect();
+        let _ = writeln!(out, "wrote {}", files.join(", "));
     }
     Ok(())
 }

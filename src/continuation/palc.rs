@@ -501,15 +501,10 @@ fn run<P: Problem, O: Observer>(
                 Err(message) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
-                        match jump_corner(p, &prev, s) {
-                            Some(ok) => break ok,
-                            None => {
-                                return StopReason::CorrectorFailed {
-                                    lambda: prev.lambda,
-                                    message,
-                                };
-                            }
-                        }
+                        return StopReason::CorrectorFailed {
+                            lambda: prev.lambda,
+                            message,
+                        };
                     }
                 }
             }
@@ -637,33 +632,6 @@ fn run<P: Problem, O: Observer>(
         };
     }
     StopReason::MaxSteps
-}
-
-/// Steps (arclength) tried across a corner of the branch, shortest first.
-const CORNER_STEPS: [f64; 3] = [1e-4, 1e-3, 1e-2];
-
-/// A step across a corner where no step down to `ds_min` converges. Where the event
-/// structure changes at a point where the branch has a kink (the residual is only
-/// piecewise smooth), Newton stalls on the near side however short the step: each
-/// iterate lands on the other piece, and |F| stays at 1e-8–1e-7 (measured on the chain
-/// from P1 at ω = 1.99386, where P3' gains a stick phase). At such a discontinuous fold
-/// the far piece turns back in ω, so besides the old tangent the step is tried with its ω
-/// component reversed. A landing counts only on another event structure (so not back on
-/// the near piece) and within twice the step (so not on another branch); the change
-/// between is then located as any other.
-fn jump_corner<P: Problem>(p: &P, prev: &Point, s: &Settings) -> Option<(DVector<f64>, usize)> {
-    let x_prev = join(&prev.u, prev.lambda);
-    let n = prev.tangent.len() - 1;
-    let mut turned = prev.tangent.clone();
-    turned[n] = -turned[n];
-    CORNER_STEPS.iter().find_map(|&ds| {
-        [&prev.tangent, &turned].into_iter().find_map(|t| {
-            let x_pred = &x_prev + t * ds;
-            let (x, iters) = correct(p, &x_pred, t, s, 2.0 * ds).ok()?;
-            let (u, l) = split(&x);
-            (p.signature(&u, l) != prev.signature).then_some((x, iters))
-        })
-    })
 }
 
 /// A bracket (arclength) wide enough that the shortest retried step's location is kept
