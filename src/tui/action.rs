@@ -89,9 +89,7 @@ impl Action {
             Action::ExportAll => "export all figures as SVG".into(),
             Action::Params => "edit parameters, recompute".into(),
             Action::Simulate => "simulate from the cursor point".into(),
-            Action::ContinueHere => {
-                "continue the motion of the sweep step as a branch of Fig. 9".into()
-            }
+            Action::ContinueHere => "sweep step's motion → Fig. 9 branch".into(),
         }
     }
 }
