@@ -89,7 +89,7 @@ impl Action {
             Action::ExportAll => "export all figures as SVG".into(),
             Action::Params => "edit parameters, recompute".into(),
             Action::Simulate => "simulate from the cursor point".into(),
-            Action::ContinueHere => "sweep step's motion → Fig. 9 branch".into(),
+            Action::ContinueHere => "sweep step → branch of Fig. 9".into(),
         }
     }
 }
