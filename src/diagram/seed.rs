@@ -471,25 +471,11 @@ pub fn nearest_branch(
     r_max: f64,
     clearance: f64,
 ) -> Option<(&str, f64)> {
-    fig.branches
-        .iter()
-        .filter(|b| b.kind == super::SolutionKind::Periodic)
-        .flat_map(|b| {
-            b.points.windows(2).filter_map(move |w| {
-                let (a, c) = (&w[0], &w[1]);
-                let (lo, hi) = (a.omega.min(c.omega), a.omega.max(c.omega));
-                if omega < lo || omega > hi || hi == lo {
-                    return None;
-                }
-                let s = (omega - a.omega) / (c.omega - a.omega);
-                let at = |x: Option<f64>, y: Option<f64>| Some(x? + s * (y? - x?));
-                let t = at(a.period, c.period)?;
-                let r = at(a.r_max, c.r_max)?;
-                let d = ((t - period).abs() / period).max((r - r_max).abs() / clearance);
-                Some((b.label.as_str(), d))
-            })
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
+    nearest(fig, super::SolutionKind::Periodic, omega, |at| {
+        let t = at(|p| p.period)?;
+        let r = at(|p| p.r_max)?;
+        Some(((t - period).abs() / period).max((r - r_max).abs() / clearance))
+    })
 }
 
 /// The equilibrium branch of `fig` nearest to an equilibrium of radius `r` at `omega`,
@@ -501,9 +487,24 @@ pub fn nearest_equilibrium(
     r: f64,
     clearance: f64,
 ) -> Option<(&str, f64)> {
+    nearest(fig, super::SolutionKind::Equilibrium, omega, |at| {
+        Some((at(|p| p.r)? - r).abs() / clearance)
+    })
+}
+
+/// The branch of `kind` with the smallest `distance` at `omega`, over every pair of
+/// consecutive points that spans `omega`; `distance` is given the linear interpolation
+/// in ω of a measure of the two points.
+fn nearest(
+    fig: &super::Figure,
+    kind: super::SolutionKind,
+    omega: f64,
+    distance: impl Fn(&dyn Fn(fn(&super::PointData) -> Option<f64>) -> Option<f64>) -> Option<f64>,
+) -> Option<(&str, f64)> {
+    let distance = &distance;
     fig.branches
         .iter()
-        .filter(|b| b.kind == super::SolutionKind::Equilibrium)
+        .filter(|b| b.kind == kind)
         .flat_map(|b| {
             b.points.windows(2).filter_map(move |w| {
                 let (a, c) = (&w[0], &w[1]);
@@ -512,8 +513,9 @@ pub fn nearest_equilibrium(
                     return None;
                 }
                 let s = (omega - a.omega) / (c.omega - a.omega);
-                let at = a.r? + s * (c.r? - a.r?);
-                Some((b.label.as_str(), (at - r).abs() / clearance))
+                let at =
+                    |m: fn(&super::PointData) -> Option<f64>| Some(m(a)? + s * (m(c)? - m(a)?));
+                Some((b.label.as_str(), distance(&at)?))
             })
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))
