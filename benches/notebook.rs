@@ -26,6 +26,7 @@ const THEME: Theme = Theme {
 fn synthetic(branches: usize, per: usize) -> Figure {
     let branch = |k: usize| BranchData {
         label: format!("b{k}"),
+        family: format!("b{k}"),
         kind: SolutionKind::Periodic,
         mode: "wall slip+".into(),
         stop: StopReason::MaxSteps,

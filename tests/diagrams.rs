@@ -121,7 +121,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     let p6: Vec<_> = f9
         .branches
         .iter()
-        .filter(|b| b.label.starts_with("P6"))
+        .filter(|b| b.family == "P6")
         .flat_map(|b| b.points.iter())
         .collect();
     let near: Vec<_> = p6
@@ -154,7 +154,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         .bifurcations
         .iter()
         .find(|b| {
-            b.branch == "P6"
+            on_p6_chain(&f9, b)
                 && b.events_after
                     .as_ref()
                     .is_some_and(|e| e.iter().any(|x| x == "contact_start"))
@@ -185,7 +185,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     assert_eq!(grazing.kind, BifurcationType::DiscontinuousCombined);
     // No smooth bifurcation is listed inside that layer: they are part of the jump.
     assert!(
-        !f9.bifurcations.iter().any(|b| b.branch == "P6"
+        !f9.bifurcations.iter().any(|b| on_p6_chain(&f9, b)
             && !b.discontinuous
             && b.kind != BifurcationType::Boundary
             && (b.omega - grazing.omega).abs() < 1e-3),
@@ -201,7 +201,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         .bifurcations
         .iter()
         .find(|b| {
-            b.branch == "P6"
+            on_p6_chain(&f9, b)
                 && b.details
                     .0
                     .iter()
@@ -229,7 +229,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     );
     assert!(detail("last_orbit_omega") < end.omega);
     // Every point of Fig. 9 is located to tolerance. Where P4 gains a rolling phase
-    // (P2.6) Newton stalls beside the onset (the residual has a kink there), so the onset
+    // (P4a.2) Newton stalls beside the onset (the residual has a kink there), so the onset
     // is the zero of the wall's min slip speed, extrapolated from the side without rolling
     // (README, "Located, or only bracketed"): to within 1e-8 by its own estimate, and
     // close to the bracket that bisection left (whose new-side end lies past the corner
@@ -269,6 +269,11 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     // 2.3e-9 and 6.3e-9). It must lie within the layer that counts as part of a boundary
     // point (1e-3, `fig7::LAYER`).
     assert!((onset.omega - get("omega_bracketed")).abs() < stickwhirl::diagram::fig7::LAYER);
+}
+
+/// Whether a located point lies on the chain from E2's Hopf point (P6 and P5).
+fn on_p6_chain(f9: &stickwhirl::diagram::Figure, b: &stickwhirl::diagram::Bifurcation) -> bool {
+    f9.on_family(b, "P6") || f9.on_family(b, "P5")
 }
 
 #[test]
@@ -335,14 +340,14 @@ fn p1_has_the_stick_multiplier_zero_while_it_sticks() {
     let lost = f9
         .bifurcations
         .iter()
-        .filter(|b| b.branch == "P1" && b.kind == BifurcationType::Boundary)
+        .filter(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::Boundary)
         .map(|b| b.omega)
         .fold(0.0, f64::max);
     assert!(lost > 1.8 && lost < 1.9, "stick phase lost at {lost}");
     for q in f9
         .branches
         .iter()
-        .filter(|b| b.label.starts_with("P1"))
+        .filter(|b| b.family == "P1")
         .flat_map(|b| b.points.iter())
     {
         let m = q.multipliers.as_ref().unwrap();
@@ -366,7 +371,7 @@ fn p1_has_the_stick_multiplier_zero_while_it_sticks() {
     let ns = f9
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .unwrap();
     assert!(ns.details.0[0].1.abs() > 0.0);
 }
@@ -400,13 +405,9 @@ fn p2_starts_at_the_neimark_sacker_point_of_p1() {
     let ns = f9
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .unwrap();
-    let p2 = f9
-        .branches
-        .iter()
-        .find(|b| b.label.starts_with("P2"))
-        .unwrap();
+    let p2 = f9.branches.iter().find(|b| b.family == "P2").unwrap();
     let first = &p2.points[0];
     assert!(
         (first.omega - ns.omega).abs() < 1e-6,
@@ -418,7 +419,7 @@ fn p2_starts_at_the_neimark_sacker_point_of_p1() {
     let p1 = f9
         .branches
         .iter()
-        .filter(|b| b.label.starts_with("P1"))
+        .filter(|b| b.family == "P1")
         .flat_map(|b| b.points.iter());
     let near = p1
         .min_by(|a, b| {
@@ -447,23 +448,22 @@ fn p2_starts_at_the_neimark_sacker_point_of_p1() {
     let order: Vec<&str> = f9
         .branches
         .iter()
-        .map(|b| b.label.as_str())
-        .filter(|l| ["P2", "P3", "P4"].iter().any(|p| l.starts_with(p)))
+        .map(|b| b.family.as_str())
+        .filter(|f| ["P2", "P3", "P4"].contains(f))
         .collect();
-    let first: Vec<char> = order.iter().map(|l| l.chars().nth(1).unwrap()).collect();
-    let dedup: Vec<char> = first.iter().copied().fold(Vec::new(), |mut v, c| {
+    let dedup: Vec<&str> = order.iter().copied().fold(Vec::new(), |mut v, c| {
         if v.last() != Some(&c) {
             v.push(c);
         }
         v
     });
-    assert_eq!(&dedup[..3], &['2', '3', '4'], "{order:?}");
+    assert_eq!(&dedup[..3], &["P2", "P3", "P4"], "{order:?}");
     // Along P2 the event structure changes: a stick phase appears, then contact with the wall.
     let grazing = f9
         .bifurcations
         .iter()
         .find(|b| {
-            b.branch == "P2"
+            f9.on_family(b, "P2")
                 && b.events_after
                     .as_ref()
                     .is_some_and(|e| e.contains(&"contact_start".to_string()))
@@ -493,12 +493,14 @@ fn period_doubled_branches_start_at_the_flips_with_twice_the_period() {
     let flip = f9
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P2" && b.kind == BifurcationType::Flip)
+        .find(|b| {
+            b.kind == BifurcationType::Flip && ["P2", "P3", "P4"].iter().any(|f| f9.on_family(b, f))
+        })
         .expect("a flip on the P2-P4 chain");
     let base = f9
         .branches
         .iter()
-        .filter(|b| ["P3", "P4"].iter().any(|l| b.label.starts_with(l)) && !b.label.contains('x'))
+        .filter(|b| ["P3", "P4"].contains(&b.family.as_str()))
         .flat_map(|b| b.points.iter())
         .min_by(|a, b| {
             (a.omega - flip.omega)
@@ -509,7 +511,7 @@ fn period_doubled_branches_start_at_the_flips_with_twice_the_period() {
     let doubled = f9
         .branches
         .iter()
-        .find(|b| b.label.starts_with("P4x2"))
+        .find(|b| b.family == "P4x2")
         .expect("the doubled branch P4x2");
     let start = &doubled.points[0];
     assert!(
@@ -606,7 +608,7 @@ fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points()
 /// by extrapolation carry estimates below 1e-8). A long step that jumps over several
 /// changes of event structure at once (the wall, a new structure and the loss of the
 /// stick phase within 0.03 in ω) is what this guards: it is taken again, shorter.
-/// At ds = 0.07 P1's continuation lands within 5e-9 of P1.1, where the backward slip is
+/// At ds = 0.07 P1's continuation lands within 5e-9 of P1a.1, where the backward slip is
 /// too shallow for any step to resolve its end; the integrator once went on slipping
 /// backward there and P1 got two extra boundary points.
 #[test]

@@ -104,10 +104,14 @@ fn fig9_holds_the_oscillatory_whirl_the_sweep_lands_on() {
     assert!(d < ON_BRANCH, "nearest branch {label} is {d:e} away");
     let branch = fig9().branches.iter().find(|b| b.label == label).unwrap();
     assert_eq!(branch.kind, SolutionKind::Periodic);
-    assert!(
-        branch.points.iter().skip(1).all(|q| q.stable),
-        "{label} is stable"
-    );
+    assert!(interior_stable(branch), "{label} is stable");
+}
+
+/// Whether a segment's points are stable between its ends (its ends are the located
+/// points it shares with its neighbours, where a multiplier is on the unit circle).
+fn interior_stable(b: &stickwhirl::diagram::BranchData) -> bool {
+    let n = b.points.len();
+    n > 2 && b.points[1..n - 1].iter().all(|q| q.stable)
 }
 
 /// The stable oscillatory whirl ends, going up in ω, at a fold of periodic orbits near
@@ -119,7 +123,7 @@ fn the_oscillatory_whirl_ends_at_a_fold() {
     let top = fig
         .branches
         .iter()
-        .filter(|b| b.kind == SolutionKind::Periodic && b.points.iter().skip(1).all(|q| q.stable))
+        .filter(|b| b.kind == SolutionKind::Periodic && interior_stable(b))
         .filter(|b| b.points.iter().any(|q| (q.omega - 2.4).abs() < 0.05))
         .flat_map(|b| b.points.iter())
         .map(|q| q.omega)

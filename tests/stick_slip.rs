@@ -218,7 +218,7 @@ impl Observer<2> for SlipSign {
 #[test]
 fn a_backward_slip_shorter_than_a_step_is_not_missed() {
     let p = Params::leine2002();
-    // 0.7422889526 lies 5e-9 past the edge (P1.1 = 0.7422889476), where the backward slip
+    // 0.7422889526 lies 5e-9 past the edge (P1a.1 = 0.7422889476), where the backward slip
     // is far too shallow to resolve.
     for omega in [0.7422889526, 0.745, 0.75, 0.755] {
         let sys = Filippov::exact(model(omega));

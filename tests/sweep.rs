@@ -149,7 +149,7 @@ fn the_up_jump_leaves_p1_within_a_step_of_its_neimark_sacker_point() {
     let ns = fig9()
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| fig9().on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .expect("P1 has a Neimark-Sacker point");
     let step = 0.05;
     // The grid (from its lower end up) puts the point half a step from its neighbours.
@@ -306,15 +306,25 @@ fn a_failing_integration_stops_the_sweep_with_its_reason() {
 /// of Fig. 9 (issue 10): the diagram misses no motion that the sweep finds. A step whose
 /// window is still a slow transient (a cycle converging at a multiplier near 1 after the
 /// 150 s transient, or the passage past a fold) is aperiodic and claims no branch.
+/// The default sweep (up to ω = 3, both ways), matched to Fig. 9.
+fn default_sweep() -> &'static Sweep {
+    static SWEEP: OnceLock<Sweep> = OnceLock::new();
+    SWEEP.get_or_init(|| {
+        let s = SweepSettings {
+            to: 3.0,
+            ..SweepSettings::default()
+        };
+        let never = AtomicBool::new(false);
+        let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
+        out.match_to(&[fig9()], Params::leine2002().clearance());
+        out
+    })
+}
+
 #[test]
 fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
-    let s = SweepSettings {
-        to: 3.0,
-        ..SweepSettings::default()
-    };
-    let never = AtomicBool::new(false);
-    let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
-    out.match_to(&[fig9()], Params::leine2002().clearance());
+    let out = default_sweep();
+    let s = &out.settings;
     // Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
     // imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
     // period, with a lateral transient left (max r above the tolerance). Excused, by name,
@@ -322,7 +332,7 @@ fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
     let ns = fig9()
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| fig9().on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .expect("P1's Neimark-Sacker point")
         .omega;
     let p1_period = point("P1a", ns).period.unwrap();
@@ -359,5 +369,99 @@ fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
         misses.is_empty(),
         "{named} steps on a branch; on none:\n{}",
         misses.join("\n")
+    );
+}
+
+/// Every jump of the default sweep is matched, by the branch that its motion leaves, to a
+/// located bifurcation of Fig. 9 within one sweep step (issue 10); the jumps that cannot
+/// be are named with their reason, which is checked:
+/// - **beside P1's Neimark–Sacker point**: the last stick-slip step is P1 by its period
+///   with a lateral transient left (see the test above), so it lies on no branch;
+/// - **after a slow passage**: the motion left is aperiodic in the window, a run of steps
+///   on no branch (after P2's discontinuous flip the sweep up creeps onto the stable
+///   oscillatory whirl and, past its fold, drifts through the fold's ghost); the run
+///   must span a located fold that ends a stable segment.
+#[test]
+fn every_jump_of_the_default_sweep_is_matched_to_a_located_bifurcation() {
+    let out = default_sweep();
+    let f9 = fig9();
+    let h = out.settings.step;
+    let located = |label: &str| {
+        f9.bifurcations
+            .iter()
+            .any(|b| b.label == label && b.converged)
+    };
+    let ns = f9
+        .bifurcations
+        .iter()
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
+        .expect("P1's Neimark-Sacker point");
+    let p1_period = point("P1a", ns.omega).period.unwrap();
+    let steps_of = |d: Direction| out.steps.iter().filter(move |s| s.direction == d);
+    let stable_inside = |label: &str| {
+        f9.branches.iter().any(|b| {
+            let n = b.points.len();
+            b.label == label && n > 2 && b.points[1..n - 1].iter().all(|q| q.stable)
+        })
+    };
+    let mut unmatched = Vec::new();
+    for j in &out.jumps {
+        let left = steps_of(j.direction)
+            .find(|s| s.omega == j.omega_before)
+            .expect("the step before the jump");
+        let text = format!(
+            "{:?} {:.3} → {:.3} {:?} → {:?} from {:?}: {:?}",
+            j.direction,
+            j.omega_before,
+            j.omega,
+            j.from_class,
+            j.to_class,
+            left.branch.as_ref().map(|b| &b.label),
+            j.bifurcation.as_ref().map(|b| (&b.label, b.omega))
+        );
+        eprintln!("{text}");
+        if j.bifurcation
+            .as_ref()
+            .is_some_and(|b| located(&b.label) && b.distance <= h + 1e-12)
+        {
+            continue;
+        }
+        let beside_ns = left.class == MotionClass::StickSlip
+            && (left.omega - ns.omega).abs() < h
+            && left
+                .measures
+                .period
+                .is_some_and(|t| (t - p1_period).abs() < 1e-4 * p1_period);
+        // The run of steps on no branch that ends at the jump, and a located fold that
+        // ends a stable segment within it.
+        let run: Vec<f64> = steps_of(j.direction)
+            .take_while(|s| s.omega != j.omega)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .take_while(|s| s.branch.is_none())
+            .map(|s| s.omega)
+            .collect();
+        let (lo, hi) = run
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &w| {
+                (a.min(w), b.max(w))
+            });
+        let slow_passage = left.measures.recurrence == Recurrence::Aperiodic
+            && f9.bifurcations.iter().any(|b| {
+                b.kind == BifurcationType::Fold
+                    && b.converged
+                    && lo <= b.omega
+                    && b.omega <= hi
+                    && f9.segments_of(b).any(|s| stable_inside(&s.label))
+            });
+        if !(beside_ns || slow_passage) {
+            unmatched.push(text);
+        }
+    }
+    assert!(
+        unmatched.is_empty(),
+        "unmatched jumps:\n{}",
+        unmatched.join("\n")
     );
 }

@@ -380,6 +380,52 @@ fn t_simulates_from_the_cursor_and_esc_closes_the_pane() {
     assert!(!a.show_simulation);
 }
 
+/// `c` after `t`: the simulation of a full-model point is continued into Fig. 9 in the
+/// background (from the cursor's equilibrium the simulation finds no periodic attractor,
+/// or Esc cancels: either way the stored figure is unchanged); a simulation of another
+/// model has no motion of the full model to continue.
+#[test]
+fn c_continues_a_simulated_motion_into_fig_9_in_the_background() {
+    let mut s = session();
+    let mut nine = figure(8);
+    nine.figure = 9;
+    let branches = nine.branches.len();
+    s.figures.insert(9, nine);
+    let (mut a, mut w) = (App::with_session(s, None, PLAIN), Worker::new());
+    // Fig. 6 (the Whirl Model): its simulation cannot seed the full model.
+    press(&mut a, &mut w, "1nt");
+    let done = w.wait(std::time::Duration::from_secs(60)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.show_simulation, "{:?}", a.status);
+    press(&mut a, &mut w, "c");
+    assert!(a.job.is_none(), "{:?}", a.status);
+    assert!(a.status.1.contains("full model"), "{:?}", a.status);
+    // Fig. 9: simulate from a point, then continue from where the simulation ended.
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    press(&mut a, &mut w, "4nt");
+    let done = w.wait(std::time::Duration::from_secs(60)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    let end = a
+        .simulation
+        .as_ref()
+        .and_then(|s| s.end)
+        .expect("a full-model end state");
+    assert!(end.1.iter().all(|v| v.is_finite()));
+    press(&mut a, &mut w, "c");
+    let job = a.job.as_ref().expect("continuing in the background");
+    assert!(job.what.contains("continuing the motion"), "{}", job.what);
+    dispatch(&mut a, &mut w, code(KeyCode::Esc));
+    let done = w.wait(std::time::Duration::from_secs(120)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.job.is_none());
+    assert_eq!(
+        a.session.figures[&9].branches.len(),
+        branches,
+        "{:?}",
+        a.status
+    );
+}
+
 #[test]
 fn quitting_with_unsaved_changes_asks() {
     let (mut a, mut w) = (app(), Worker::new());
@@ -760,6 +806,29 @@ fn fig_9_is_drawn_under_the_sweep_and_its_computation_matches_the_jumps() {
     let mut sweep = handmade_sweep::sweep();
     for j in &mut sweep.jumps {
         j.bifurcation = None;
+    }
+    // The hand-made whirl steps are put on the stand-in's E4 (steady, at its radius), so
+    // that the jump down is matched by the branch its last whirl step lies on.
+    let e4: Vec<(f64, f64)> = nine
+        .family("E4")
+        .flat_map(|b| &b.points)
+        .map(|p| (p.omega, p.r.unwrap()))
+        .collect();
+    let on_e4 = |w: f64| {
+        let pair = e4
+            .windows(2)
+            .find(|p| (p[0].0 - w) * (p[1].0 - w) <= 0.0)
+            .unwrap();
+        let (a, b) = (pair[0], pair[1]);
+        a.1 + (b.1 - a.1) * (w - a.0) / (b.0 - a.0)
+    };
+    for st in sweep
+        .steps
+        .iter_mut()
+        .filter(|s| s.class == stickwhirl::sweep::MotionClass::BackwardRollingWhirl)
+    {
+        let r = on_e4(st.omega);
+        (st.measures.r_mean, st.measures.r_min, st.measures.r_max) = (r, r, r);
     }
     s.sweep = Some(sweep);
     let (mut a, mut w) = (App::with_session(s, None, PLAIN), Worker::new());

@@ -20,7 +20,7 @@
 //! an iterate costs one shot with variational equations rather than that plus two more.
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
-use super::spectrum::{SpectrumError, eigenvalues, outside_unit_circle};
+use super::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
 use crate::dynamics::{
     Event, Filippov, Friction, IntegrationError, Observer, Options, StepView, Wall, integrate,
 };
@@ -330,9 +330,10 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
             .shot(u, omega, false)
             .map_err(|_| SpectrumError::NonFinite)?;
         let values = eigenvalues(&DMatrix::from_column_slice(N, N, s.phi.as_slice()))?;
-        // The trivial multiplier sits at 1 to the integration accuracy (~1e-9): 1e-6 keeps
-        // it from counting as unstable.
-        let unstable = outside_unit_circle(&values, 1e-6);
+        // The trivial multiplier is left out, and beside a fold the pair near 1 is counted
+        // by its sum (see `unstable_multipliers`). The others are accurate to the
+        // integration's ~1e-9 times their condition: 1e-6 is a margin above that.
+        let unstable = unstable_multipliers(&values, 1e-6);
         Ok(Spectrum {
             kind: SpectrumKind::Multipliers,
             values,

@@ -62,3 +62,87 @@ pub fn unstable_count(ev: &[Complex<f64>], tol: f64) -> usize {
 pub fn outside_unit_circle(mu: &[Complex<f64>], tol: f64) -> usize {
     mu.iter().filter(|m| m.norm() > 1.0 + tol).count()
 }
+
+/// How near 1 the multiplier next to the trivial one must be for the two to count as the
+/// coupled pair of a fold (see [`unstable_multipliers`]).
+const FOLD_PAIR: f64 = 1e-3;
+
+/// Number of Floquet multipliers of a periodic orbit outside the unit circle (beyond
+/// `tol`), the trivial multiplier (the one nearest 1, the flow direction) left out.
+///
+/// Near a fold the trivial multiplier and the critical one both lie near 1: the monodromy
+/// matrix has a nearly defective 2 × 2 block there, and an error ε of the matrix (the
+/// integration's, ~1e-9) moves each of the two by √ε (~3e-5), so that on the stable side
+/// the pair can straddle 1 and a stable orbit count as unstable. Their sum is a trace and
+/// moves by ε only; the trivial one is exactly 1, so the critical multiplier is taken as
+/// μ₁ + μ₂ − 1 when the two are within [`FOLD_PAIR`] of 1 and real, or a conjugate pair.
+pub fn unstable_multipliers(mu: &[Complex<f64>], tol: f64) -> usize {
+    let to_one = |i: &usize| (mu[*i] - 1.0).norm();
+    let mut order: Vec<usize> = (0..mu.len()).collect();
+    order.sort_by(|a, b| to_one(a).total_cmp(&to_one(b)));
+    let outside = |m: Complex<f64>| usize::from(m.norm() > 1.0 + tol);
+    match order.as_slice() {
+        [] | [_] => 0,
+        [trivial, critical, rest @ ..] => {
+            let (t, c) = (mu[*trivial], mu[*critical]);
+            let paired = to_one(critical) < FOLD_PAIR
+                && (c.im.abs() < 1e-12 * c.norm().max(1.0) || (c - t.conj()).norm() < 1e-12);
+            let critical_count = if paired {
+                usize::from((t + c).re - 1.0 > 1.0 + tol)
+            } else {
+                outside(c)
+            };
+            critical_count + rest.iter().map(|&i| outside(mu[i])).sum::<usize>()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The monodromy block of an orbit next to a fold: the trivial multiplier 1, the
+    /// critical one 1 − δ, coupled (the 1 above the diagonal), with an error `e` below it
+    /// as an integration leaves one.
+    fn fold_block(delta: f64, e: f64) -> Vec<Complex<f64>> {
+        let a = DMatrix::from_row_slice(3, 3, &[1.0, 1.0, 0.0, e, 1.0 - delta, 0.0, 0.0, 0.0, 0.5]);
+        eigenvalues(&a).unwrap()
+    }
+
+    #[test]
+    fn beside_a_fold_the_pair_near_one_counts_by_its_sum() {
+        // Stable side, δ = 1e-6 and e = 1e-9: the computed pair is 1 − 5e-7 ± 3.2e-5, so
+        // one of them lies outside the unit circle by far more than the tolerance.
+        let mu = fold_block(1e-6, 1e-9);
+        assert_eq!(outside_unit_circle(&mu, 1e-7), 1, "{mu:?}");
+        assert_eq!(unstable_multipliers(&mu, 1e-7), 0, "{mu:?}");
+        // Unstable side, critical multiplier 1 + 1e-5: one unstable.
+        assert_eq!(unstable_multipliers(&fold_block(-1e-5, 1e-9), 1e-7), 1);
+        // An error that makes the pair complex (e < −δ²/4): still counted by the sum.
+        let mu = fold_block(1e-6, -1e-9);
+        assert!(mu.iter().any(|m| m.im.abs() > 1e-6), "{mu:?}");
+        assert_eq!(unstable_multipliers(&mu, 1e-7), 0, "{mu:?}");
+    }
+
+    #[test]
+    fn away_from_a_fold_the_trivial_multiplier_is_left_out_and_the_rest_counted() {
+        let c = |re, im| Complex::new(re, im);
+        // The trivial multiplier a little above 1 is not an instability.
+        assert_eq!(
+            unstable_multipliers(&[c(1.0 + 1e-7, 0.0), c(0.3, 0.0)], 1e-6),
+            0
+        );
+        // A flip-unstable orbit and a complex pair outside: three.
+        let mu = [
+            c(1.0, 0.0),
+            c(-1.5, 0.0),
+            c(0.2, 1.1),
+            c(0.2, -1.1),
+            c(0.1, 0.0),
+        ];
+        assert_eq!(unstable_multipliers(&mu, 1e-6), 3);
+        // A real multiplier 2 away from 1 is not paired with the trivial one.
+        assert_eq!(unstable_multipliers(&[c(1.0, 0.0), c(2.0, 0.0)], 1e-6), 1);
+        assert_eq!(unstable_multipliers(&[], 1e-6), 0);
+    }
+}

@@ -9,9 +9,10 @@
 
 use super::equilibria::DiagramError;
 use super::jump::jump_path;
+use super::segments::{Runs, add_periodic, name_segments};
 use super::{
-    Bifurcation, BifurcationType, BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis,
-    equilibrium_point, event_names, pairs, split_by_stability, with_detections,
+    Bifurcation, BifurcationType, Figure, NamedValues, PointData, YAxis, equilibrium_point,
+    event_names, pairs, split_by_stability,
 };
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::periodic::Periodic;
@@ -139,20 +140,6 @@ pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N:
         .collect()
 }
 
-/// Split a periodic branch by stability and mark its pieces periodic.
-pub fn periodic_branch(
-    label: &str,
-    mode: &str,
-    b: &Branch,
-    points: Vec<PointData>,
-) -> Vec<BranchData> {
-    let mut out = split_by_stability(label, mode, b, points);
-    for x in &mut out {
-        x.kind = SolutionKind::Periodic;
-    }
-    out
-}
-
 /// How far past a located boundary point (in arclength) the spectrum of the new side is
 /// taken. With a wall of finite stiffness k_b the vector field is continuous at r = R_c,
 /// and a grazing orbit's monodromy matrix changes continuously but like the square root of
@@ -243,14 +230,15 @@ pub fn boundary_layers(b: &Branch) -> Vec<(usize, usize)> {
         .collect()
 }
 
-/// The detections of a periodic branch as bifurcations of the figure.
-pub fn periodic_bifurcations<P: Problem>(
+/// The detections of a periodic branch as bifurcations of the figure, each with the index
+/// of its detection; unlabelled (the segments they lie on name them: see
+/// [`super::segments`]).
+pub fn located_points<P: Problem>(
     problem: &P,
     b: &Branch,
-    label: &str,
     y: impl Fn(&Point) -> f64,
-    out: &mut Vec<Bifurcation>,
-) {
+) -> Vec<(usize, Bifurcation)> {
+    let mut out = Vec::new();
     let layers = boundary_layers(b);
     for (i, d) in b.detections.iter().enumerate() {
         let mut end: Option<(f64, bool)> = None;
@@ -329,27 +317,31 @@ pub fn periodic_bifurcations<P: Problem>(
             }
             _ => continue,
         };
-        let n = out.iter().filter(|x| x.branch == label).count() + 1;
-        out.push(Bifurcation {
-            label: format!("{label}.{n}"),
-            kind,
-            discontinuous: kind.is_discontinuous(),
-            omega: end.map_or(d.point.lambda, |e| e.0),
-            y: y(&d.point),
-            branch: label.into(),
-            converged: end.map_or(d.location == Location::Converged, |e| e.1),
-            before,
-            after,
-            jump_path: path,
-            events_before: d
-                .before
-                .as_ref()
-                .filter(|_| d.change == Change::Signature)
-                .map(|b| event_names(&b.signature)),
-            events_after: (d.change == Change::Signature).then(|| event_names(&d.point.signature)),
-            details,
-        });
+        out.push((
+            i,
+            Bifurcation {
+                label: String::new(),
+                kind,
+                discontinuous: kind.is_discontinuous(),
+                omega: end.map_or(d.point.lambda, |e| e.0),
+                y: y(&d.point),
+                branch: String::new(),
+                converged: end.map_or(d.location == Location::Converged, |e| e.1),
+                before,
+                after,
+                jump_path: path,
+                events_before: d
+                    .before
+                    .as_ref()
+                    .filter(|_| d.change == Change::Signature)
+                    .map(|b| event_names(&b.signature)),
+                events_after: (d.change == Change::Signature)
+                    .then(|| event_names(&d.point.signature)),
+                details,
+            },
+        ));
     }
+    out
 }
 
 /// The accuracy in ω to which an extrapolated branch end counts as located: that of the
@@ -432,35 +424,30 @@ fn margin_zero<P: Problem>(problem: &P, d: &crate::continuation::Detection) -> O
         .flatten()
 }
 
-/// A periodic branch continued both ways in ω from a start: its detections on both halves
-/// go to `bifurcations` (placed at height `y`), and the two halves are joined into one
-/// branch, split by stability, labelled `label`.
+/// A periodic branch continued both ways in ω from a start, added to `fig` as the
+/// segments of family `family` with its located points placed at height `y` (see
+/// [`super::segments`]).
 #[allow(clippy::too_many_arguments)]
 pub fn both_ways_branch<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     problem: &Periodic<F, N, M>,
     u0: &DVector<f64>,
     omega0: f64,
     s: &Settings,
-    label: &str,
+    family: &str,
     mode: &str,
     y: impl Fn(&Point) -> f64,
-    bifurcations: &mut Vec<Bifurcation>,
-) -> Vec<BranchData> {
+    fig: &mut Figure,
+) {
     let n = u0.len();
     let mut t = DVector::zeros(n + 1);
     t[n] = 1.0;
     let up = continue_branch(problem, u0, omega0, &t, s, &mut Quiet);
     let down = continue_branch(problem, u0, omega0, &(-t), s, &mut Quiet);
-    periodic_bifurcations(problem, &down, label, &y, bifurcations);
-    periodic_bifurcations(problem, &up, label, &y, bifurcations);
-    // With the located points, so that a change of stability is drawn where it was located
-    // (the Neimark–Sacker point of P1), not at the last continuation point before it.
-    let pts: Vec<Point> = with_detections(&down)
-        .into_iter()
-        .rev()
-        .chain(with_detections(&up).into_iter().skip(1))
-        .collect();
-    periodic_branch(label, mode, &up, periodic_points(problem, &pts))
+    let runs = Runs::BothWays {
+        down: &down,
+        up: &up,
+    };
+    add_periodic(problem, runs, |_| family.to_string(), mode, y, fig);
 }
 
 /// Compute Fig. 7.
@@ -496,7 +483,7 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         .iter()
         .map(|q| equilibrium_point(q, &StickSlip::NAMES, 0.0, q.lambda))
         .collect();
-    let mut branches = split_by_stability("equilibrium", &slip.describe(), &b_eq, eq_points);
+    let branches = split_by_stability("equilibrium", &slip.describe(), &b_eq, eq_points);
 
     let sys = make(s.omega_start);
     let (z0, period) = settle_on_section(
@@ -514,25 +501,7 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     })?;
     let problem = Periodic::new(make, (1, SECTION_SPEED), s.integration);
     let u0 = DVector::from_iterator(3, z0.iter().copied().chain([period]));
-    let mut bifurcations = Vec::new();
-    let w_min = |q: &Point| {
-        problem
-            .measures(&q.u, q.lambda)
-            .map(|m| m.w_min)
-            .unwrap_or(f64::NAN)
-    };
-    let p1 = both_ways_branch(
-        &problem,
-        &u0,
-        s.omega_start,
-        &cont,
-        "p1",
-        "periodic: stick-slip cycle",
-        w_min,
-        &mut bifurcations,
-    );
-    branches.extend(p1);
-    Ok(Figure {
+    let mut fig = Figure {
         figure: 7,
         title: "Stick-slip Model, periodic branch p1 and equilibrium branch".into(),
         x_label: "rotary speed ω [rad/s]".into(),
@@ -540,8 +509,26 @@ pub fn figure7(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         y_axis: YAxis::WMin,
         window: None,
         branches,
-        bifurcations,
-    })
+        bifurcations: Vec::new(),
+    };
+    let w_min = |q: &Point| {
+        problem
+            .measures(&q.u, q.lambda)
+            .map(|m| m.w_min)
+            .unwrap_or(f64::NAN)
+    };
+    both_ways_branch(
+        &problem,
+        &u0,
+        s.omega_start,
+        &cont,
+        "p1",
+        "periodic: stick-slip cycle",
+        w_min,
+        &mut fig,
+    );
+    name_segments(&mut fig);
+    Ok(fig)
 }
 
 #[cfg(test)]

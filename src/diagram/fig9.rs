@@ -16,11 +16,11 @@
 
 use super::equilibria::{DiagramError, EquilibriumSettings};
 use super::fig7::{
-    PeriodicSettings, SECTION_SPEED, both_ways_branch, periodic_bifurcations, periodic_branch,
-    periodic_points, settle_on_section,
+    PeriodicSettings, SECTION_SPEED, both_ways_branch, periodic_points, settle_on_section,
 };
 use super::fig8::figure8;
-use super::{Figure, PointData, YAxis, with_detections};
+use super::segments::{Runs, add_periodic, name_segments};
+use super::{Figure, PointData, YAxis};
 use crate::continuation::Problem;
 use crate::continuation::control::run_under;
 use crate::continuation::equilibrium::Equilibrium;
@@ -66,13 +66,15 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         },
     );
     let (mut fig, from_e2) = (from_p1?, from_e2?);
-    fig.branches
-        .extend(from_e2.branches.into_iter().skip(base_branches));
-    fig.bifurcations
-        .extend(from_e2.bifurcations.into_iter().skip(base));
+    super::segments::merge(
+        &mut fig,
+        from_e2.branches.into_iter().skip(base_branches).collect(),
+        from_e2.bifurcations.into_iter().skip(base).collect(),
+    );
     fig.y_axis = YAxis::Radius;
     // The motions the losses of stability jump to, where no branch above reaches them.
     super::seed::add_jump_branches(params, s, &window(s), &mut fig);
+    name_segments(&mut fig);
     Ok(fig)
 }
 
@@ -108,7 +110,7 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             .map(|m| m.r_max)
             .unwrap_or(f64::NAN)
     };
-    let branches = both_ways_branch(
+    both_ways_branch(
         &p1,
         &u0,
         s.omega_start,
@@ -116,9 +118,8 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
         "P1",
         "periodic, r = 0 (stationary coordinates)",
         y,
-        &mut fig.bifurcations,
+        fig,
     );
-    fig.branches.extend(branches);
     Ok(())
 }
 
@@ -133,7 +134,6 @@ pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             .map(|m| m.r_max)
             .unwrap_or(f64::NAN)
     };
-    periodic_bifurcations(&p6, &b6, "P6", y6, &mut fig.bifurcations);
     let class = |p: &PointData| {
         if p.events.iter().any(|e| e == "contact_start") {
             "P5"
@@ -141,7 +141,8 @@ pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             "P6"
         }
     };
-    fig.branches.extend(chain(&p6, &b6, class));
+    let family = |p: &PointData| class(p).to_string();
+    add_periodic(&p6, Runs::One(&b6), family, POLAR, y6, fig);
     add_period_doubled(p6.make, &p6, &b6, class, &window(s), fig);
     Ok(())
 }
@@ -168,14 +169,12 @@ pub fn branch_p6(
     let Some(h) = fig
         .bifurcations
         .iter()
-        .find(|b| b.kind == super::BifurcationType::Hopf && b.branch.starts_with("E2"))
+        .find(|b| b.kind == super::BifurcationType::Hopf && fig.on_family(b, "E2"))
     else {
         return Ok(None);
     };
     let e2 = fig
-        .branches
-        .iter()
-        .filter(|b| b.label.starts_with("E2"))
+        .family("E2")
         .flat_map(|b| b.points.iter())
         .min_by(|a, b| {
             (a.omega - h.omega)
@@ -243,16 +242,12 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let Some(ns) = fig
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == super::BifurcationType::NeimarkSacker)
+        .find(|b| b.kind == super::BifurcationType::NeimarkSacker && fig.on_family(b, "P1"))
         .cloned()
     else {
         return Ok(());
     };
-    let p1_points = fig
-        .branches
-        .iter()
-        .filter(|b| b.label.starts_with("P1"))
-        .flat_map(|b| b.points.iter());
+    let p1_points = fig.family("P1").flat_map(|b| b.points.iter());
     let near = p1_points
         .min_by(|a, b| {
             (a.omega - ns.omega)
@@ -298,9 +293,9 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
             .map(|m| m.r_max)
             .unwrap_or(f64::NAN)
     };
-    periodic_bifurcations(&p2, &b2, "P2", y2, &mut fig.bifurcations);
     let class = stick_slip_whirl_piece;
-    fig.branches.extend(chain(&p2, &b2, class));
+    let family = |p: &PointData| class(p).to_string();
+    add_periodic(&p2, Runs::One(&b2), family, POLAR, y2, fig);
     add_period_doubled(polar, &p2, &b2, class, &cont, fig);
     Ok(())
 }
@@ -346,7 +341,6 @@ pub(super) fn add_period_doubled<
     // A flip inside a grazing layer is the stiff-wall limit's discontinuous flip: its
     // doubled branch is not one this smooth branch switch can start.
     let layers = super::fig7::boundary_layers(b);
-    let mut named: Vec<String> = Vec::new();
     for (_, d) in flips.filter(|(i, _)| !layers.iter().any(|&(_, j)| j == *i)) {
         let Some(start) = doubled_start(base, &d.point) else {
             continue;
@@ -366,23 +360,21 @@ pub(super) fn add_period_doubled<
         if !truly_doubled(base, &branch) {
             continue;
         }
-        let name = format!("{piece}x2");
-        let primes = named.iter().filter(|n| **n == name).count();
-        named.push(name.clone());
-        let label = format!("{name}{}", "'".repeat(primes));
+        let family = format!("{piece}x2");
         let y = |q: &Point| {
             doubled
                 .measures(&q.u, q.lambda)
                 .map(|m| m.r_max)
                 .unwrap_or(f64::NAN)
         };
-        periodic_bifurcations(&doubled, &branch, &label, y, &mut fig.bifurcations);
-        fig.branches.extend(periodic_branch(
-            &label,
+        add_periodic(
+            &doubled,
+            Runs::One(&branch),
+            |_| family.clone(),
             "periodic, polar coordinates, period doubled",
-            &branch,
-            periodic_points(&doubled, &with_detections(&branch)),
-        ));
+            y,
+            fig,
+        );
     }
 }
 
@@ -451,70 +443,8 @@ fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize
     Some((u0, t0))
 }
 
-/// The branches of a chain of pieces of different event structure, named by `class` and
-/// split by stability. The located points of the structure changes are part of the
-/// branch: a piece between two changes close together may have no other point.
-fn chain<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
-    problem: &Periodic<F, N, M>,
-    b: &crate::continuation::Branch,
-    class: impl Fn(&PointData) -> &'static str,
-) -> Vec<super::BranchData> {
-    chain_after(problem, b, class, Vec::new())
-}
-
-/// [`chain`], primed after the pieces `seen` (their classes, one entry a piece) that the
-/// figure already has: a branch seeded elsewhere gets names of its own.
-pub(super) fn chain_after<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
-    problem: &Periodic<F, N, M>,
-    b: &crate::continuation::Branch,
-    class: impl Fn(&PointData) -> &'static str,
-    seen: Vec<&'static str>,
-) -> Vec<super::BranchData> {
-    let mut out = Vec::new();
-    let mut joint: Option<PointData> = None;
-    let points = periodic_points(problem, &with_detections(b));
-    for (label, points) in by_event_structure(points, class, seen) {
-        let last = points.last().cloned();
-        let mut pieces = periodic_branch(&label, "periodic, polar coordinates", b, points);
-        // Consecutive pieces share their joining point so that they connect in the drawing
-        // (added after the split by stability, which it must not influence).
-        if let (Some(j), Some(first)) = (joint.take(), pieces.first_mut()) {
-            first.points.insert(0, j);
-        }
-        joint = last;
-        out.extend(pieces);
-    }
-    out
-}
-
-/// The paper's names for the pieces of a chain, by event structure (Section 9.3): from
-/// P1's Neimark–Sacker point, P2 combines stick-slip and whirl without touching the wall,
-/// P3 has contact and stick events, P4 contact without stick; from the Hopf point on E2,
-/// P6 has no contact and P5 has.
-///
-/// Where the chain comes back to a structure it had before, the piece is primed (P4, P4').
-fn by_event_structure(
-    points: Vec<PointData>,
-    class: impl Fn(&PointData) -> &'static str,
-    mut seen: Vec<&'static str>,
-) -> Vec<(String, Vec<PointData>)> {
-    let mut out: Vec<(&'static str, Vec<PointData>)> = Vec::new();
-    for p in points {
-        let c = class(&p);
-        match out.last_mut() {
-            Some((last, pts)) if *last == c => pts.push(p),
-            _ => out.push((c, vec![p])),
-        }
-    }
-
-    out.into_iter()
-        .map(|(c, pts)| {
-            let primes = seen.iter().filter(|s| **s == c).count();
-            seen.push(c);
-            (format!("{c}{}", "'".repeat(primes)), pts)
-        })
-        .collect()
-}
+/// The mode of the periodic branches in polar coordinates.
+const POLAR: &str = "periodic, polar coordinates";
 
 /// Figs. 10–12: zooms of Fig. 9 (the paper's figures are lost, so the windows are chosen
 /// from the data and the paper's text): Fig. 10 frames the periodic branches P2–P6; Fig. 11
@@ -525,12 +455,12 @@ pub fn zoom(mut fig: Figure, figure: u32) -> Figure {
     let f = fig
         .bifurcations
         .iter()
-        .find(|b| b.label == "f")
+        .find(|b| b.discontinuous && fig.on_family(b, "E2") && fig.on_family(b, "E3"))
         .map(|b| (b.omega, b.y));
     let periodic: Vec<f64> = fig
         .branches
         .iter()
-        .filter(|b| b.label.starts_with('P') && !b.label.starts_with("P1"))
+        .filter(|b| b.kind == super::SolutionKind::Periodic && b.family != "P1")
         .flat_map(|b| b.points.iter().map(|p| p.omega))
         .collect();
     let (lo, hi) = periodic

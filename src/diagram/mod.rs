@@ -11,6 +11,7 @@ pub mod fig9;
 pub mod jump;
 pub mod piecewise;
 pub mod seed;
+pub mod segments;
 
 use crate::continuation::{Branch, Point, SpectrumKind, StopReason};
 pub use equilibria::DiagramError;
@@ -72,6 +73,27 @@ pub struct Figure {
     pub bifurcations: Vec<Bifurcation>,
 }
 
+impl Figure {
+    /// The segments a located point lies on, by the labels its `branch` names.
+    pub fn segments_of<'a>(&'a self, b: &'a Bifurcation) -> impl Iterator<Item = &'a BranchData> {
+        b.branch
+            .split(" → ")
+            .filter_map(|l| self.branches.iter().find(|s| s.label == l))
+    }
+
+    /// Whether a located point lies on a segment of `family` (the equilibria's points
+    /// name the family itself: `E2`, `E2 → E3`).
+    pub fn on_family(&self, b: &Bifurcation, family: &str) -> bool {
+        b.branch.split(" → ").any(|l| l == family)
+            || self.segments_of(b).any(|s| s.family == family)
+    }
+
+    /// The segments of `family`.
+    pub fn family<'a>(&'a self, family: &'a str) -> impl Iterator<Item = &'a BranchData> {
+        self.branches.iter().filter(move |b| b.family == family)
+    }
+}
+
 /// The measure on a figure's vertical axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -104,6 +126,10 @@ pub enum SolutionKind {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BranchData {
     pub label: String,
+    /// The branch's name without its segment letter (`P4` for `P4b`): the paper's name of
+    /// the kind of motion, by event structure (see [`segments`]).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub family: String,
     pub kind: SolutionKind,
     /// The smooth piece (mode) the branch lives in, e.g. `wall slip+`.
     pub mode: String,
@@ -312,6 +338,7 @@ pub fn split_by_stability(
                     let k = out.len();
                     let mut next = BranchData {
                         label: format!("{label}{}", &letters[k.min(25)..k.min(25) + 1]),
+                        family: label.into(),
                         kind: SolutionKind::Equilibrium,
                         mode: mode.into(),
                         stop: b.stop.clone(),
@@ -322,6 +349,7 @@ pub fn split_by_stability(
                 } else {
                     out.push(BranchData {
                         label: format!("{label}a"),
+                        family: label.into(),
                         kind: SolutionKind::Equilibrium,
                         mode: mode.into(),
                         stop: b.stop.clone(),

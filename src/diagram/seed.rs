@@ -253,9 +253,9 @@ pub fn converge(
 }
 
 /// The branch through a converged seed, continued both ways in ω within the settings'
-/// window, named by event structure (`class`, primed after the pieces the figure has),
-/// with its bifurcations located and its period-doubled branches: added to `fig`. The
-/// bifurcations are labelled after the piece that holds the seed.
+/// window, its segments named by event structure (`class`, lettered after the segments
+/// the figure has), with its bifurcations located, its junctions with the figure's
+/// branches and its period-doubled branches: added to `fig` (see [`super::segments`]).
 pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
     seeded: &Seeded<M>,
     cont: &Settings,
@@ -280,47 +280,57 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         )
     };
     let (up, down) = rayon::join(|| half(t.clone()), || half(-t.clone()));
-    let joined = join_both_ways(&down, &up);
-    let junctions: Vec<super::Bifurcation> = [&down, &up]
+    // Each half that stopped at a corner may meet a branch of the figure there.
+    let junctions: Vec<Option<super::Bifurcation>> = [&down, &up]
         .into_iter()
-        .filter(|b| {
-            matches!(
+        .map(|b| {
+            let stopped = matches!(
                 b.stop,
                 crate::continuation::StopReason::CorrectorFailed { .. }
-            )
+            );
+            stopped
+                .then(|| junction(problem, b.points.last()?, fig))
+                .flatten()
         })
-        .filter_map(|b| junction(problem, b.points.last()?, fig))
         .collect();
-    let seen = pieces_by_class(fig, class);
-    let pieces = super::fig9::chain_after(problem, &joined, class, seen);
-    let label = pieces
-        .iter()
-        .find(|b| b.points.iter().any(|q| q.omega == omega0))
-        .map_or_else(|| "seeded".to_string(), |b| b.label.clone());
     let y = |q: &Point| {
         problem
             .measures(&q.u, q.lambda)
             .map(|m| m.r_max)
             .unwrap_or(f64::NAN)
     };
-    for b in [&down, &up] {
-        super::fig7::periodic_bifurcations(problem, b, &label, y, &mut fig.bifurcations);
-    }
-    for mut j in junctions {
+    let runs = super::segments::Runs::BothWays {
+        down: &down,
+        up: &up,
+    };
+    let family = |p: &super::PointData| class(p).to_string();
+    let labels = super::segments::add_periodic(problem, runs, family, POLAR, y, fig);
+    // The down half's end is the first segment along the branch, the up half's the last.
+    let ends = [labels.first(), labels.last()];
+    for (j, end) in junctions.into_iter().zip(ends) {
+        let (Some(mut j), Some(end)) = (j, end) else {
+            continue;
+        };
         let n = fig
             .bifurcations
             .iter()
-            .filter(|x| x.branch.starts_with(&label))
+            .filter(|x| {
+                x.label
+                    .rsplit_once('.')
+                    .is_some_and(|(base, _)| base == j.branch)
+            })
             .count();
-        j.label = format!("{label}.{}", n + 1);
-        j.branch = format!("{} → {label}", j.branch);
+        j.label = format!("{}.{}", j.branch, n + 1);
+        j.branch = format!("{} → {end}", j.branch);
         fig.bifurcations.push(j);
     }
-    fig.branches.extend(pieces);
     for b in [&down, &up] {
         super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig);
     }
 }
+
+/// The mode of the seeded branches.
+const POLAR: &str = "periodic, polar coordinates";
 
 /// How near (in state, period and ω; max norm) the end of a seeded half must come to a
 /// point of another branch for the two to meet there: the corrector's last converged
@@ -434,29 +444,6 @@ fn corner<P: Problem>(
     let (pa, pb) = (&xa + &ta * alpha, &xb + tb * beta);
     let n = pa.len() - 1;
     Some((0.5 * (pa[n] + pb[n]), (&pa - &pb).amax()))
-}
-
-/// The classes of the figure's periodic pieces, one entry a piece (the parts of a piece
-/// split by stability share its class and follow one another).
-fn pieces_by_class(
-    fig: &super::Figure,
-    class: impl Fn(&super::PointData) -> &'static str,
-) -> Vec<&'static str> {
-    let mut out: Vec<&'static str> = Vec::new();
-    let mut last: Option<&'static str> = None;
-    for b in fig
-        .branches
-        .iter()
-        .filter(|b| b.kind == super::SolutionKind::Periodic)
-    {
-        let Some(p) = b.points.last() else { continue };
-        let c = class(p);
-        if last != Some(c) {
-            out.push(c);
-        }
-        last = Some(c);
-    }
-    out
 }
 
 /// The periodic branch of `fig` that an orbit at `omega` with this period and max r lies
@@ -614,39 +601,6 @@ pub fn add_jump_branches(
     }
 }
 
-/// One branch from the two halves continued from a common start: `down` reversed, then
-/// `up` (the start once), with the detections' indices moved along.
-fn join_both_ways(
-    down: &crate::continuation::Branch,
-    up: &crate::continuation::Branch,
-) -> crate::continuation::Branch {
-    let nd = down.points.len();
-    let mut points: Vec<Point> = down.points.iter().skip(1).rev().cloned().collect();
-    points.extend(up.points.iter().cloned());
-    let mut detections: Vec<_> = down
-        .detections
-        .iter()
-        .rev()
-        .map(|d| crate::continuation::Detection {
-            after_index: nd.saturating_sub(2 + d.after_index),
-            ..d.clone()
-        })
-        .collect();
-    detections.extend(
-        up.detections
-            .iter()
-            .map(|d| crate::continuation::Detection {
-                after_index: d.after_index + nd.saturating_sub(1),
-                ..d.clone()
-            }),
-    );
-    crate::continuation::Branch {
-        points,
-        detections,
-        stop: up.stop.clone(),
-    }
-}
-
 /// Why a seed was not added to a figure.
 #[derive(Debug, thiserror::Error)]
 pub enum ContinueError {
@@ -685,5 +639,6 @@ pub fn continue_into(
     let mut cont = s.continuation;
     (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
     add_seeded(&seeded, &cont, super::fig9::stick_slip_whirl_piece, fig);
+    super::segments::name_segments(fig);
     Ok(seeded.seed)
 }

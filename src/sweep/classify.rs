@@ -52,20 +52,6 @@ impl MotionClass {
             MotionClass::Equilibrium => "equilibrium",
         }
     }
-
-    /// Prefixes of the diagram branches (Figs. 8 and 9) on which this motion lives: the
-    /// branches whose bifurcations can end it.
-    pub fn branches(self) -> &'static [&'static str] {
-        match self {
-            MotionClass::StickSlip => &["P1"],
-            MotionClass::ForwardWhirl => &["E2", "P6"],
-            MotionClass::BackwardRollingWhirl => &["E4"],
-            MotionClass::WhirlWithSlip => &["P3", "P4", "P5", "E3"],
-            MotionClass::StickSlipWhirl => &["P2", "P3"],
-            MotionClass::QuasiPeriodicOrChaotic => &["P2", "P3", "P4"],
-            MotionClass::Equilibrium => &["E1"],
-        }
-    }
 }
 
 /// How the window's motion recurs on the Poincaré section φ̇ = 0 (downward).
@@ -354,14 +340,13 @@ mod tests {
     }
 
     #[test]
-    fn every_class_has_a_distinct_name_and_a_branch() {
+    fn every_class_has_a_distinct_name() {
         let names: std::collections::BTreeSet<_> =
             MotionClass::ALL.iter().map(|c| c.name()).collect();
         assert_eq!(names.len(), MotionClass::ALL.len());
         for c in MotionClass::ALL {
             let yaml = yaml_serde::to_string(&c).unwrap();
             assert_eq!(yaml.trim(), c.name());
-            assert!(!c.branches().is_empty());
         }
     }
 

@@ -268,10 +268,10 @@ impl Sweep {
     /// Match the jumps to the bifurcations of `figures` (within one sweep step), and each
     /// step to the branch its motion lies on (for a model of clearance R_c = `clearance`).
     pub fn match_to(&mut self, figures: &[&crate::diagram::Figure], clearance: f64) {
-        match_jumps(&mut self.jumps, figures, self.settings.step);
         for step in &mut self.steps {
             step.branch = step_branch(step, figures, clearance);
         }
+        match_jumps(&mut self.jumps, &self.steps, figures, self.settings.step);
     }
 }
 

@@ -48,7 +48,8 @@ pub enum Action {
     ExportAll,
     Params,
     Simulate,
-    /// Continue the periodic motion of a sweep step as a branch of Fig. 9.
+    /// Continue the periodic motion of a sweep step, or of the simulation shown, as a
+    /// branch of Fig. 9.
     ContinueHere,
 }
 
@@ -89,7 +90,7 @@ impl Action {
             Action::ExportAll => "export all figures as SVG".into(),
             Action::Params => "edit parameters, recompute".into(),
             Action::Simulate => "simulate from the cursor point".into(),
-            Action::ContinueHere => "sweep step → branch of Fig. 9".into(),
+            Action::ContinueHere => "step or simulation → Fig. 9".into(),
         }
     }
 }

@@ -20,6 +20,9 @@ pub struct SimTrace {
     /// The phase portrait: (φ, ϕ̇) where the model has torsion, else (r, ṙ) of the whirl.
     pub portrait: Vec<(f64, f64)>,
     pub portrait_axes: (&'static str, &'static str),
+    /// For a simulation of the full model: its ω and the end state in stationary
+    /// coordinates (x, y, ẋ, ẏ, φ, ϕ̇), from which `c` continues the motion.
+    pub end: Option<(f64, [f64; 6])>,
 }
 
 /// What a simulation needs from the point, copied out for the worker thread.
@@ -40,15 +43,20 @@ pub fn simulate(req: &SimRequest) -> Result<SimTrace, String> {
     let (params, omega) = (req.params, req.point.omega);
     let has = |n: &str| req.point.state.0.iter().any(|(k, _)| k == n);
     match req.figure {
-        6 if has("r") => run(WhirlPolar { params, omega }, req),
-        6 => run(WhirlStationary { params, omega }, req),
-        7 => run(StickSlip { params, omega }, req),
-        _ if has("r") => run(FullPolar { params, omega }, req),
-        _ => run(FullStationary { params, omega }, req),
+        6 if has("r") => run(WhirlPolar { params, omega }, req, false),
+        6 => run(WhirlStationary { params, omega }, req, false),
+        7 => run(StickSlip { params, omega }, req, false),
+        _ if has("r") => run(FullPolar { params, omega }, req, true),
+        _ => run(FullStationary { params, omega }, req, true),
     }
 }
 
-fn run<F: Form<N>, const N: usize>(form: F, req: &SimRequest) -> Result<SimTrace, String> {
+/// `full`: the form is the full model's, whose end state `c` can continue.
+fn run<F: Form<N>, const N: usize>(
+    form: F,
+    req: &SimRequest,
+    full: bool,
+) -> Result<SimTrace, String> {
     let mut z = SVector::<f64, N>::zeros();
     let mut found = 0;
     for (i, name) in F::NAMES.iter().enumerate() {
@@ -79,7 +87,7 @@ fn run<F: Form<N>, const N: usize>(form: F, req: &SimRequest) -> Result<SimTrace
         policy: Policy::Exact,
     };
     let mut rec = Recorder::new(Record::Every(t_end / SAMPLES));
-    integrate(&sys, 0.0, z, t_end, &Options::default(), &mut rec).map_err(|e| {
+    let last = integrate(&sys, 0.0, z, t_end, &Options::default(), &mut rec).map_err(|e| {
         format!(
             "the simulation from {} at ω = {} stopped: {e}",
             req.branch, req.point.omega
@@ -105,10 +113,12 @@ fn run<F: Form<N>, const N: usize>(form: F, req: &SimRequest) -> Result<SimTrace
     } else {
         (rate(&trace.t, &trace.r), ("r", "ṙ"))
     };
+    let end = full.then(|| (req.point.omega, sys.form.to_stationary(&last.z, 0.0)));
     Ok(SimTrace {
         trace,
         portrait,
         portrait_axes,
+        end,
     })
 }
 

@@ -136,20 +136,34 @@ pub(super) fn rematch(app: &mut App) {
     }
 }
 
-/// `c` on a sweep step: its motion, settled from the step's end state, continued as a
-/// branch of the stored Fig. 9 in the background.
+/// `c`: continue the periodic motion of the sweep step under the cursor, or of the
+/// simulation shown (`t` on a point of the full model), as a branch of the stored Fig. 9 in
+/// the background.
 pub(super) fn continue_here(app: &mut App) -> Vec<super::super::action::Effect> {
     if app.job.is_some() {
         app.error("a computation is running; Esc cancels it");
         return vec![];
     }
-    if !app.on_sweep() {
-        app.error("c continues the motion of a sweep step: show the sweep (5) and pick a step");
+    let simulated = app
+        .simulation
+        .as_ref()
+        .filter(|_| app.show_simulation && !app.on_sweep());
+    if !app.on_sweep() && simulated.is_none() {
+        app.error("c continues a motion: pick a sweep step (5), or simulate a point with t first");
         return vec![];
     }
     if !app.session.figures.contains_key(&9) {
         app.error("c adds a branch to Fig. 9: compute it first (4, then r)");
         return vec![];
+    }
+    if let Some(sim) = simulated {
+        return match sim.end {
+            Some((omega, state)) => vec![super::super::action::Effect::Continue { omega, state }],
+            None => {
+                app.error("c continues motions of the full model: simulate a point of Figs. 8-9");
+                vec![]
+            }
+        };
     }
     let step = match (&app.session.sweep, app.sweep_cursor) {
         (Some(sweep), Some(c)) => sw::step_at(sweep, c),
