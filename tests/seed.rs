@@ -4,7 +4,7 @@
 use nalgebra::SVector;
 use std::sync::OnceLock;
 use stickwhirl::diagram::fig7::PeriodicSettings;
-use stickwhirl::diagram::fig9::figure9;
+use stickwhirl::diagram::fig9::{figure9, stick_slip_whirl_piece};
 use stickwhirl::diagram::seed::{self, ON_BRANCH, PERIOD_AGREEMENT, SETTLED};
 use stickwhirl::diagram::{Figure, SolutionKind};
 use stickwhirl::model::Params;
@@ -21,6 +21,21 @@ const P3_AT_WALL: [f64; 6] = [
     0.03,
 ];
 
+/// The oscillatory whirl at ω = 2.4 as the full model settles onto it from P3's last
+/// stable orbit in `t_settle` seconds.
+fn whirl_at_2_4(t_settle: f64) -> Result<seed::Seed, seed::SeedError> {
+    let s = PeriodicSettings::default();
+    seed::find_attractor(
+        &Params::leine2002(),
+        2.4,
+        SVector::from(P3_AT_WALL),
+        t_settle,
+        30.0,
+        &s.integration,
+        SETTLED,
+    )
+}
+
 fn fig9() -> &'static Figure {
     static FIG: OnceLock<Figure> = OnceLock::new();
     FIG.get_or_init(|| figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap())
@@ -35,16 +50,7 @@ fn fig9() -> &'static Figure {
 fn a_seed_converges_to_the_simulated_period() {
     let p = Params::leine2002();
     let s = PeriodicSettings::default();
-    let found = seed::find_attractor(
-        &p,
-        2.4,
-        SVector::from(P3_AT_WALL),
-        1500.0,
-        30.0,
-        &s.integration,
-        SETTLED,
-    )
-    .expect("an attractor");
+    let found = whirl_at_2_4(1500.0).expect("an attractor");
     assert_eq!(found.returns, 1, "one crossing of the section per period");
     let seeded = seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT)
         .expect("shooting converges");
@@ -63,17 +69,7 @@ fn a_seed_converges_to_the_simulated_period() {
 /// A motion that has not settled is refused with the reason, not taken as a seed.
 #[test]
 fn an_unsettled_motion_is_no_seed() {
-    let p = Params::leine2002();
-    let s = PeriodicSettings::default();
-    let r = seed::find_attractor(
-        &p,
-        2.4,
-        SVector::from(P3_AT_WALL),
-        0.0,
-        30.0,
-        &s.integration,
-        SETTLED,
-    );
+    let r = whirl_at_2_4(0.0);
     assert!(matches!(r, Err(seed::SeedError::NotPeriodic(..))), "{r:?}");
 }
 
@@ -85,16 +81,7 @@ fn an_unsettled_motion_is_no_seed() {
 fn fig9_holds_the_oscillatory_whirl_the_sweep_lands_on() {
     let p = Params::leine2002();
     let s = PeriodicSettings::default();
-    let found = seed::find_attractor(
-        &p,
-        2.4,
-        SVector::from(P3_AT_WALL),
-        800.0,
-        30.0,
-        &s.integration,
-        SETTLED,
-    )
-    .unwrap();
+    let found = whirl_at_2_4(800.0).unwrap();
     let seeded =
         seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT).unwrap();
     let m = seeded.problem.measures(&seeded.point.u, 2.4).unwrap();
@@ -169,4 +156,56 @@ fn the_seeded_branch_ends_at_the_section_tangency() {
         .filter(|x| (x.omega - 2.43572).abs() < 1e-4)
         .count();
     assert_eq!(near_top, 1, "the fold at the top is found once");
+}
+
+/// The seeded oscillatory whirl does not depend on the step length: continued with
+/// ds = 0.04 and 0.07 instead of 0.05 it has the same located points in the same order,
+/// all located, at the same ω to 1e-8 (bisection stops at 1e-9 in arclength; the section
+/// tangency and the extrapolated ends carry estimates below 1e-8). The doubled branch at
+/// its flip is left out: it is followed for a fixed number of steps, so its extent is the
+/// step length's.
+#[test]
+fn the_seeded_branch_does_not_depend_on_the_step_length() {
+    let p = Params::leine2002();
+    let s = PeriodicSettings::default();
+    let found = whirl_at_2_4(800.0).unwrap();
+    let seeded = seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT)
+        .expect("shooting converges");
+    let points = |ds: f64| {
+        let mut cont = s.continuation;
+        cont.ds = ds;
+        (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
+        let mut fig = Figure {
+            figure: 9,
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            y_axis: stickwhirl::diagram::YAxis::Radius,
+            window: None,
+            branches: Vec::new(),
+            bifurcations: Vec::new(),
+        };
+        seed::add_seeded(&seeded, &cont, stick_slip_whirl_piece, &mut fig);
+        let doubled = |b: &stickwhirl::diagram::Bifurcation| {
+            fig.segments_of(b).any(|x| x.family.ends_with("x2"))
+        };
+        fig.bifurcations
+            .iter()
+            .filter(|b| !doubled(b))
+            .map(|b| (b.kind, b.omega, b.converged))
+            .collect::<Vec<_>>()
+    };
+    let reference = points(s.continuation.ds);
+    assert!(reference.len() >= 10, "{reference:?}");
+    for ds in [0.04, 0.07] {
+        let other = points(ds);
+        let kinds = |v: &[(stickwhirl::diagram::BifurcationType, f64, bool)]| {
+            v.iter().map(|x| x.0).collect::<Vec<_>>()
+        };
+        assert_eq!(kinds(&other), kinds(&reference), "ds = {ds}: {other:?}");
+        for (a, b) in reference.iter().zip(&other) {
+            assert!(b.2, "ds = {ds}: {b:?} not located");
+            assert!((a.1 - b.1).abs() < 1e-8, "ds = {ds}: {:?} at {} vs {}", a.0, b.1, a.1);
+        }
+    }
 }

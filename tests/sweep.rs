@@ -3,6 +3,7 @@
 //! event signatures), the closed-form bit torque of a slipping equilibrium, and the
 //! bifurcation points of the diagram, which the sweep's jumps must meet within a step.
 
+use std::path::Path;
 use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
 use stickwhirl::continuation::Control;
@@ -302,10 +303,6 @@ fn a_failing_integration_stops_the_sweep_with_its_reason() {
     }
 }
 
-/// Every step of the default sweep whose motion is periodic (or steady) lies on a branch
-/// of Fig. 9 (issue 10): the diagram misses no motion that the sweep finds. A step whose
-/// window is still a slow transient (a cycle converging at a multiplier near 1 after the
-/// 150 s transient, or the passage past a fold) is aperiodic and claims no branch.
 /// The default sweep (up to ω = 3, both ways), matched to Fig. 9.
 fn default_sweep() -> &'static Sweep {
     static SWEEP: OnceLock<Sweep> = OnceLock::new();
@@ -321,36 +318,46 @@ fn default_sweep() -> &'static Sweep {
     })
 }
 
-#[test]
-fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
-    let out = default_sweep();
-    let s = &out.settings;
-    // Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
-    // imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
-    // period, with a lateral transient left (max r above the tolerance). Excused, by name,
-    // only within one sweep step of the point and with P1's period to 1e-4.
-    let ns = fig9()
+/// The steps of a sweep matched to `f9` whose motion repeats in their window (periodic
+/// on the section, or steady) and lies on no branch of it — what a complete diagram has
+/// none of (issue 10). A window that neither repeats nor stays steady is a transient or
+/// a torus and claims no branch: the first step down from rest at ω = 3 still spiralling
+/// onto E4 after 150 s, a step creeping onto a weakly attracting orbit, or (with the
+/// stable-e3 set) the slow growth of the torsional oscillation away from the unstable E1
+/// at ω = 1.95–2.0, which rule 4 of `classify` names `equilibrium`.
+///
+/// Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
+/// imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
+/// period, with a lateral transient left (max r above the tolerance). It is excused, by
+/// name, only within one sweep step of the point and with P1's period to 1e-4.
+fn steps_on_no_branch(out: &Sweep, f9: &Figure) -> Vec<String> {
+    let ns = f9
         .bifurcations
         .iter()
-        .find(|b| fig9().on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .expect("P1's Neimark-Sacker point")
         .omega;
-    let p1_period = point("P1a", ns).period.unwrap();
+    let p1_period = f9
+        .family("P1")
+        .flat_map(|b| &b.points)
+        .min_by(|a, b| (a.omega - ns).abs().total_cmp(&(b.omega - ns).abs()))
+        .and_then(|p| p.period)
+        .expect("P1's period at its Neimark-Sacker point");
     let beside_ns = |p: &stickwhirl::sweep::StepResult| {
-        (p.omega - ns).abs() < s.step
+        (p.omega - ns).abs() < out.settings.step
             && p.measures
                 .period
                 .is_some_and(|t| (t - p1_period).abs() < 1e-4 * p1_period)
     };
-    let misses: Vec<String> = out
-        .steps
+    let repeats = |p: &stickwhirl::sweep::StepResult| {
+        matches!(
+            p.measures.recurrence,
+            Recurrence::Periodic(_) | Recurrence::Steady
+        )
+    };
+    out.steps
         .iter()
-        .filter(|p| p.class != MotionClass::QuasiPeriodicOrChaotic && p.branch.is_none())
-        .filter(|p| !beside_ns(p))
-        // A window with no return to the section and r not constant is a transient (the
-        // first step down from rest at ω = 3 still spirals onto E4 after 150 s): neither
-        // periodic nor steady, so it claims no branch.
-        .filter(|p| p.measures.recurrence != Recurrence::Undetermined)
+        .filter(|p| repeats(p) && p.branch.is_none() && !beside_ns(p))
         .map(|p| {
             format!(
                 "{:?} {:.3} {:?} (period {:?}, max r {:.4}, mean r {:.4}, {:?})",
@@ -363,13 +370,52 @@ fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
                 p.measures.recurrence
             )
         })
-        .collect();
+        .collect()
+}
+
+/// Every step of the default sweep whose motion repeats lies on a branch of Fig. 9
+/// (issue 10): the diagram misses no motion that the sweep finds.
+#[test]
+fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
+    let out = default_sweep();
+    let misses = steps_on_no_branch(out, fig9());
     let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
-    assert!(
-        misses.is_empty(),
-        "{named} steps on a branch; on none:\n{}",
-        misses.join("\n")
-    );
+    assert!(named > 100, "{named} steps on a branch");
+    assert!(misses.is_empty(), "{named} steps on a branch; on none:\n{}", misses.join("\n"));
+}
+
+/// The same at other parameter sets, with no recipe of their own (issue 10): the shipped
+/// `stable-e3` (c = 3, where e3 starts stable and P1's Neimark–Sacker point lies at
+/// ω = 1.92) and the paper's values with T0 = 0.3, δ = 0.5. Each gets its Fig. 9 and a
+/// default sweep up to ω = 3, matched to it.
+#[test]
+fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let stable_e3 = stickwhirl::session::load(&root.join("sessions/stable-e3.yaml"))
+        .expect("the shipped stable-e3 session")
+        .params;
+    let t0_delta = Params::leine2002()
+        .with("T0", 0.3)
+        .and_then(|p| p.with("delta", 0.5))
+        .expect("valid parameters");
+    for (name, p) in [("stable-e3", stable_e3), ("T0 = 0.3, delta = 0.5", t0_delta)] {
+        let f9 = compute_figure(9, &p, 3.0, &Control::new()).expect("Fig. 9");
+        let s = SweepSettings {
+            to: 3.0,
+            ..SweepSettings::default()
+        };
+        let never = AtomicBool::new(false);
+        let mut out = sweep(&p, &s, &never, &|_| {}).expect("the sweep runs");
+        out.match_to(&[&f9], p.clearance());
+        let misses = steps_on_no_branch(&out, &f9);
+        let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
+        eprintln!("{name}: {named} of {} steps on a branch", out.steps.len());
+        assert!(
+            misses.is_empty(),
+            "{name}: {named} steps on a branch; on none:\n{}",
+            misses.join("\n")
+        );
+    }
 }
 
 /// Every jump of the default sweep is matched, by the branch that its motion leaves, to a
