@@ -641,3 +641,52 @@ fn p1_and_p2_chains_do_not_depend_on_the_step_length() {
         }
     }
 }
+
+/// At the `stable-e3` parameters the chain from P1's Neimark–Sacker point and P6 from E2's
+/// Hopf point stop at the same corner, where P2's stick phase appears, from opposite sides
+/// in ω and on different sections: brought onto one section they are one orbit (to
+/// `JUNCTION`), so Fig. 9 records one junction joining P2 to P6. No multiplier crosses on
+/// its jump path (both sides are stable): a boundary point. Its location is as good as the
+/// two tangent lines meet, which it reports (`corner_miss`, 5e-8 when measured, so it is
+/// not marked located to 1e-8).
+#[test]
+fn at_stable_e3_p2_and_p6_are_one_branch_joined_where_the_stick_phase_appears() {
+    use stickwhirl::diagram::junction::JUNCTION;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let p = stickwhirl::session::load(&root.join("sessions/stable-e3.yaml"))
+        .unwrap()
+        .params;
+    let f9 = figure9(&p, &PeriodicSettings::default()).unwrap();
+    let detail =
+        |b: &Bifurcation, key: &str| b.details.0.iter().find(|(k, _)| k == key).map(|(_, v)| *v);
+    let joins: Vec<&Bifurcation> = f9
+        .bifurcations
+        .iter()
+        .filter(|b| detail(b, "junction").is_some())
+        .collect();
+    assert_eq!(
+        joins.len(),
+        1,
+        "{:?}",
+        joins.iter().map(|b| &b.label).collect::<Vec<_>>()
+    );
+    let j = joins[0];
+    let families: Vec<&str> = f9.segments_of(j).map(|s| s.family.as_str()).collect();
+    assert_eq!(families, ["P2", "P6"], "{}", j.branch);
+    assert!((j.omega - 1.9508693).abs() < 1e-6, "at {}", j.omega);
+    assert!(detail(j, "junction_gap").unwrap() < JUNCTION);
+    let miss = detail(j, "corner_miss").unwrap();
+    assert_eq!(j.converged, miss <= 1e-8, "miss {miss:e}");
+    assert_eq!(j.kind, BifurcationType::Boundary);
+    let inside = |m: &Option<Vec<[f64; 2]>>| {
+        let m = m.as_ref().unwrap();
+        // All but the trivial multiplier inside the unit circle.
+        m.iter().filter(|z| z[0].hypot(z[1]) > 1.0 - 1e-6).count() == 1
+    };
+    assert!(
+        inside(&j.before) && inside(&j.after),
+        "{:?} / {:?}",
+        j.before,
+        j.after
+    );
+}

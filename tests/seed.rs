@@ -205,7 +205,13 @@ fn the_seeded_branch_does_not_depend_on_the_step_length() {
         assert_eq!(kinds(&other), kinds(&reference), "ds = {ds}: {other:?}");
         for (a, b) in reference.iter().zip(&other) {
             assert!(b.2, "ds = {ds}: {b:?} not located");
-            assert!((a.1 - b.1).abs() < 1e-8, "ds = {ds}: {:?} at {} vs {}", a.0, b.1, a.1);
+            assert!(
+                (a.1 - b.1).abs() < 1e-8,
+                "ds = {ds}: {:?} at {} vs {}",
+                a.0,
+                b.1,
+                a.1
+            );
         }
     }
 }

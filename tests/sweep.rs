@@ -381,7 +381,11 @@ fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
     let misses = steps_on_no_branch(out, fig9());
     let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
     assert!(named > 100, "{named} steps on a branch");
-    assert!(misses.is_empty(), "{named} steps on a branch; on none:\n{}", misses.join("\n"));
+    assert!(
+        misses.is_empty(),
+        "{named} steps on a branch; on none:\n{}",
+        misses.join("\n")
+    );
 }
 
 /// The same at other parameter sets, with no recipe of their own (issue 10): the shipped
@@ -398,7 +402,10 @@ fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
         .with("T0", 0.3)
         .and_then(|p| p.with("delta", 0.5))
         .expect("valid parameters");
-    for (name, p) in [("stable-e3", stable_e3), ("T0 = 0.3, delta = 0.5", t0_delta)] {
+    for (name, p) in [
+        ("stable-e3", stable_e3),
+        ("T0 = 0.3, delta = 0.5", t0_delta),
+    ] {
         let f9 = compute_figure(9, &p, 3.0, &Control::new()).expect("Fig. 9");
         let s = SweepSettings {
             to: 3.0,

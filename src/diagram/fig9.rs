@@ -74,6 +74,8 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
     fig.y_axis = YAxis::Radius;
     // The motions the losses of stability jump to, where no branch above reaches them.
     super::seed::add_jump_branches(params, s, &window(s), &mut fig);
+    // Branches that are one, met from two sides at a corner neither continuation passes.
+    super::junction::join_ends(params, s.integration, &window(s), &mut fig);
     name_segments(&mut fig);
     Ok(fig)
 }

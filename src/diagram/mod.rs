@@ -9,6 +9,7 @@ pub mod fig7;
 pub mod fig8;
 pub mod fig9;
 pub mod jump;
+pub mod junction;
 pub mod piecewise;
 pub mod seed;
 pub mod segments;

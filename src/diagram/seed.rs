@@ -289,7 +289,7 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
                 crate::continuation::StopReason::CorrectorFailed { .. }
             );
             stopped
-                .then(|| junction(problem, b.points.last()?, fig))
+                .then(|| super::junction::junction(problem, b.points.last()?, fig))
                 .flatten()
         })
         .collect();
@@ -331,120 +331,6 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
 
 /// The mode of the seeded branches.
 const POLAR: &str = "periodic, polar coordinates";
-
-/// How near (in state, period and ω; max norm) the end of a seeded half must come to a
-/// point of another branch for the two to meet there: the corrector's last converged
-/// point lies within a step of ds_min (1e-7) of the corner it cannot pass, and so does
-/// the other branch's; 1e-6 is ten times that, far below the distance of distinct
-/// orbits.
-pub const JUNCTION: f64 = 1e-6;
-
-/// Where a seeded half that stopped (its corrector failed at a corner) meets the end of a
-/// branch of `fig`: at a point where the event structure changes and both sides lie on
-/// the same side in ω — a corner that neither continuation can pass, as where the chain
-/// from P1 gains a stick phase at ω = 1.99386 — the two branches are one, joined there.
-/// The junction is a discontinuous point: its spectra before (the figure's branch) and
-/// after (the seeded one), the jump path between their monodromy matrices and its type.
-/// `branch` holds the figure's branch label; the caller names the point.
-fn junction<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
-    problem: &Periodic<FullPolar, 5, M>,
-    end: &Point,
-    fig: &super::Figure,
-) -> Option<super::Bifurcation> {
-    let names = ["r", "rdot", "Omega", "phi", "phidot", "T"];
-    let (label, other) = fig
-        .branches
-        .iter()
-        .filter(|b| b.kind == super::SolutionKind::Periodic)
-        .flat_map(|b| b.points.iter().map(move |q| (b.label.as_str(), q)))
-        .find(|(_, q)| {
-            (q.omega - end.lambda).abs() < JUNCTION
-                && names.iter().enumerate().all(|(i, n)| {
-                    q.state
-                        .0
-                        .iter()
-                        .find(|(k, _)| k == n)
-                        .is_some_and(|(_, v)| (v - end.u[i]).abs() < JUNCTION)
-                })
-        })?;
-    let u = DVector::from_iterator(
-        6,
-        names.iter().map(|n| {
-            other
-                .state
-                .0
-                .iter()
-                .find(|(k, _)| k == n)
-                .map_or(f64::NAN, |(_, v)| *v)
-        }),
-    );
-    let m0 = problem.stability_matrix(&u, other.omega)?;
-    let m1 = problem.stability_matrix(&end.u, end.lambda)?;
-    let path = super::jump::jump_path(
-        &m0,
-        &m1,
-        crate::continuation::SpectrumKind::Multipliers,
-        100,
-    )
-    .ok()?;
-    let kind = path.classify();
-    let gap = (&u - &end.u).amax().max((other.omega - end.lambda).abs());
-    let (omega, miss) = corner(problem, &u, other.omega, end)?;
-    Some(super::Bifurcation {
-        label: String::new(),
-        kind,
-        discontinuous: kind.is_discontinuous(),
-        omega,
-        y: other.r_max.unwrap_or(f64::NAN),
-        branch: label.to_string(),
-        // Located to the tolerance of the other points (1e-8 in ω) when the two pieces'
-        // tangent lines meet that closely.
-        converged: miss <= 1e-8,
-        before: other.multipliers.clone(),
-        after: Some(super::pairs(&end.spectrum.values)),
-        jump_path: Some(path),
-        events_before: Some(other.events.clone()),
-        events_after: Some(super::event_names(&end.signature)),
-        details: super::NamedValues(vec![
-            ("junction".into(), 1.0),
-            ("junction_gap".into(), gap),
-            ("corner_miss".into(), miss),
-        ]),
-    })
-}
-
-/// The corner where two pieces of branch meet, from their last points (u_a, ω_a) and `b`:
-/// the point where their tangent lines come closest (each piece is straight to second
-/// order within the few 1e-7 from its last point to the corner), and how far apart the
-/// two lines stay there (the location's error). `None` where the lines are parallel or
-/// meet farther than [`JUNCTION`] from the points.
-fn corner<P: Problem>(
-    problem: &P,
-    u_a: &DVector<f64>,
-    omega_a: f64,
-    b: &Point,
-) -> Option<(f64, f64)> {
-    let join = |u: &DVector<f64>, l: f64| {
-        DVector::from_iterator(u.len() + 1, u.iter().copied().chain([l]))
-    };
-    let (xa, xb) = (join(u_a, omega_a), join(&b.u, b.lambda));
-    let ta = crate::continuation::palc::tangent(problem, &xa, &b.tangent)?;
-    let tb = &b.tangent;
-    // Closest points xa + α ta and xb + β tb (ta, tb unit vectors).
-    let (c, d) = (ta.dot(tb), &xa - &xb);
-    let det = 1.0 - c * c;
-    if det < 1e-12 {
-        return None;
-    }
-    let alpha = (c * d.dot(tb) - d.dot(&ta)) / det;
-    let beta = (d.dot(tb) - c * d.dot(&ta)) / det;
-    if alpha.abs() > JUNCTION || beta.abs() > JUNCTION {
-        return None;
-    }
-    let (pa, pb) = (&xa + &ta * alpha, &xb + tb * beta);
-    let n = pa.len() - 1;
-    Some((0.5 * (pa[n] + pb[n]), (&pa - &pb).amax()))
-}
 
 /// The periodic branch of `fig` that an orbit at `omega` with this period and max r lies
 /// on, and how far from it: the largest of the relative differences in period and in
