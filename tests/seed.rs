@@ -130,11 +130,11 @@ fn the_oscillatory_whirl_ends_at_a_fold() {
 }
 
 /// Where the orbit becomes tangent to the section (its crossings of φ̇ = 0.03 merge), the
-/// seeded branch ends at a located section tangency instead of turning back onto the
-/// same orbits through their other crossing; there the crossing rate is zero to the
-/// location's accuracy.
+/// seeded branch does not turn back onto the same orbits through their other crossing: the
+/// tangency is located, and the branch goes on past it on the section φ̇ = 0, the located
+/// point joining the two segments.
 #[test]
-fn the_seeded_branch_ends_at_the_section_tangency() {
+fn the_seeded_branch_switches_section_at_the_tangency() {
     let fig = fig9();
     let ends: Vec<_> = fig
         .bifurcations
@@ -156,6 +156,34 @@ fn the_seeded_branch_ends_at_the_section_tangency() {
         .filter(|x| (x.omega - 2.43572).abs() < 1e-4)
         .count();
     assert_eq!(near_top, 1, "the fold at the top is found once");
+    assert_eq!(fig.segments_of(ends[0]).count(), 2, "{}", ends[0].branch);
+}
+
+/// Past the section switch the unstable oscillatory whirl shrinks onto the equilibrium at
+/// the point d (E3 → E4), where the jump path shows a complex pair crossing: the P4 branch
+/// is born at d. The end is the orbit size extrapolated to zero (as P5's at f); it must be
+/// d as the equilibrium continuation located it, to the extrapolation's own estimate.
+#[test]
+fn the_oscillatory_whirl_is_born_at_d() {
+    let fig = fig9();
+    let d = fig.bifurcations.iter().find(|b| b.label == "d").expect("d");
+    let detail = |b: &stickwhirl::diagram::Bifurcation, key: &str| {
+        b.details.0.iter().find(|(k, _)| k == key).map(|(_, v)| *v)
+    };
+    let end = fig
+        .bifurcations
+        .iter()
+        .filter(|b| fig.on_family(b, "P4"))
+        .find(|b| detail(b, "collapsed_onto_equilibrium").is_some())
+        .expect("a P4 segment shrinks onto an equilibrium");
+    let error = detail(end, "extrapolation_error").unwrap();
+    assert!(error < 1e-7, "extrapolation error {error:e}");
+    assert!(
+        (end.omega - d.omega).abs() < 2.0 * error,
+        "P4 ends at {} (± {error:e}), d is at {}",
+        end.omega,
+        d.omega
+    );
 }
 
 /// The seeded oscillatory whirl does not depend on the step length: continued with

@@ -494,6 +494,7 @@ fn run<P: Problem, O: Observer>(
         }
         // Predict and correct, halving the step on failure.
         let x_prev = join(&prev.u, prev.lambda);
+        let tried = ds;
         let (x, iters) = loop {
             let x_pred = &x_prev + &prev.tangent * ds;
             match correct(p, &x_pred, &prev.tangent, s, f64::INFINITY) {
@@ -501,6 +502,19 @@ fn run<P: Problem, O: Observer>(
                 Err(message) => {
                     ds *= 0.5;
                     if ds < s.ds_min {
+                        if let Some(i) = about_to_leave(points, tried) {
+                            detections.push(Detection {
+                                change: Change::Boundary(i),
+                                point: prev.clone(),
+                                location: Location::Guess,
+                                after_index: points.len() - 1,
+                                before: None,
+                            });
+                            return StopReason::Boundary {
+                                index: i,
+                                lambda: prev.lambda,
+                            };
+                        }
                         return StopReason::CorrectorFailed {
                             lambda: prev.lambda,
                             message,
@@ -632,6 +646,23 @@ fn run<P: Problem, O: Observer>(
         };
     }
     StopReason::MaxSteps
+}
+
+/// The region value that the branch was about to take through zero when no step down to
+/// ds_min converged: its line through the last two points reaches zero within the step
+/// `tried` (arclength). The problem is undefined beyond its region (an orbit shrinking onto
+/// an equilibrium cannot be shot below a size of about 1e-5), so there the corrector fails
+/// just before the boundary instead of stepping past it; the branch ends at that boundary,
+/// unlocated (a figure extrapolates it, see `diagram::fig7`).
+fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
+    let [.., b, a] = points else {
+        return None;
+    };
+    let d = distance(a, b);
+    (0..a.region.len().min(b.region.len())).find(|&i| {
+        let (ha, hb) = (a.region[i], b.region[i]);
+        hb > ha && ha > 0.0 && ha * d / (hb - ha) <= tried
+    })
 }
 
 /// A bracket (arclength) wide enough that the shortest retried step's location is kept

@@ -217,6 +217,13 @@ fn omega_column<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>
 }
 
 impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F, N, M> {
+    /// The index of the region value that reaches zero where the orbit becomes tangent
+    /// to an upward section (`None` without `upward_section`).
+    pub fn tangency_region(&self) -> Option<usize> {
+        self.upward_section
+            .then_some(1 + usize::from(self.stop_at_grazing))
+    }
+
     pub fn new(make: M, section: (usize, f64), opts: Options) -> Self {
         Periodic {
             make,
@@ -365,6 +372,9 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     }
 
     fn region_name(&self, i: usize) -> &'static str {
+        if Some(i) == self.tangency_region() {
+            return "section_tangency";
+        }
         match (i, self.stop_at_grazing) {
             (0, _) => "collapsed_onto_equilibrium",
             (1, true) => "grazing",

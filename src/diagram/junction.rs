@@ -187,24 +187,35 @@ pub fn join_ends(params: &Params, opts: Options, cont: &Settings, fig: &mut Figu
 }
 
 /// The orbit of a figure point (polar state on its own section) as a solution of the seeds'
-/// problem: integrated to its next upward crossing of φ̇ = 0.03 (bisection on the dense
-/// output) and re-solved there at its ω.
+/// problem (see [`onto_section`]).
 fn on_section<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
     problem: &Periodic<FullPolar, 5, M>,
     q: &PointData,
     cont: &Settings,
 ) -> Option<Point> {
     let u = state_u(q);
-    let period = u[5];
-    if !u.iter().all(|v| v.is_finite()) || period <= 0.0 {
+    let z0 = SVector::<f64, 5>::from_iterator(u.iter().take(5).copied());
+    onto_section(problem, z0, u[5], q.omega, cont)
+}
+
+/// The orbit through the polar state `z0` at `omega` (period about `period`) as a solution
+/// of `problem`: integrated to its next upward crossing of the problem's section
+/// (bisection on the dense output) unless it starts there, and re-solved there at `omega`.
+pub fn onto_section<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
+    problem: &Periodic<FullPolar, 5, M>,
+    z0: SVector<f64, 5>,
+    period: f64,
+    omega: f64,
+    cont: &Settings,
+) -> Option<Point> {
+    if !z0.iter().all(|v| v.is_finite()) || !(period > 0.0) {
         return None;
     }
     let (k, c) = problem.section;
-    let z0 = SVector::<f64, 5>::from_iterator(u.iter().take(5).copied());
     let start = if (z0[k] - c).abs() < 1e-12 {
         z0
     } else {
-        let sys = (problem.make)(q.omega);
+        let sys = (problem.make)(omega);
         let mut first = FirstCrossing { k, c, at: None };
         let opts = Options {
             variational: false,
@@ -214,7 +225,7 @@ fn on_section<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
         first.at?
     };
     let guess = DVector::from_iterator(6, start.iter().copied().chain([period]));
-    solve_at(problem, &guess, q.omega, cont).ok()
+    solve_at(problem, &guess, omega, cont).ok()
 }
 
 /// The first upward crossing of z\[k\] = c along a run, by bisection on the dense output.

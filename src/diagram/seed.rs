@@ -327,6 +327,95 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
     for b in [&down, &up] {
         super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig);
     }
+    let halves = [(&down, labels.first()), (&up, labels.last())];
+    for (half, end) in halves {
+        if let Some(end) = end {
+            add_past_tangency(problem, half, end, cont, class, fig);
+        }
+    }
+}
+
+/// The section the seeded branches switch to where their orbit becomes tangent to
+/// φ̇ = 0.03: φ̇ = 0, crossed upwards. There the orbit's φ̇ peaks at 0.03 (on the
+/// oscillatory whirl near ω = 0.45 it spans −0.019 to 0.031), so 0 lies mid-range and the
+/// orbit crosses it transversally.
+pub const SWITCHED_SECTION: f64 = 0.0;
+
+/// A half of a seeded branch that ended at a section tangency, continued on in its
+/// direction in ω on the section φ̇ = [`SWITCHED_SECTION`] and added to `fig` with its
+/// doubled branches; the located tangency then joins the half's end segment `end` to the
+/// first new one. (The tangency is the section's, not the orbits': their period, size and
+/// multipliers go on smoothly through it.)
+fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
+    problem: &Periodic<FullPolar, 5, M>,
+    half: &crate::continuation::Branch,
+    end: &str,
+    cont: &Settings,
+    class: impl Fn(&super::PointData) -> &'static str + Copy,
+    fig: &mut super::Figure,
+) {
+    let crate::continuation::StopReason::Boundary { index, .. } = half.stop else {
+        return;
+    };
+    let Some(last) = half.points.last() else {
+        return;
+    };
+    if Some(index) != problem.tangency_region() {
+        return;
+    }
+    let mut switched = Periodic::new(problem.make, (PHIDOT_POLAR, SWITCHED_SECTION), problem.opts);
+    switched.upward_section = true;
+    let z0 = SVector::<f64, 5>::from_iterator(last.u.iter().take(5).copied());
+    let Some(start) = super::junction::onto_section(&switched, z0, last.u[5], last.lambda, cont)
+    else {
+        return;
+    };
+    // On in the direction the half was going: the tangent at its last point may already
+    // turn with the section point, while the orbits go on in ω.
+    let Some(before) = half.points.iter().rev().nth(1) else {
+        return;
+    };
+    let n = start.u.len();
+    let mut t = DVector::zeros(n + 1);
+    t[n] = (last.lambda - before.lambda).signum();
+    let b = crate::continuation::continue_branch(
+        &switched,
+        &start.u,
+        start.lambda,
+        &t,
+        cont,
+        &mut crate::continuation::Quiet,
+    );
+    let y = |q: &Point| {
+        switched
+            .measures(&q.u, q.lambda)
+            .map(|m| m.r_max)
+            .unwrap_or(f64::NAN)
+    };
+    let located = fig.bifurcations.len();
+    let family = |p: &super::PointData| class(p).to_string();
+    let more = super::segments::add_periodic(
+        &switched,
+        super::segments::Runs::One(&b),
+        family,
+        POLAR,
+        y,
+        fig,
+    );
+    let tangency = half
+        .detections
+        .iter()
+        .find(|d| d.change == crate::continuation::Change::Boundary(index))
+        .map(|d| d.point.lambda);
+    if let (Some(omega), Some(next)) = (tangency, more.first()) {
+        for x in fig.bifurcations[..located]
+            .iter_mut()
+            .filter(|x| x.omega == omega && x.branch == end)
+        {
+            x.branch = format!("{end} → {next}");
+        }
+    }
+    super::fig9::add_period_doubled(switched.make, &switched, &b, class, cont, fig);
 }
 
 /// The mode of the seeded branches.
