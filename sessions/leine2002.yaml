@@ -23,3 +23,4 @@ params:
 omega: 1.0      # rotary-table speed of the default simulation [rad/s]
 continuation:
   omega_max: 6.0  # the branches are followed up to this rotary speed [rad/s]
+shipped: true  # a template: the notebook saves work on it under a new name (s asks), never over it

@@ -73,7 +73,12 @@ fn shipped_session_loads_with_appendix_c() {
     )
     .unwrap();
     assert_eq!(s.params, Params::leine2002());
-    assert_eq!(s, session::Session::leine2002());
+    // The built-in set-up is the shipped file's, which is marked as shipped (a template).
+    let built_in = session::Session {
+        shipped: true,
+        ..session::Session::leine2002()
+    };
+    assert_eq!(s, built_in);
 }
 
 fn shipped_text() -> String {
@@ -94,7 +99,8 @@ fn yaml_errors_name_the_field_and_line() {
 
     let bad = shipped_text().replace("  mu_b: 0.5", "  mu_b: lots");
     let e = session::parse(&bad, path).unwrap_err().to_string();
-    assert!(e.contains("line 16"), "{e}");
+    let line = bad.lines().position(|l| l.contains("mu_b: lots")).unwrap() + 1;
+    assert!(e.contains(&format!("line {line}")), "{e}");
 
     let bad = shipped_text().replace("  mu_b: 0.5", "  mu_b: 0.5\n  colour: red");
     let e = session::parse(&bad, path).unwrap_err().to_string();

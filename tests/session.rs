@@ -116,6 +116,39 @@ fn a_session_with_a_sweep_round_trips_and_one_without_loads_unchanged() {
     assert!(e.contains("sweep.settings") && e.contains("step"), "{e}");
 }
 
+/// Conflicting values of a stored sweep are refused with their line, never reinterpreted:
+/// a range high to low is not swapped, a range past 100 rad/s is not capped.
+#[test]
+fn a_stored_sweep_with_conflicting_values_is_refused_at_its_line() {
+    let mut s = Session::leine2002();
+    s.sweep = Some(handmade_sweep::sweep());
+    let text = s.to_yaml().unwrap();
+    let cases = [
+        ("from: 0.5", "from: 3.5", "from = 3.5 is not below to = 3"),
+        ("from: 0.5", "from: 3.0", "from = 3 is not below to = 3"),
+        ("to: 3.0", "to: 1000.0", "to = 1000 must be at most 100"),
+    ];
+    for (what, by, want) in cases {
+        assert!(text.contains(what), "{what}");
+        let bad = text.replacen(what, by, 1);
+        let line = bad.lines().position(|l| l.trim_start() == by).unwrap() + 1;
+        let e = session::parse(&bad, Path::new("s.yaml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(want) && e.contains(&format!("line {line}")),
+            "{by}: {e} (wanted line {line})"
+        );
+    }
+    // A step whose end state is not finite (the start of `continue --from-sweep`).
+    let mut nan = s.clone();
+    nan.sweep.as_mut().unwrap().steps[2].end_state[0] = f64::NAN;
+    let e = session::parse(&nan.to_yaml().unwrap(), Path::new("s.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not finite"), "{e}");
+}
+
 #[test]
 fn a_session_with_a_stored_figure_round_trips_through_a_file() {
     let mut s = Session::leine2002();
@@ -136,6 +169,7 @@ fn the_shipped_sessions_load_and_hold_no_figures() {
     for name in ["leine2002.yaml", "stable-e3.yaml"] {
         let s = session::parse(&shipped(name), Path::new(name)).unwrap();
         assert!(s.figures.is_empty() && s.notes.is_empty(), "{name}");
+        assert!(s.shipped, "{name} carries the shipped marker");
         assert_eq!(s.continuation.omega_max, 6.0);
     }
 }
@@ -146,7 +180,7 @@ fn a_version_1_file_is_migrated() {
         .replace("schema_version: 2", "schema_version: 1")
         .replace("continuation:\n", "")
         .lines()
-        .filter(|l| !l.trim_start().starts_with("omega_max"))
+        .filter(|l| !l.trim_start().starts_with("omega_max") && !l.starts_with("shipped:"))
         .collect::<Vec<_>>()
         .join("\n");
     let s = session::parse(&v1, Path::new("old.yaml")).unwrap();
@@ -217,7 +251,9 @@ fn hostile_yaml_is_refused_with_a_clear_error() {
     // Bad notebook entries.
     let e = refused(&format!("{good}view:\n  figure: 13\n"));
     assert!(
-        e.contains("view.figure") && e.contains("figure = 13") && e.contains("line 27"),
+        e.contains("view.figure")
+            && e.contains("figure = 13")
+            && e.contains(&format!("line {}", good.lines().count() + 2)),
         "{e}"
     );
     let e = refused(&format!("{good}figures:\n  5: null\n"));
@@ -317,7 +353,8 @@ fn a_file_over_the_cap_is_refused_whatever_it_holds() {
     let f = std::fs::File::create(&path).unwrap();
     f.set_len(session::MAX_FILE_BYTES + 1).unwrap();
     let e = session::load(&path).unwrap_err().to_string();
-    assert!(e.contains("larger than 67108864 bytes"), "{e}");
+    let want = format!("larger than {} bytes", session::MAX_FILE_BYTES);
+    assert!(e.contains(&want), "{e}");
 }
 
 /// `bad` is refused with `want` in the message, at the line that holds `needle`.
@@ -398,10 +435,12 @@ fn every_field_is_checked_where_it_stands() {
         "{good}notes:\n- time: x\n  text: y\n  point: {{figure: 99, branch: a, index: 0, omega: 1}}\n"
     );
     let e = refused(&note);
-    assert!(e.contains("figure = 99") && e.contains("line 29"), "{e}");
+    let at = format!("line {}", good.lines().count() + 4);
+    assert!(e.contains("figure = 99") && e.contains(&at), "{e}");
     let view = format!("{good}view:\n  figure: 6\n  zoom: [1, 0, 0, 1]\n");
     let e = refused(&view);
-    assert!(e.contains("view.zoom") && e.contains("line 28"), "{e}");
+    let at = format!("line {}", good.lines().count() + 3);
+    assert!(e.contains("view.zoom") && e.contains(&at), "{e}");
 }
 
 #[test]

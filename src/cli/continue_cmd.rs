@@ -123,9 +123,9 @@ fn start_state(a: &ContinueArgs) -> anyhow::Result<SVector<f64, 6>> {
     if let Some(path) = &a.from_sweep {
         // Through the sessions' input gate: a bounded read of a regular file only, and
         // YAML nesting counted before parsing.
-        use crate::session::{MAX_FILE_BYTES, MAX_NESTING, gate};
+        use crate::session::{MAX_FILE_BYTES, MAX_NESTING, MAX_TOKENS, gate};
         let text = gate::read_text(path, MAX_FILE_BYTES)
-            .and_then(|t| gate::check_nesting(&t, MAX_NESTING).map(|()| t))
+            .and_then(|t| gate::check_shape(&t, MAX_NESTING, MAX_TOKENS).map(|()| t))
             .map_err(|e| {
                 let why = match e {
                     gate::Refusal::Io(e) => e.to_string(),
@@ -144,6 +144,10 @@ fn start_state(a: &ContinueArgs) -> anyhow::Result<SVector<f64, 6>> {
             })?;
         let sweep: Sweep = yaml_serde::from_str(&text)
             .with_context(|| format!("--from-sweep: {} is not a sweep file", path.display()))?;
+        // Checked as a session's stored sweep is: conflicting values are refused, not
+        // reinterpreted.
+        crate::session::check_sweep(&sweep)
+            .map_err(|m| anyhow::anyhow!("--from-sweep: {}: {m}", path.display()))?;
         let wanted: Vec<Direction> = match a.direction {
             Some(SweepDirection::Up) => vec![Direction::Up],
             Some(SweepDirection::Down) => vec![Direction::Down],

@@ -31,6 +31,15 @@ fn invalid(line: Option<usize>, message: String) -> Refusal {
 
 /// The text of the file at `path`: a regular file of at most `cap` bytes, in UTF-8.
 pub fn read_text(path: &Path, cap: u64) -> Result<String, Refusal> {
+    read_text_timed(path, cap).map(|(text, _)| text)
+}
+
+/// [`read_text`], and the modification time of the file that was read (from the open
+/// file, so it is the time of these bytes' file even if the path is swapped meanwhile).
+pub fn read_text_timed(
+    path: &Path,
+    cap: u64,
+) -> Result<(String, Option<std::time::SystemTime>), Refusal> {
     use std::os::unix::fs::OpenOptionsExt;
     // Non-blocking, so that opening a FIFO with no writer returns at once (a regular file
     // ignores the flag); the type is then read from the open file, not from the path, so a
@@ -40,14 +49,18 @@ pub fn read_text(path: &Path, cap: u64) -> Result<String, Refusal> {
         .custom_flags(libc::O_NONBLOCK | libc::O_NOCTTY)
         .open(path)
         .map_err(Refusal::Io)?;
-    let kind = file.metadata().map_err(Refusal::Io)?.file_type();
+    let meta = file.metadata().map_err(Refusal::Io)?;
+    let (kind, modified) = (meta.file_type(), meta.modified().ok());
     if !kind.is_file() {
         return Err(invalid(
             None,
             format!("is {}, not a regular file", describe(kind)),
         ));
     }
-    let mut bytes = Vec::new();
+    // Sized from the reported length (at most the cap), so that reading a file near the
+    // cap does not double the buffer past it; a wrong report only costs a reallocation.
+    let reported = meta.len().min(cap) as usize;
+    let mut bytes = Vec::with_capacity(reported + 1);
     // Never more than cap + 1 bytes, whatever the file system says the size is (a file
     // can grow while it is read, and /proc files report 0).
     file.take(cap + 1)
@@ -59,7 +72,9 @@ pub fn read_text(path: &Path, cap: u64) -> Result<String, Refusal> {
             format!("the file is larger than {cap} bytes, the most a session may have"),
         ));
     }
-    String::from_utf8(bytes).map_err(|e| invalid(None, format!("the file is not UTF-8 text: {e}")))
+    let text = String::from_utf8(bytes)
+        .map_err(|e| invalid(None, format!("the file is not UTF-8 text: {e}")))?;
+    Ok((text, modified))
 }
 
 fn describe(kind: std::fs::FileType) -> &'static str {
@@ -82,10 +97,29 @@ fn describe(kind: std::fs::FileType) -> &'static str {
 /// A text the scanner cannot tokenise is let through: the parser then reports the same
 /// error with its line, and it stopped at the same place.
 pub fn check_nesting(text: &str, max: usize) -> Result<(), Refusal> {
+    check_shape(text, max, usize::MAX)
+}
+
+/// [`check_nesting`], and refuse a text of more than `max_tokens` tokens (keys, values,
+/// brackets, entries). The parser keeps every event of a document in memory at once
+/// (about 100 bytes each besides the text), so the count of tokens, not the size of the
+/// file, is what bounds the memory a load takes: `[0,0,0,…]` is one event per two bytes.
+pub fn check_shape(text: &str, max: usize, max_tokens: usize) -> Result<(), Refusal> {
     let mut scanner = Scanner::new(text);
     let mut depth = 0usize;
+    let mut tokens = 0usize;
     while let Some((kind, line)) = scanner.next_token() {
         use libyaml_rs::yaml_token_type_t as T;
+        tokens += 1;
+        if tokens > max_tokens {
+            return Err(invalid(
+                Some(line),
+                format!(
+                    "more than {max_tokens} YAML tokens (keys, values, brackets) are refused; \
+                     a session with every figure of the paper has about a tenth of that"
+                ),
+            ));
+        }
         match kind {
             T::YAML_FLOW_SEQUENCE_START_TOKEN
             | T::YAML_FLOW_MAPPING_START_TOKEN

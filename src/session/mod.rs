@@ -14,10 +14,15 @@ pub mod autosave;
 mod checked;
 pub mod gate;
 pub mod lock;
+mod merge;
 mod notebook;
+mod stamp;
 
 pub use checked::OMEGA_LIMIT;
+pub use merge::{Merged, merge_notes};
+pub(crate) use notebook::utc_string;
 pub use notebook::{Bookmark, Note, PointRef, Projection, Settings, ViewState, now_utc};
+pub use stamp::{Stamp, load_stamped, save_stamped, stamp};
 
 use crate::diagram::Figure;
 use crate::model::Params;
@@ -35,8 +40,9 @@ pub const READS_VERSIONS: [u32; 2] = [1, 2];
 pub const DEFAULT_SESSION: &str = "sessions/leine2002.yaml";
 
 /// Files larger than this are refused, and never more than this plus one byte is read (a
-/// session with every figure of the paper and a sweep is a few MB).
-pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+/// session with every figure of the paper and a sweep is a few MB: Fig. 9 alone is about
+/// 1.8 MB). Together with [`MAX_TOKENS`] it bounds the memory of a load (docs/sessions.md).
+pub const MAX_FILE_BYTES: u64 = 8 * 1024 * 1024;
 
 /// A session file's contents.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -48,6 +54,12 @@ pub struct Session {
     /// What the session is about.
     #[serde(default)]
     pub description: String,
+    /// A session shipped with the program (`sessions/*.yaml`): a template that the notebook
+    /// never writes with `s` (it asks for a new name), wherever the file was copied to.
+    /// Written by hand into the shipped files; the notebook never writes it (a saved copy
+    /// is the user's own).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub shipped: bool,
     /// The model parameters (Appendix C names).
     pub params: Params,
     /// The rotary-table speed ω [rad/s] a simulation uses unless told otherwise.
@@ -82,6 +94,7 @@ impl PartialEq for Session {
         self.schema_version == o.schema_version
             && self.name == o.name
             && self.description == o.description
+            && self.shipped == o.shipped
             && self.params == o.params
             && self.omega == o.omega
             && self.continuation == o.continuation
@@ -101,6 +114,7 @@ impl Session {
             schema_version: SCHEMA_VERSION,
             name: "leine2002".into(),
             description: "Leine, van Campen & Keultjes (2002), Appendix C".into(),
+            shipped: false,
             params: Params::leine2002(),
             omega: 1.0,
             continuation: Settings::default(),
@@ -180,7 +194,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
         return Err(invalid_at(None, "the file is empty".into()));
     }
     check_indent(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
-    gate::check_nesting(text, MAX_NESTING).map_err(|r| refusal(path, r))?;
+    gate::check_shape(text, MAX_NESTING, MAX_TOKENS).map_err(|r| refusal(path, r))?;
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
     match version.schema_version {
         Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => {}
@@ -229,6 +243,13 @@ fn clearance_error(text: &str) -> Option<(Option<usize>, String)> {
     Some((line_of(text, &["params", "R_b"]), e.to_string()))
 }
 
+/// The most YAML tokens a session may have: what bounds the memory and time of a load
+/// (the parser holds every event at once, about 77 bytes and 1 µs of CPU a token here;
+/// docs/sessions.md gives the measured peaks), so that any file is refused or loaded
+/// within 1 s and 100 MB. Fig. 9 alone has about 300 000 tokens; a session with every
+/// figure at the default ω_max about twice that (an estimate from the points per figure).
+pub const MAX_TOKENS: usize = 750_000;
+
 /// Deepest nesting of collections (flow `[`, `{` and block sequences and mappings) a
 /// session may have; a session with every figure needs about ten levels.
 pub const MAX_NESTING: usize = 64;
@@ -247,7 +268,7 @@ fn check_indent(text: &str) -> Result<(), (usize, String)> {
     Ok(())
 }
 
-fn refusal(path: &Path, r: gate::Refusal) -> SessionError {
+pub(crate) fn refusal(path: &Path, r: gate::Refusal) -> SessionError {
     match r {
         gate::Refusal::Io(error) => SessionError::Io {
             path: path.to_owned(),
@@ -306,7 +327,7 @@ fn validate(s: &Session) -> Result<(), Located> {
         validate_figure(n, fig).map_err(at(&["figures"]))?;
     }
     if let Some(sw) = &s.sweep {
-        validate_sweep(sw).map_err(at(&["sweep"]))?;
+        sweep_problem(sw)?;
     }
     s.view.validate().map_err(at(&["view", "zoom"]))?;
     for n in &s.notes {
@@ -343,14 +364,66 @@ fn validate_figure(n: u32, fig: &Figure) -> Result<(), String> {
 
 /// A stored sweep must have settings a sweep could run with and finite ω at every step and
 /// jump (the notebook draws and navigates by them).
-fn validate_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
-    sw.settings
-        .validate()
-        .map_err(|e| format!("sweep.settings: {e}"))?;
+///
+/// The range is stored low to high, as `stickwhirl sweep` refuses any other: `from > to`
+/// in a file is refused, not swapped (the direction is `direction`'s business), and so is
+/// a range past [`OMEGA_LIMIT`] or a step or jump outside [0, OMEGA_LIMIT].
+pub fn check_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
+    sweep_problem(sw).map_err(|(_, m)| m)
+}
+
+/// [`check_sweep`], naming the key whose line is reported.
+fn sweep_problem(sw: &crate::sweep::Sweep) -> Result<(), Located> {
+    let settings = |m: String| (vec!["sweep", "settings"], m);
+    let st = &sw.settings;
+    st.validate()
+        .map_err(|e| settings(format!("sweep.settings: {e}")))?;
+    if st.from >= st.to {
+        return Err((
+            vec!["sweep", "settings", "from"],
+            format!(
+                "sweep.settings: from = {} is not below to = {}: a stored sweep gives its range \
+             low to high (direction says which way it was swept)",
+                crate::model::shown(st.from),
+                crate::model::shown(st.to)
+            ),
+        ));
+    }
+    if st.to > OMEGA_LIMIT {
+        return Err((
+            vec!["sweep", "settings", "to"],
+            format!(
+                "sweep.settings: to = {} must be at most {OMEGA_LIMIT}",
+                crate::model::shown(st.to)
+            ),
+        ));
+    }
+    if let Some(bad) = sw
+        .steps
+        .iter()
+        .find(|p| !p.end_state.iter().all(|v| v.is_finite()))
+    {
+        return Err((
+            vec!["sweep", "steps"],
+            format!(
+                "sweep: the step at omega = {} ends in a state that is not finite",
+                crate::model::shown(bad.omega)
+            ),
+        ));
+    }
     let steps = sw.steps.iter().map(|p| p.omega);
     let jumps = sw.jumps.iter().flat_map(|j| [j.omega, j.omega_before]);
-    match steps.chain(jumps).find(|w| !w.is_finite()) {
-        Some(bad) => Err(format!("sweep: omega = {bad} is not a finite number")),
+    match steps
+        .chain(jumps)
+        .find(|w| !(w.is_finite() && (0.0..=OMEGA_LIMIT).contains(w)))
+    {
+        Some(bad) => Err((
+            vec!["sweep"],
+            format!(
+                "sweep: omega = {} is not a finite number in [0, {OMEGA_LIMIT}]",
+                crate::model::shown(bad)
+            ),
+        )),
         None => Ok(()),
     }
 }
@@ -358,15 +431,15 @@ fn validate_sweep(sw: &crate::sweep::Sweep) -> Result<(), String> {
 /// Read a session file through the input gate ([`gate::read_text`]): a regular file of
 /// at most [`MAX_FILE_BYTES`], then [`parse`].
 pub fn load(path: &Path) -> Result<Session, SessionError> {
-    let text = gate::read_text(path, MAX_FILE_BYTES).map_err(|r| refusal(path, r))?;
-    if let Some(dir) = path.parent() {
-        remove_stale_temporaries(if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        });
+    load_stamped(path).map(|(s, _)| s)
+}
+
+/// The folder of a file, `.` for a bare name.
+pub(crate) fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
     }
-    parse(&text, path)
 }
 
 /// Remove the temporary files (`.NAME.tmp-PID`) that saves killed between write and
@@ -409,9 +482,34 @@ pub fn process_runs(pid: i32) -> bool {
     r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
 }
 
+/// The session's YAML if a load would accept it: a file the program writes but then
+/// refuses to reopen would lose the work in it, so one past the caps is not written.
+pub(crate) fn yaml_to_write(session: &Session, path: &Path) -> Result<String, SessionError> {
+    let text = session.to_yaml()?;
+    let too_big = |message: String| SessionError::Invalid {
+        path: path.to_owned(),
+        line: None,
+        message,
+    };
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_big(format!(
+            "not written: the session is {} bytes, more than the {MAX_FILE_BYTES} a load accepts",
+            text.len()
+        )));
+    }
+    gate::check_shape(&text, MAX_NESTING, MAX_TOKENS).map_err(|r| match r {
+        gate::Refusal::Invalid { message, .. } => too_big(format!("not written: {message}")),
+        gate::Refusal::Io(error) => SessionError::Write {
+            path: path.to_owned(),
+            error,
+        },
+    })?;
+    Ok(text)
+}
+
 /// Write the session to `path` atomically.
 pub fn save(session: &Session, path: &Path) -> Result<(), SessionError> {
-    let text = session.to_yaml()?;
+    let text = yaml_to_write(session, path)?;
     write_atomically(path, text.as_bytes()).map_err(|error| SessionError::Write {
         path: path.to_owned(),
         error,
