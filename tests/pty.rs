@@ -118,16 +118,40 @@ impl Tui {
     }
 }
 
-/// A temporary folder with a copy of the default session, `paper.yaml`.
+/// A temporary folder with the user's own copy of the default session, `paper.yaml`
+/// (the `shipped: true` marker taken out: a plain copy stays a template).
 fn copy_of_the_default_session() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let session = dir.path().join("paper.yaml");
-    std::fs::copy(
+    let shipped = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
-        &session,
     )
     .unwrap();
+    let own: String = shipped
+        .lines()
+        .filter(|l| !l.starts_with("shipped:"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(own, shipped, "the shipped session carries its marker");
+    std::fs::write(&session, own).unwrap();
     (dir, session)
+}
+
+/// Add a note in a notebook and wait until it is taken.
+fn add_note(t: &mut Tui, text: &str) {
+    t.keys("a");
+    t.wait_for("note (Enter adds");
+    t.keys(&format!("{text}\r"));
+    t.wait_for("note added");
+}
+
+/// Files in `dir` whose names contain `part`.
+fn files_with(dir: &Path, part: &str) -> Vec<std::path::PathBuf> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().contains(part))
+        .collect()
 }
 
 #[test]
@@ -258,42 +282,110 @@ fn two_notebooks_on_one_file_never_lose_a_note() {
     b.wait_for("open in another notebook");
     b.wait_for("read-only");
     b.keys(" ");
-    // Each adds a note; A saves, then B tries to.
-    a.keys("a");
-    a.wait_for("note (Enter adds");
-    a.keys("from A\r");
-    a.wait_for("[modified]");
+    // Each adds a note; A saves, then B saves: B is asked, and merges.
+    add_note(&mut a, "from A");
     a.keys("s");
     a.wait_for("saved");
-    b.keys("a");
-    b.wait_for("note (Enter adds");
-    b.keys("from B\r");
-    b.wait_for("[modified]");
+    add_note(&mut b, "from B");
     b.keys("s");
-    b.wait_for("has this file open; w saves a copy");
+    b.wait_for("m  merge");
+    b.wait_for("is open in another notebook (pid");
+    b.keys("m");
+    b.wait_for("merged and saved");
+    let text = std::fs::read_to_string(&session).unwrap();
+    assert!(text.contains("from A") && text.contains("from B"), "{text}");
+    // A goes on and saves again: the file changed on disk since A wrote it, so A is
+    // asked in turn, and its merge keeps B's note.
+    add_note(&mut a, "A again");
+    a.keys("s");
+    a.wait_for("changed by another program");
+    a.keys("m");
+    a.wait_for("merged and saved");
+    let text = std::fs::read_to_string(&session).unwrap();
+    for note in ["from A", "from B", "A again"] {
+        assert!(text.contains(note), "{note} is lost:\n{text}");
+    }
+    // B has all three after its next save: it is still read-only, and asked again.
+    b.keys("s");
+    b.wait_for("m  merge");
+    b.keys("m");
+    b.wait_for("1 notes and 0 bookmarks of the file added");
     b.keys("q");
-    b.wait_for("quit without saving (they stay in the autosave)");
-    b.keys("y");
     assert!(b.wait_exit());
     a.keys("q");
     assert!(a.wait_exit());
-    let text = std::fs::read_to_string(&session).unwrap();
     assert!(
-        text.contains("from A") && !text.contains("from B"),
-        "{text}"
-    );
-    // B's note is in B's own autosave; A's is not overwritten by it.
-    let b_auto = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .find(|p| p.to_string_lossy().contains(".autosave-"))
-        .expect("the read-only notebook's own autosave");
-    assert!(std::fs::read_to_string(&b_auto).unwrap().contains("from B"));
-    assert!(
-        !session::autosave_exists(&session),
-        "A saved: no autosave of A"
+        files_with(dir.path(), ".autosave").is_empty(),
+        "every note is saved"
     );
     assert!(!lock.exists(), "the lock is released at exit");
+}
+
+/// The other notebook ended: the lock is free, so a save of the notebook that had the
+/// file read-only takes it; the file changed since it was read, so it asks, and merges.
+#[test]
+fn after_the_other_notebook_ends_a_save_takes_the_lock_and_asks() {
+    let (dir, session) = copy_of_the_default_session();
+    let mut a = Tui::start(dir.path(), &session);
+    a.wait_for("Fig. 6 computed");
+    let mut b = Tui::start(dir.path(), &session);
+    b.wait_for("read-only");
+    b.keys(" ");
+    add_note(&mut a, "from A");
+    a.keys("s");
+    a.wait_for("saved");
+    a.keys("q");
+    assert!(a.wait_exit());
+    add_note(&mut b, "from B");
+    b.keys("s");
+    b.wait_for("changed by another program");
+    b.keys("m");
+    b.wait_for("merged and saved");
+    let lock = stickwhirl::session::lock::path_for(&session);
+    let holder = std::fs::read_to_string(&lock).expect("B holds the lock now");
+    assert!(
+        holder.starts_with(&b.child.process_id().unwrap().to_string()),
+        "{holder}"
+    );
+    let text = std::fs::read_to_string(&session).unwrap();
+    assert!(text.contains("from A") && text.contains("from B"), "{text}");
+    b.keys("q");
+    assert!(b.wait_exit());
+    assert!(!lock.exists());
+}
+
+/// Save-as onto another existing file asks first; the lock moves to the new file.
+#[test]
+fn save_as_asks_before_overwriting_and_the_lock_follows() {
+    let (dir, session) = copy_of_the_default_session();
+    let other = dir.path().join("other.yaml");
+    std::fs::write(&other, "precious: not a session\n").unwrap();
+    let mut t = Tui::start(dir.path(), &session);
+    t.wait_for("Fig. 6 computed");
+    let old_lock = stickwhirl::session::lock::path_for(&session);
+    assert!(old_lock.exists());
+    t.keys("w");
+    t.wait_for("save session as");
+    t.keys(&"\x7f".repeat(200));
+    t.keys("other.yaml\r");
+    t.wait_for("exists and is not this session's file");
+    t.keys("n");
+    t.wait_for("left as it is");
+    assert_eq!(
+        std::fs::read_to_string(&other).unwrap(),
+        "precious: not a session\n"
+    );
+    t.keys("w");
+    t.wait_for("save session as");
+    t.keys(&"\x7f".repeat(200));
+    t.keys("new.yaml\r");
+    t.wait_for("saved new.yaml");
+    let new_lock = stickwhirl::session::lock::path_for(&dir.path().join("new.yaml"));
+    assert!(new_lock.exists(), "the new file's lock is taken");
+    assert!(!old_lock.exists(), "the old file's lock is released");
+    t.keys("q");
+    assert!(t.wait_exit());
+    assert!(!new_lock.exists());
 }
 
 #[test]

@@ -49,19 +49,9 @@ fn app() -> App {
     App::with_session(session(), None, PLAIN)
 }
 
-fn key(c: char) -> Msg {
-    Msg::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE))
-}
-
-fn code(c: KeyCode) -> Msg {
-    Msg::Key(KeyEvent::new(c, KeyModifiers::NONE))
-}
-
-fn press(app: &mut App, w: &mut Worker, keys: &str) {
-    for c in keys.chars() {
-        dispatch(app, w, key(c));
-    }
-}
+#[path = "common/keys.rs"]
+mod keys;
+use keys::{code, key, press};
 
 fn screen(app: &App, w: u16, h: u16) -> String {
     let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();

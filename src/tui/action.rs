@@ -221,12 +221,16 @@ pub enum Msg {
         result: Result<crate::sweep::Sweep, String>,
         seconds: f64,
     },
-    Saved(Result<PathBuf, String>),
+    Saved(Result<Saved, String>),
+    /// A save asks first: the file changed on disk or another notebook holds it. A
+    /// `Changed` conflict on a file this notebook had read-only means the runtime took the
+    /// lock (the other notebook has ended).
+    Conflict(super::app::Conflict),
+    /// Save-as onto an existing file that is not the session's own.
+    ConfirmOverwrite(PathBuf),
     Opened {
         path: PathBuf,
-        /// The file is a shipped session.
-        template: bool,
-        result: Result<Session, String>,
+        result: Result<(Session, crate::session::Stamp), String>,
         newer_autosave: Option<PathBuf>,
         /// Who else has the file open (then this notebook opens it read-only).
         held_by: Option<String>,
@@ -236,10 +240,30 @@ pub enum Msg {
     Autosaved(Result<PathBuf, String>),
 }
 
+/// A save that was done.
+#[derive(Debug)]
+pub struct Saved {
+    pub path: PathBuf,
+    /// The file as written.
+    pub stamp: crate::session::Stamp,
+    /// The session written when it was merged with the file on disk, and what the merge
+    /// took from the file.
+    pub merged: Option<(Session, crate::session::Merged)>,
+    /// Another notebook still holds the file (a merge into a file open elsewhere).
+    pub held_by: Option<String>,
+}
+
 /// What `update` asks the runtime to do (input/output and threads).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Effect {
+    /// Save, asking first when the file changed on disk, another notebook holds it, or
+    /// (save-as) another file is there.
     Save(PathBuf),
+    /// Save over whatever is there (the user said so); never over a file that failed to
+    /// load or one another notebook holds.
+    Overwrite(PathBuf),
+    /// Merge the notes and bookmarks of the file on disk into the session, then save.
+    Merge(PathBuf),
     Open(PathBuf),
     Recover(PathBuf),
     ExportView(PathBuf),

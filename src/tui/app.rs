@@ -27,6 +27,42 @@ pub enum Mode {
     Notebook(usize),
     /// A message the user must acknowledge (a load error: file, line, reason).
     Message(String),
+    /// A save found the file changed on disk, or held by another notebook: merge the
+    /// notes, save as, or (changed only) overwrite.
+    Conflict(Conflict),
+    /// Save-as onto an existing file other than the session's own: overwrite it?
+    ConfirmOverwrite(PathBuf),
+}
+
+/// Why a save of the session's own file asks first.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Conflict {
+    /// Another program wrote the file since this notebook read or saved it (`when`: its
+    /// modification time, UTC).
+    Changed { path: PathBuf, when: String },
+    /// Another notebook holds the file's lock (this one has it read-only): its work is
+    /// not overwritten, only merged into.
+    Held { path: PathBuf, holder: String },
+}
+
+impl Conflict {
+    pub fn path(&self) -> &std::path::Path {
+        match self {
+            Conflict::Changed { path, .. } | Conflict::Held { path, .. } => path,
+        }
+    }
+}
+
+/// What this notebook knows of its file on disk, to tell before a save whether another
+/// program wrote it meanwhile.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Disk {
+    /// Not known (a notebook built without reading its file): saves do not check.
+    Unknown,
+    /// There was no file (a new session): a file found there at save time is another's.
+    Absent,
+    /// The content last read or written.
+    Seen(crate::session::Stamp),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -169,8 +205,11 @@ pub struct App {
     pub path: Option<PathBuf>,
     /// Files that failed to load in this run: the runtime refuses to save over them.
     pub refused: Vec<PathBuf>,
-    /// The file is a shipped session (a template): `s` asks for a new name.
+    /// The session is a shipped one (its file says `shipped: true`, wherever it was
+    /// copied): a template, which `s` never writes; it asks for a new name.
     pub template: bool,
+    /// The file as this notebook last read or wrote it (set by the runtime).
+    pub disk: Disk,
     /// The file is open in another notebook (its lock names who): this one does not
     /// write it; `w` saves a copy under another name.
     pub read_only: Option<(PathBuf, String)>,
@@ -210,11 +249,12 @@ impl App {
             figure: session.view.figure,
             projection: session.view.projection,
             zoom: session.view.zoom,
+            template: session.shipped,
             session,
             read_only: None,
             path,
             refused: Vec::new(),
-            template: false,
+            disk: Disk::Unknown,
             now: crate::session::now_utc(),
             dirty: false,
             revision: 0,
@@ -347,6 +387,8 @@ impl App {
     /// The session as it is to be saved: the view state written into it.
     pub fn session_to_save(&self) -> Session {
         let mut s = self.session.clone();
+        // What the notebook writes is the user's own, never a shipped template.
+        s.shipped = false;
         s.view.figure = self.figure;
         s.view.projection = self.projection;
         s.view.zoom = self.zoom;

@@ -3,7 +3,7 @@
 //! start-up: opening the session named on the command line, or showing why it could not.
 
 use super::action::{Effect, Msg};
-use super::app::{App, Job, Mode};
+use super::app::{App, Disk, Job, Mode};
 use super::simulate::SimRequest;
 use super::theme::Theme;
 use super::update::update;
@@ -24,13 +24,14 @@ pub fn startup(path: Option<PathBuf>, theme: Theme) -> (App, Vec<Effect>) {
                 "{} does not exist yet: the paper's set-up is open, s creates it",
                 p.display()
             ));
+            app.disk = Disk::Absent;
             app
         }
-        Some(p) => match session::load(&p) {
-            Ok(s) => {
+        Some(p) => match session::load_stamped(&p) {
+            Ok((s, stamp)) => {
                 let newer = newer_autosave(&p);
                 let mut app = App::with_session(s, Some(p.clone()), theme);
-                app.template = is_shipped(&p);
+                app.disk = Disk::Seen(stamp);
                 match take_lock(&p, app.template) {
                     // The autosave is the other notebook's: not offered here.
                     Err(holder) => super::update::read_only(&mut app, p, holder),
@@ -75,33 +76,17 @@ pub fn dispatch(app: &mut App, worker: &mut Worker, msg: Msg) {
 /// Perform one effect.
 pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
     match e {
-        Effect::Save(path) if app.refused.iter().any(|r| same_file(r, &path)) => {
-            Some(Msg::Saved(Err(format!(
-                "{} failed to load; it is not overwritten. Choose another name (w)",
-                path.display()
-            ))))
-        }
-        Effect::Save(path)
-            if app
-                .read_only
-                .as_ref()
-                .is_some_and(|(p, _)| same_file(p, &path)) =>
-        {
-            let holder = app.read_only.as_ref().map(|(_, h)| h.as_str());
-            Some(Msg::Saved(Err(format!(
-                "not saved: {} has this file open; w saves a copy",
-                holder.unwrap_or_default()
-            ))))
-        }
-        Effect::Save(path) => Some(Msg::Saved(save(app, &path))),
+        Effect::Save(path) => Some(super::saving::save(app, &path, true)),
+        Effect::Overwrite(path) => Some(super::saving::save(app, &path, false)),
+        Effect::Merge(path) => Some(super::saving::merge(app, &path)),
         Effect::Open(path) => {
             // The work of the session being left is kept in its autosave.
             if app.dirty {
                 let _ = keep_unsaved(app);
             }
-            let result = session::load(&path).map_err(|e| e.to_string());
+            let result = session::load_stamped(&path).map_err(|e| e.to_string());
             let held_by = match &result {
-                Ok(_) => take_lock(&path, is_shipped(&path)).err(),
+                Ok((s, _)) => take_lock(&path, s.shipped).err(),
                 Err(_) => None,
             };
             let newer_autosave = match (&result, &held_by) {
@@ -109,7 +94,6 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 _ => None,
             };
             Some(Msg::Opened {
-                template: is_shipped(&path),
                 path,
                 result,
                 newer_autosave,
@@ -224,30 +208,11 @@ fn sim_request(app: &App) -> Option<SimRequest> {
     })
 }
 
-fn save(app: &App, path: &Path) -> Result<PathBuf, String> {
-    session::save(&app.session_to_save(), path).map_err(|e| e.to_string())?;
-    autosave::remove(path);
-    if let Some(old) = &app.path {
-        autosave::remove(old);
-    }
-    Ok(path.to_owned())
-}
-
-fn same_file(a: &Path, b: &Path) -> bool {
+pub(super) fn same_file(a: &Path, b: &Path) -> bool {
     match (a.canonicalize(), b.canonicalize()) {
         (Ok(x), Ok(y)) => x == y,
         _ => a == b,
     }
-}
-
-/// The shipped sessions (`sessions/*.yaml` of this source tree) are templates: a save asks
-/// for a new name, so they stay small and hand-readable.
-pub fn is_shipped(path: &Path) -> bool {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions");
-    let (Ok(p), Ok(d)) = (path.canonicalize(), dir.canonicalize()) else {
-        return false;
-    };
-    p.parent() == Some(d.as_path()) && !autosave::is_autosave(&p)
 }
 
 /// The notebook writes its figures at the command line's default size and font.
@@ -339,15 +304,20 @@ pub fn autosave_if_due(app: &App, written: &mut u64) -> Option<Msg> {
     ))
 }
 
-/// Write the unsaved work to the autosave: `NAME.autosave.yaml`, or, when the file is
-/// open read-only (another notebook holds it and its autosave), `NAME.autosave-PID.yaml`,
+/// Write the unsaved work to the autosave: `NAME.autosave.yaml` when this notebook holds
+/// the file's lock, else `NAME.autosave-PID.yaml` (the file is open read-only, another
+/// notebook holds it and its autosave; or it is a shipped template, which is not locked),
 /// so that two notebooks never write one autosave. None without a file.
 pub fn keep_unsaved(app: &App) -> Option<Result<PathBuf, session::SessionError>> {
     let path = app.path.as_ref()?;
     let session = app.session_to_save();
-    Some(match &app.read_only {
-        Some((p, _)) if same_file(p, path) => autosave::write_for_reader(&session, path),
-        _ => autosave::write(&session, path),
+    let reader = app
+        .read_only
+        .as_ref()
+        .is_some_and(|(p, _)| same_file(p, path));
+    Some(match reader || app.template {
+        true => autosave::write_for_reader(&session, path),
+        false => autosave::write(&session, path),
     })
 }
 
@@ -357,9 +327,10 @@ pub fn keep_unsaved(app: &App) -> Option<Result<PathBuf, session::SessionError>>
 static HELD: std::sync::Mutex<Option<session::lock::Lock>> = std::sync::Mutex::new(None);
 
 /// Take the lock of `path` for this notebook: Ok(a note when a stale lock was taken
-/// over), or Err(who holds it) when another notebook has the file.
-/// A shipped session (a template, never written by `s`) is not locked.
-fn take_lock(path: &Path, template: bool) -> Result<Option<String>, String> {
+/// over), or Err(who holds it) when another notebook has the file. A shipped session (a
+/// template, never written by `s`) is not locked: no lock file is left in the shipped
+/// folder, and every notebook on it autosaves under its own pid.
+pub(super) fn take_lock(path: &Path, template: bool) -> Result<Option<String>, String> {
     use session::lock::{Acquired, acquire};
     let mut held = HELD.lock().unwrap_or_else(|p| p.into_inner());
     if template {
@@ -383,6 +354,23 @@ fn take_lock(path: &Path, template: bool) -> Result<Option<String>, String> {
         // either, and a save will say why.
         Err(_) => Ok(None),
     }
+}
+
+/// Take the lock of `path` (a save-as target) without giving up the one held: Ok(the
+/// lock, none when none can be written there) or Err(who holds it).
+pub(super) fn lock_for(path: &Path) -> Result<Option<session::lock::Lock>, String> {
+    use session::lock::{Acquired, acquire};
+    match acquire(path) {
+        Ok(Acquired::Held(lock)) | Ok(Acquired::TakenOver(lock, _)) => Ok(Some(lock)),
+        Ok(Acquired::Busy(holder)) => Err(holder.to_string()),
+        Err(_) => Ok(None),
+    }
+}
+
+/// The lock follows a save-as: the new file's lock is kept, the old one's released.
+pub(super) fn hold(lock: Option<session::lock::Lock>) {
+    let mut held = HELD.lock().unwrap_or_else(|p| p.into_inner());
+    *held = lock;
 }
 
 /// Remove this notebook's lock (at exit).

@@ -20,6 +20,7 @@ pub mod app;
 pub mod effects;
 pub mod navigate;
 pub mod projection;
+mod saving;
 pub mod simulate;
 pub mod sweep;
 pub mod terminal;

@@ -33,6 +33,9 @@ pub(super) fn save(app: &mut App) -> Vec<Effect> {
         Some(p) => vec![Effect::Save(p)],
         None => {
             prompt(app, PromptKind::SaveAs, default_save_path(app));
+            if app.template {
+                app.info("shipped session: it is not written; save as a new file");
+            }
             vec![]
         }
     }

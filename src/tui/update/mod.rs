@@ -11,6 +11,7 @@
 mod cursor;
 mod editing;
 mod notebook;
+mod saving;
 mod sweep;
 
 pub use cursor::{cursor_xy, window};
@@ -93,10 +94,18 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             }
             vec![]
         }
-        Msg::Saved(Ok(path)) => {
-            app.dirty = false;
-            app.info(format!("saved {}", path.display()));
-            app.path = Some(path);
+        Msg::Saved(Ok(saved)) => {
+            saving::saved(app, saved);
+            vec![]
+        }
+        Msg::Conflict(c) => {
+            saving::conflict(app, c);
+            vec![]
+        }
+        Msg::ConfirmOverwrite(path) => {
+            app.quit = false;
+            app.info(format!("{} exists", path.display()));
+            app.mode = Mode::ConfirmOverwrite(path);
             vec![]
         }
         Msg::Saved(Err(e)) | Msg::Exported(Err(e)) => {
@@ -117,22 +126,23 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
         }
         Msg::Opened {
             path,
-            template,
             result,
             newer_autosave,
             held_by,
         } => {
-            let effects = opened(app, path.clone(), template, result, newer_autosave);
+            let effects = opened(app, path.clone(), result, newer_autosave);
             if let Some(holder) = held_by {
                 read_only(app, path, holder);
             }
             effects
         }
         Msg::Recovered(Ok(s)) => {
-            let (path, theme, template) = (app.path.clone(), app.theme, app.template);
+            let (path, theme, template, disk) =
+                (app.path.clone(), app.theme, app.template, app.disk);
             let held = app.read_only.take();
             *app = App::with_session(s, path, theme);
             app.template = template;
+            app.disk = disk;
             app.read_only = held;
             app.touch();
             app.info("recovered the autosave; s saves it into the session file");
@@ -149,7 +159,8 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
 pub fn read_only(app: &mut App, path: PathBuf, holder: String) {
     let message = format!(
         "{} is open in another notebook ({holder}): it is opened read-only here, so that \
-         neither loses work. s is refused; w saves a copy under another name.",
+         neither loses work. s asks to merge your notes into it; w saves a copy under \
+         another name.",
         path.display()
     );
     app.error(format!(
@@ -168,17 +179,16 @@ fn current(app: &App, id: u64) -> bool {
 fn opened(
     app: &mut App,
     path: PathBuf,
-    template: bool,
-    result: Result<crate::session::Session, String>,
+    result: Result<(crate::session::Session, crate::session::Stamp), String>,
     newer: Option<PathBuf>,
 ) -> Vec<Effect> {
     match result {
-        Ok(s) => {
+        Ok((s, stamp)) => {
             let (theme, was_dirty, old) = (app.theme, app.dirty, app.path.clone());
             let refused = std::mem::take(&mut app.refused);
             *app = App::with_session(s, Some(path.clone()), theme);
             app.refused = refused;
-            app.template = template;
+            app.disk = super::app::Disk::Seen(stamp);
             app.info(format!("opened {}", path.display()));
             if was_dirty && let Some(old) = old {
                 app.info(format!(
@@ -269,6 +279,8 @@ fn key(app: &mut App, k: KeyEvent) -> Vec<Effect> {
             }
             _ => vec![],
         },
+        Mode::Conflict(c) => saving::conflict_key(app, c, k),
+        Mode::ConfirmOverwrite(path) => saving::overwrite_key(app, path, k),
         Mode::Prompt(p) => prompt_key(app, p, k),
         Mode::Params(e) => params_key(app, e, k),
         Mode::Notebook(sel) => notebook_key(app, sel, k),

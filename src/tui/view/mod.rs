@@ -87,6 +87,41 @@ pub fn draw(frame: &mut Frame, app: &App) {
             popup::message(frame, area, app, "error", &format!("{m}\n\nEnter closes"))
         }
         Mode::Notebook(sel) => popup::notebook(frame, area, app, *sel),
+        Mode::Conflict(c) => {
+            let (title, text) = conflict_text(c);
+            popup::message(frame, area, app, title, &text)
+        }
+        Mode::ConfirmOverwrite(p) => popup::message(
+            frame,
+            area,
+            app,
+            "file exists",
+            &format!(
+                "{}\nexists and is not this session's file.\n\ny  overwrite it\nn  leave it as it is",
+                p.display()
+            ),
+        ),
+    }
+}
+
+fn conflict_text(c: &crate::tui::app::Conflict) -> (&'static str, String) {
+    use crate::tui::app::Conflict;
+    let merge = "m  merge: keep every note and bookmark of both, then save";
+    match c {
+        Conflict::Changed { path, when } => (
+            "changed on disk",
+            format!(
+                "{}\nwas changed by another program at {when},\nafter this notebook read it.\n\n{merge}\nw  save as another file\no  overwrite the file with this session\nEsc  do not save",
+                path.display()
+            ),
+        ),
+        Conflict::Held { path, holder } => (
+            "open in another notebook",
+            format!(
+                "{}\nis open in another notebook ({holder}).\n\n{merge}\n   (the other notebook is asked on its next save)\nw  save as another file\nEsc  do not save",
+                path.display()
+            ),
+        ),
     }
 }
 
