@@ -231,6 +231,18 @@ fn local_modes(t: &Tui) -> libc::tcflag_t {
 
 #[test]
 fn sigterm_restores_the_terminal_and_keeps_the_unsaved_note() {
+    signal_restores_the_terminal_and_keeps_the_unsaved_note(libc::SIGTERM);
+}
+
+/// SIGHUP (sent while the terminal is still there; a closed terminal is the watchdog's
+/// case, docs/sessions.md) and SIGINT (`kill -INT`) leave as SIGTERM does.
+#[test]
+fn sighup_and_sigint_restore_the_terminal_and_keep_the_unsaved_note() {
+    signal_restores_the_terminal_and_keeps_the_unsaved_note(libc::SIGHUP);
+    signal_restores_the_terminal_and_keeps_the_unsaved_note(libc::SIGINT);
+}
+
+fn signal_restores_the_terminal_and_keeps_the_unsaved_note(signal: libc::c_int) {
     let (dir, session) = copy_of_the_default_session();
     let before = std::fs::read_to_string(&session).unwrap();
     let mut t = Tui::start(dir.path(), &session);
@@ -247,7 +259,7 @@ fn sigterm_restores_the_terminal_and_keeps_the_unsaved_note() {
     t.wait_for("[modified]");
     // At once, before the two-second autosave could have run.
     let pid = t.child.process_id().unwrap() as libc::pid_t;
-    assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+    assert_eq!(unsafe { libc::kill(pid, signal) }, 0);
     assert!(!t.wait_exit(), "a signal is an error exit");
     let modes = local_modes(&t);
     assert_eq!(
@@ -287,6 +299,19 @@ fn two_notebooks_on_one_file_never_lose_a_note() {
     a.keys("s");
     a.wait_for("saved");
     add_note(&mut b, "from B");
+    // B's unsaved note goes to B's own autosave (two seconds after the change), never to
+    // the holder's.
+    let b_auto = dir.path().join(format!(
+        "paper.autosave-{}.yaml",
+        b.child.process_id().unwrap()
+    ));
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while !std::fs::read_to_string(&b_auto).is_ok_and(|t| t.contains("from B")) {
+        assert!(Instant::now() < deadline, "no autosave of B at {b_auto:?}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let holders = stickwhirl::session::autosave::path_for(&session);
+    assert!(!std::fs::read_to_string(&holders).is_ok_and(|t| t.contains("from B")));
     b.keys("s");
     b.wait_for("m  merge");
     b.wait_for("is open in another notebook (pid");
