@@ -1,0 +1,241 @@
+//! Every number README and docs/ show comes from a command they name; this test runs those
+//! commands and fails when a shown number drifts from what the code computes (issue 11).
+//! README's worked examples are re-run by tests/readme.rs; here:
+//!
+//! * docs/results.md's Fig. 6 block is `stickwhirl diagram --figure 6`, and its table of
+//!   closed forms against the continuation is `stickwhirl check`, row by row;
+//! * README's results table: the points of Figs. 6 and 8 are those the diagrams print.
+//!
+//! The Fig. 9 numbers of README's results table (P1's Neimark–Sacker point, the P2–P4
+//! chain) take a minute of CPU or more, so the test that checks them is ignored in CI and
+//! run by hand: `cargo test --release --test doc_numbers -- --ignored`.
+
+use std::path::Path;
+use std::process::Command;
+
+fn read(doc: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(doc)).unwrap()
+}
+
+/// What `stickwhirl ARGS` prints on stdout, run in `dir`, with the shipped session.
+fn run(args: &[String], dir: &Path) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+        .args(["--session".to_string(), session_path()])
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs");
+    assert!(
+        out.status.success(),
+        "stickwhirl {}: {}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn session_path() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("sessions/leine2002.yaml")
+        .display()
+        .to_string()
+}
+
+/// Every shown line is printed, in order; `[…]` lines are gaps, a line ending in `[…]`
+/// matches a printed line that starts with what precedes it.
+fn shown_in(shown: &[String], printed: &str) -> Result<(), String> {
+    let mut lines = printed.lines();
+    for want in shown.iter().map(|l| l.trim_end()) {
+        if want.starts_with('[') && want.ends_with(']') || want.is_empty() {
+            continue;
+        }
+        let head = want.strip_suffix("[…]").map(str::trim_end);
+        let found = lines.by_ref().any(|got| match head {
+            Some(h) => got.trim_end().starts_with(h),
+            None => got.trim_end() == want,
+        });
+        if !found {
+            return Err(format!("shown but not printed (in this order): {want:?}"));
+        }
+    }
+    Ok(())
+}
+
+/// The ```text block after `marker` in `doc`.
+fn block_after(doc: &str, marker: &str) -> Vec<String> {
+    let text = read(doc);
+    let at = text
+        .find(marker)
+        .unwrap_or_else(|| panic!("{doc}: {marker:?}"));
+    let rest = &text[at..];
+    let start = rest.find("```text\n").unwrap() + "```text\n".len();
+    let end = start + rest[start..].find("```").unwrap();
+    rest[start..end].lines().map(str::to_string).collect()
+}
+
+#[test]
+fn results_fig6_block_is_what_diagram_prints() {
+    let shown = block_after("docs/results.md", "Fig. 6 (`stickwhirl diagram --figure 6`");
+    let dir = tempfile::tempdir().unwrap();
+    let args: Vec<String> = ["diagram", "--figure", "6"].map(String::from).to_vec();
+    let printed = run(&args, dir.path());
+    shown_in(&shown, &printed).unwrap_or_else(|e| panic!("docs/results.md Fig. 6: {e}"));
+}
+
+/// The rows of `stickwhirl check`: key, closed form, continuation, rel. diff, order, result.
+fn check_rows(printed: &str) -> Vec<Vec<String>> {
+    printed
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().take(6).map(str::to_string).collect())
+        .filter(|r: &Vec<String>| r.len() == 6 && (r[5] == "pass" || r[5] == "fail"))
+        .collect()
+}
+
+#[test]
+fn results_check_table_is_what_check_prints() {
+    let dir = tempfile::tempdir().unwrap();
+    let printed = run(&["check".to_string()], dir.path());
+    let rows = check_rows(&printed);
+    let doc = read("docs/results.md");
+    let table: Vec<Vec<String>> = doc
+        .lines()
+        .skip_while(|l| !l.starts_with("| key | closed form | continuation"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .take(6)
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect();
+    assert!(table.len() >= 10, "{table:?}");
+    for r in &rows {
+        assert!(
+            table.iter().any(|t| t[0] == r[0]),
+            "docs/results.md lacks check's row {}",
+            r[0]
+        );
+    }
+    for row in &table {
+        let got = rows
+            .iter()
+            .find(|r| r[0] == row[0])
+            .unwrap_or_else(|| panic!("check prints no row {}:\n{printed}", row[0]));
+        assert_eq!(got, row, "docs/results.md's check row {} drifted", row[0]);
+    }
+}
+
+/// A README results row holds `value`, and the command prints it.
+fn row_and_output(readme: &str, row: &str, value: &str, printed: &str) {
+    let line = readme
+        .lines()
+        .find(|l| l.starts_with(&format!("| {row}")))
+        .unwrap_or_else(|| panic!("README has no results row {row:?}"));
+    assert!(line.contains(value), "README row {row:?} lacks {value}");
+    assert!(
+        printed.contains(value),
+        "the command does not print {value}:\n{printed}"
+    );
+}
+
+#[test]
+fn readme_results_of_figs_6_and_8_are_what_diagram_prints() {
+    let readme = read("README.md");
+    let dir = tempfile::tempdir().unwrap();
+    let fig = |n: &str| run(&["diagram", "--figure", n].map(String::from), dir.path());
+    let (six, eight) = (fig("6"), fig("8"));
+    row_and_output(&readme, "Fig. 6: pitchfork c", "2.5298221281", &six);
+    row_and_output(
+        &readme,
+        "Fig. 6: discontinuous fold f",
+        "2.6532998323",
+        &six,
+    );
+    // d: README rounds to five digits what the table prints to ten.
+    let d = format!("{:.5}", bifurcation_omega(&six, "d"));
+    row_and_output(&readme, "Fig. 6: discontinuous fold d", &d, &d);
+    row_and_output(
+        &readme,
+        "Fig. 8: E1 totally unstable",
+        "2.5403132056",
+        &eight,
+    );
+    // d's stiff-wall limit: `check` continues d at k_b = 1e4 (its numerical column) and
+    // `analytics` gives (7.26)'s root; README rounds both to five digits.
+    let check = check_rows(&run(&["check".to_string()], dir.path()));
+    let at_1e4: f64 = check.iter().find(|r| r[0] == "omega_d").unwrap()[2]
+        .parse()
+        .unwrap();
+    let analytics = run(&["analytics".to_string()], dir.path());
+    let limit: f64 = analytics
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("omega_d "))
+        .and_then(|r| r.split_whitespace().next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    for v in [at_1e4, limit] {
+        let shown = format!("{v:.5}");
+        row_and_output(&readme, "Fig. 6: discontinuous fold d", &shown, &shown);
+    }
+}
+
+/// ω of the bifurcation `label` in a printed bifurcation table (label, type, ω, …).
+fn bifurcation_omega(printed: &str, label: &str) -> f64 {
+    printed
+        .lines()
+        .skip_while(|l| !l.starts_with("bifurcations:"))
+        .find_map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            (w.first() == Some(&label)).then(|| w[2].parse().unwrap())
+        })
+        .unwrap_or_else(|| panic!("no bifurcation {label}:\n{printed}"))
+}
+
+/// The Fig. 9 numbers of README's results table.
+#[test]
+#[ignore = "a minute of CPU: cargo test --release --test doc_numbers -- --ignored"]
+fn readme_results_of_fig9_are_what_diagram_prints() {
+    let readme = read("README.md");
+    let dir = tempfile::tempdir().unwrap();
+    let nine = run(&["diagram", "--figure", "9"].map(String::from), dir.path());
+    row_and_output(&readme, "P1: Neimark–Sacker point", "2.2560104736", &nine);
+    row_and_output(
+        &readme,
+        "P2 → P3: discontinuous flip",
+        "2.3630980265",
+        &nine,
+    );
+    row_and_output(
+        &readme,
+        "P3 → P4: discontinuous fold",
+        "1.9938600814",
+        &nine,
+    );
+}
+
+/// The comparisons can fail: a number one digit off, or a line out of order, is caught.
+#[test]
+fn a_drifted_number_is_caught() {
+    let printed = "c      pitchfork            2.5298221281  e1\nd      x  0.4265379010\n";
+    let ok = |l: &[&str]| {
+        shown_in(
+            &l.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+            printed,
+        )
+    };
+    assert!(ok(&["c      pitchfork            2.5298221281  e1"]).is_ok());
+    assert!(ok(&["c      pitchfork            2.5298221282  e1"]).is_err());
+    assert!(
+        ok(&[
+            "d      x  0.4265379010",
+            "c      pitchfork            2.5298221281  e1"
+        ])
+        .is_err()
+    );
+    assert!(ok(&["c      pitchfork [...]", "[…]"]).is_err());
+    assert!(ok(&["c      pitchfork […]"]).is_ok());
+}
