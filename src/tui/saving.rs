@@ -98,7 +98,8 @@ fn save_as(app: &App, path: &Path, ask: bool) -> Msg {
             )));
         }
     };
-    if ask && (path.exists() || std::fs::symlink_metadata(path).is_ok()) {
+    // Anything there counts, a dangling symbolic link too.
+    if ask && std::fs::symlink_metadata(path).is_ok() {
         return Msg::ConfirmOverwrite(path.to_owned());
     }
     match write(app, &app.session_to_save(), path, None, None) {
