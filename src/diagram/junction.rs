@@ -208,7 +208,7 @@ pub fn onto_section<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
     omega: f64,
     cont: &Settings,
 ) -> Option<Point> {
-    if !z0.iter().all(|v| v.is_finite()) || !(period > 0.0) {
+    if !z0.iter().all(|v| v.is_finite()) || !period.is_finite() || period <= 0.0 {
         return None;
     }
     let (k, c) = problem.section;
