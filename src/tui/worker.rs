@@ -65,16 +65,21 @@ impl Worker {
         }
     }
 
-    /// Compute figure `figure` in the background; returns the job's number.
-    pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
+    /// A new job that continuation controls (progress, cancel): its number, its control and
+    /// the channel its result goes to; the job before it is cancelled.
+    fn start_controlled(&mut self) -> (u64, Control, std::sync::mpsc::Sender<Msg>) {
         self.cancel();
         self.current += 1;
         self.started = Some(Instant::now());
-        let id = self.current;
         let control = Control::new();
         self.control = Some(control.clone());
         self.sweep = None;
-        let tx = self.tx.clone();
+        (self.current, control, self.tx.clone())
+    }
+
+    /// Compute figure `figure` in the background; returns the job's number.
+    pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
+        let (id, control, tx) = self.start_controlled();
         std::thread::spawn(move || {
             let started = Instant::now();
             let result =
@@ -153,14 +158,7 @@ impl Worker {
         omega: f64,
         state: [f64; 6],
     ) -> u64 {
-        self.cancel();
-        self.current += 1;
-        self.started = Some(Instant::now());
-        let id = self.current;
-        let control = Control::new();
-        self.control = Some(control.clone());
-        self.sweep = None;
-        let tx = self.tx.clone();
+        let (id, control, tx) = self.start_controlled();
         std::thread::spawn(move || {
             let started = Instant::now();
             let s = crate::diagram::fig7::PeriodicSettings::default();
