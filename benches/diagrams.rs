@@ -4,11 +4,12 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig6::figure6;
-use stickwhirl::diagram::fig7::PeriodicSettings;
 use stickwhirl::diagram::fig8::figure8;
 use stickwhirl::diagram::fig9::{branch_p6, figure9};
+use stickwhirl::diagram::periodic_branches::PeriodicSettings;
 use stickwhirl::model::Params;
 
 fn bench(c: &mut Criterion) {
@@ -16,14 +17,37 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("diagrams");
     g.sample_size(10);
     g.bench_function("figure6", |b| {
-        b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap())
+        b.iter(|| {
+            figure6(
+                black_box(&p),
+                &EquilibriumSettings::default(),
+                &Watch::default(),
+            )
+            .unwrap()
+        })
     });
-    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     g.bench_function("branch_p6", |b| {
-        b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
+        b.iter(|| {
+            branch_p6(
+                black_box(&p),
+                &PeriodicSettings::default(),
+                &f8,
+                true,
+                &Watch::default(),
+            )
+            .unwrap()
+        })
     });
     g.bench_function("figure9", |b| {
-        b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap())
+        b.iter(|| {
+            figure9(
+                black_box(&p),
+                &PeriodicSettings::default(),
+                &Watch::default(),
+            )
+            .unwrap()
+        })
     });
     g.finish();
 }

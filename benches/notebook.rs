@@ -7,7 +7,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use std::hint::black_box;
-use stickwhirl::continuation::{Control, StopReason};
+use stickwhirl::continuation::StopReason;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::{
     Bifurcation, BifurcationType, BranchData, Figure, NamedValues, PointData, SolutionKind, YAxis,
     compute_figure,
@@ -103,7 +104,7 @@ fn open(c: &mut Criterion) {
     let path = dir.path().join("stored.yaml");
     let mut s = Session::leine2002();
     for n in [6, 7, 8, 9] {
-        let f = compute_figure(n, &s.params, s.continuation.omega_max, &Control::new()).unwrap();
+        let f = compute_figure(n, &s.params, s.continuation.omega_max, &Watch::default()).unwrap();
         s.figures.insert(n, f);
     }
     session::save(&s, &path).unwrap();

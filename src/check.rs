@@ -158,7 +158,7 @@ fn asymptotic_row(
 fn fig6(p: &Params) -> Result<Figure, CheckError> {
     let mut s = EquilibriumSettings::default();
     s.continuation.locate_tol = 1e-13;
-    Ok(figure6(p, &s)?)
+    Ok(figure6(p, &s, &crate::diagram::Watch::default())?)
 }
 
 /// Rolling equilibria without the friction bound (condition 3), followed down in ω until

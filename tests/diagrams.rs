@@ -3,11 +3,26 @@
 
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig6::figure6;
-use stickwhirl::diagram::fig7::{PeriodicSettings, figure7};
+use stickwhirl::diagram::fig7::figure7;
 use stickwhirl::diagram::fig8::figure8;
 use stickwhirl::diagram::fig9::figure9;
-use stickwhirl::diagram::{Bifurcation, BifurcationType, Figure};
+use stickwhirl::diagram::periodic_branches::PeriodicSettings;
+use stickwhirl::diagram::{Bifurcation, BifurcationType, Figure, Watch};
 use stickwhirl::model::Params;
+
+/// Fig. 9 at the paper's values with the default settings, computed once for the tests
+/// that read it (a minute of CPU each time).
+fn paper_fig9() -> &'static Figure {
+    static FIG: std::sync::OnceLock<Figure> = std::sync::OnceLock::new();
+    FIG.get_or_init(|| {
+        figure9(
+            &Params::leine2002(),
+            &PeriodicSettings::default(),
+            &Watch::default(),
+        )
+        .unwrap()
+    })
+}
 
 fn bif<'a>(f: &'a Figure, label: &str) -> &'a Bifurcation {
     f.bifurcations
@@ -33,7 +48,12 @@ fn stability(f: &Figure, label: &str) -> (usize, usize) {
 
 #[test]
 fn figure6_structure_and_stability() {
-    let f = figure6(&Params::leine2002(), &EquilibriumSettings::default()).unwrap();
+    let f = figure6(
+        &Params::leine2002(),
+        &EquilibriumSettings::default(),
+        &Watch::default(),
+    )
+    .unwrap();
     let labels: Vec<&str> = f.branches.iter().map(|b| b.label.as_str()).collect();
     assert_eq!(labels, ["e1a", "e1b", "e2", "e3", "e4"]);
     for (label, stable) in [
@@ -80,7 +100,12 @@ fn figure6_structure_and_stability() {
 
 #[test]
 fn figure6_c_is_where_the_trivial_branch_has_a_pair_on_the_imaginary_axis() {
-    let f = figure6(&Params::leine2002(), &EquilibriumSettings::default()).unwrap();
+    let f = figure6(
+        &Params::leine2002(),
+        &EquilibriumSettings::default(),
+        &Watch::default(),
+    )
+    .unwrap();
     let c = bif(&f, "c");
     let e1 = f.branches.iter().find(|b| b.label == "e1b").unwrap();
     let at_c = &e1.points[0];
@@ -93,7 +118,7 @@ fn figure6_c_is_where_the_trivial_branch_has_a_pair_on_the_imaginary_axis() {
 #[test]
 fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     let p = Params::leine2002();
-    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     let h = f8
         .bifurcations
         .iter()
@@ -117,7 +142,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     // A second method: the cycles born there (P6, by shooting) lie on the side where E2 is
     // stable and are unstable, as a subcritical Hopf point requires; their period tends to
     // 2π/frequency at the Hopf point.
-    let f9 = figure9(&p, &PeriodicSettings::default()).unwrap();
+    let f9 = paper_fig9();
     let p6: Vec<_> = f9
         .branches
         .iter()
@@ -154,7 +179,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         .bifurcations
         .iter()
         .find(|b| {
-            on_p6_chain(&f9, b)
+            on_p6_chain(f9, b)
                 && b.events_after
                     .as_ref()
                     .is_some_and(|e| e.iter().any(|x| x == "contact_start"))
@@ -185,7 +210,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     assert_eq!(grazing.kind, BifurcationType::DiscontinuousCombined);
     // No smooth bifurcation is listed inside that layer: they are part of the jump.
     assert!(
-        !f9.bifurcations.iter().any(|b| on_p6_chain(&f9, b)
+        !f9.bifurcations.iter().any(|b| on_p6_chain(f9, b)
             && !b.discontinuous
             && b.kind != BifurcationType::Boundary
             && (b.omega - grazing.omega).abs() < 1e-3),
@@ -196,12 +221,12 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     // the orbit), so the end is the orbit size extrapolated to zero; it must be the point
     // f that the equilibrium continuation located, to the extrapolation's own accuracy
     // (the parabola through the last three orbits against the line through the last two).
-    let f = bif(&f9, "f");
+    let f = bif(f9, "f");
     let end = f9
         .bifurcations
         .iter()
         .find(|b| {
-            on_p6_chain(&f9, b)
+            on_p6_chain(f9, b)
                 && b.details
                     .0
                     .iter()
@@ -238,7 +263,7 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     // oscillatory whirl (P4, past its section switch) shrinks onto the equilibrium at d, the
     // orbit size extrapolated to zero has the estimate 1.3e-8 (it lies 4.6e-11 from d as the
     // equilibrium continuation located it; `tests/seed.rs`, `the_oscillatory_whirl_is_born_at_d`).
-    let d_omega = bif(&f9, "d").omega;
+    let d_omega = bif(f9, "d").omega;
     let named_end = |b: &&Bifurcation| {
         f9.on_family(b, "P4")
             && b.details
@@ -289,8 +314,11 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
     // unlocated changes of event structure are retried with shorter steps (the path to
     // the onset changed; the onset itself moved by 4e-9, within the extrapolation errors
     // 2.3e-9 and 6.3e-9). It must lie within the layer that counts as part of a boundary
-    // point (1e-3, `fig7::LAYER`).
-    assert!((onset.omega - get("omega_bracketed")).abs() < stickwhirl::diagram::fig7::LAYER);
+    // point (1e-3, `periodic_branches::LAYER`).
+    assert!(
+        (onset.omega - get("omega_bracketed")).abs()
+            < stickwhirl::diagram::periodic_branches::LAYER
+    );
 }
 
 /// Whether a located point lies on the chain from E2's Hopf point (P6 and P5).
@@ -305,9 +333,11 @@ fn p6_multipliers_are_converged_to_nine_digits() {
     use stickwhirl::continuation::{Problem, Settings, solve_at};
     use stickwhirl::diagram::fig9::branch_p6;
     let p = Params::leine2002();
-    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     let s = PeriodicSettings::default();
-    let (p6, b6) = branch_p6(&p, &s, &f8, true).unwrap().unwrap();
+    let (p6, b6) = branch_p6(&p, &s, &f8, true, &Watch::default())
+        .unwrap()
+        .unwrap();
     let mut fine = stickwhirl::continuation::periodic::Periodic::new(
         p6.make,
         p6.section,
@@ -358,7 +388,7 @@ fn p6_multipliers_are_converged_to_nine_digits() {
 
 #[test]
 fn p1_has_the_stick_multiplier_zero_while_it_sticks() {
-    let f9 = figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap();
+    let f9 = paper_fig9();
     let lost = f9
         .bifurcations
         .iter()
@@ -400,7 +430,12 @@ fn p1_has_the_stick_multiplier_zero_while_it_sticks() {
 
 #[test]
 fn figure7_p1_is_stable_and_the_equilibrium_unstable() {
-    let f = figure7(&Params::leine2002(), &PeriodicSettings::default()).unwrap();
+    let f = figure7(
+        &Params::leine2002(),
+        &PeriodicSettings::default(),
+        &Watch::default(),
+    )
+    .unwrap();
     let p1 = f.branches.iter().find(|b| b.label == "p1").unwrap();
     assert!(p1.points.iter().all(|p| p.stable));
     let eq = f
@@ -423,7 +458,7 @@ fn figure7_p1_is_stable_and_the_equilibrium_unstable() {
 /// radius, P1's period and ω, and it is periodic in polar coordinates (trivial multiplier 1).
 #[test]
 fn p2_starts_at_the_neimark_sacker_point_of_p1() {
-    let f9 = figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap();
+    let f9 = paper_fig9();
     let ns = f9
         .bifurcations
         .iter()
@@ -510,8 +545,7 @@ fn period_doubled_branches_start_at_the_flips_with_twice_the_period() {
     // multiplier −1 shows as a second multiplier +1 beside the trivial one. Away from the
     // flip the orbit does not close after half its period (else it would be the base run
     // twice).
-    let p = Params::leine2002();
-    let f9 = figure9(&p, &PeriodicSettings::default()).unwrap();
+    let f9 = paper_fig9();
     let flip = f9
         .bifurcations
         .iter()
@@ -563,8 +597,8 @@ fn period_doubled_branches_start_at_the_flips_with_twice_the_period() {
 #[test]
 fn c_is_found_when_the_torsional_pair_is_neutral() {
     let p = Params::leine2002().with("delta", 0.0).unwrap();
-    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
-    let f6 = figure6(&p, &EquilibriumSettings::default()).unwrap();
+    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
+    let f6 = figure6(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     let (c8, c6) = (bif(&f8, "c").omega, bif(&f6, "c").omega);
     assert!((c8 - c6).abs() < 1e-9, "{c8} vs {c6}");
 }
@@ -577,7 +611,12 @@ fn c_is_found_when_the_torsional_pair_is_neutral() {
 fn stable_e3_variant_turns_at_a_smooth_fold() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/stable-e3.yaml");
     let session = stickwhirl::session::load(&path).unwrap();
-    let f = figure6(&session.params, &EquilibriumSettings::default()).unwrap();
+    let f = figure6(
+        &session.params,
+        &EquilibriumSettings::default(),
+        &Watch::default(),
+    )
+    .unwrap();
     assert_eq!(bif(&f, "f").kind, BifurcationType::Boundary);
     let fold = f
         .bifurcations
@@ -593,7 +632,12 @@ fn stable_e3_variant_turns_at_a_smooth_fold() {
 fn a_figure_survives_a_yaml_round_trip() {
     // Sessions store computed figures; reading one back must give the same figure, so the
     // YAML written from the read-back figure is the YAML written from the original.
-    let f = figure8(&Params::leine2002(), &EquilibriumSettings::default()).unwrap();
+    let f = figure8(
+        &Params::leine2002(),
+        &EquilibriumSettings::default(),
+        &Watch::default(),
+    )
+    .unwrap();
     let text = yaml_serde::to_string(&f).unwrap();
     let back: Figure = yaml_serde::from_str(&text).unwrap();
     assert_eq!(yaml_serde::to_string(&back).unwrap(), text);
@@ -603,11 +647,15 @@ fn a_figure_survives_a_yaml_round_trip() {
 
 #[test]
 fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points() {
+    use std::sync::{Arc, Mutex};
     use stickwhirl::continuation::Control;
     use stickwhirl::diagram::{DiagramError, compute_figure};
     let p = Params::leine2002();
     let watched = Control::new();
-    let f = compute_figure(6, &p, 6.0, &watched).unwrap();
+    let streamed = Arc::new(Mutex::new(Vec::new()));
+    let sink = streamed.clone();
+    let watch = Watch::streaming(&watched, move |b| sink.lock().unwrap().extend_from_slice(b));
+    let f = compute_figure(6, &p, 6.0, &watch).unwrap();
     let shown: usize = f.branches.iter().map(|b| b.points.len()).sum();
     // Every drawn point was a continuation point (plus the located ones), so the count is
     // at least the number of points the figure shows, less one shared point per junction.
@@ -616,12 +664,46 @@ fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points()
         "{} vs {shown}",
         watched.points()
     );
+    // Fig. 6 names no segments after its branches are finished: what was streamed is
+    // what the figure holds.
+    let streamed = streamed.lock().unwrap();
+    let labels = |bs: &[stickwhirl::diagram::BranchData]| {
+        bs.iter()
+            .map(|b| (b.label.clone(), b.points.len()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(labels(&streamed), labels(&f.branches));
+    // Cancelled before it starts, and cancelled while it runs (when its first branches
+    // are in: Fig. 8's, then the periodic chains): Fig. 9 stops, with no partial figure.
     let cancelled = Control::new();
     cancelled.cancel();
     assert!(matches!(
-        compute_figure(9, &p, 6.0, &cancelled),
+        compute_figure(9, &p, 6.0, &Watch::new(&cancelled)),
         Err(DiagramError::Cancelled)
     ));
+    let running = Control::new();
+    let (stopper, batches) = (running.clone(), Arc::new(Mutex::new(0)));
+    let seen = batches.clone();
+    let watch = Watch::streaming(&running, move |_| {
+        *seen.lock().unwrap() += 1;
+        stopper.cancel();
+    });
+    assert!(matches!(
+        compute_figure(9, &p, 6.0, &watch),
+        Err(DiagramError::Cancelled)
+    ));
+    // Once cancelled, each branch run records only its corrected start: Fig. 9 stops with
+    // Fig. 8's points and one per periodic run started after it (P1 both ways, P2, P6: the
+    // doubled and seeded branches need detections and jumps, which cancelled runs lack).
+    let fig8 = Control::new();
+    compute_figure(8, &p, 6.0, &Watch::new(&fig8)).unwrap();
+    let points = running.points();
+    assert!(
+        points <= fig8.points() + 4,
+        "stopped after Fig. 8's {} points: {points}",
+        fig8.points()
+    );
+    assert!(*batches.lock().unwrap() >= 1);
 }
 
 /// The P1 and P2–P4 chains do not depend on the step length: started with ds = 0.04 and
@@ -637,13 +719,13 @@ fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points()
 fn p1_and_p2_chains_do_not_depend_on_the_step_length() {
     use stickwhirl::diagram::fig9::{add_p1, add_p2};
     let p = Params::leine2002();
-    let base = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let base = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     let chains = |ds: f64| {
         let mut s = PeriodicSettings::default();
         s.continuation.ds = ds;
         let mut f = base.clone();
-        add_p1(&p, &s, &mut f).unwrap();
-        add_p2(&p, &s, &mut f).unwrap();
+        add_p1(&p, &s, &mut f, &Watch::default()).unwrap();
+        add_p2(&p, &s, &mut f, &Watch::default()).unwrap();
         f.bifurcations.split_off(base.bifurcations.len())
     };
     let reference = chains(PeriodicSettings::default().continuation.ds);
@@ -678,7 +760,7 @@ fn at_stable_e3_p2_and_p6_are_one_branch_joined_where_the_stick_phase_appears() 
     let p = stickwhirl::session::load(&root.join("sessions/stable-e3.yaml"))
         .unwrap()
         .params;
-    let f9 = figure9(&p, &PeriodicSettings::default()).unwrap();
+    let f9 = figure9(&p, &PeriodicSettings::default(), &Watch::default()).unwrap();
     let detail =
         |b: &Bifurcation, key: &str| b.details.0.iter().find(|(k, _)| k == key).map(|(_, v)| *v);
     let joins: Vec<&Bifurcation> = f9
@@ -711,4 +793,51 @@ fn at_stable_e3_p2_and_p6_are_one_branch_joined_where_the_stick_phase_appears() 
         j.before,
         j.after
     );
+}
+
+/// The switching rule at a discontinuous point of an equilibrium branch: each complex pair
+/// that crosses the imaginary axis on the point's jump path (1 − q)J₋ + qJ₊ gives birth to
+/// one periodic branch there. At the paper's values one pair crosses at f and one at d (each
+/// beside a real eigenvalue: the combined saddle-node), and exactly one periodic branch of
+/// Fig. 9 shrinks onto the equilibrium at each: P5 at f, P4 (its unstable part, followed
+/// down from the oscillatory whirl) at d — to within the extrapolation's own error estimate.
+#[test]
+fn one_periodic_branch_is_born_at_f_and_at_d_for_each_pair_crossing_there() {
+    let f9 = paper_fig9();
+    let detail =
+        |b: &Bifurcation, key: &str| b.details.0.iter().find(|(k, _)| k == key).map(|(_, v)| *v);
+    for label in ["f", "d"] {
+        let point = bif(f9, label);
+        let path = point.jump_path.as_ref().expect("a jump path");
+        let pairs = path
+            .crossings
+            .iter()
+            .filter(|c| c.change.abs() == 2)
+            .count();
+        let born: Vec<&Bifurcation> = f9
+            .bifurcations
+            .iter()
+            .filter(|b| detail(b, "collapsed_onto_equilibrium").is_some())
+            .filter(|b| {
+                let error = detail(b, "extrapolation_error").unwrap_or(0.0);
+                (b.omega - point.omega).abs() <= error + 1e-9
+            })
+            .collect();
+        assert_eq!(
+            born.len(),
+            pairs,
+            "{label}: {pairs} pair(s) cross, branches ending there: {:?}",
+            born.iter().map(|b| &b.label).collect::<Vec<_>>()
+        );
+        let families: Vec<_> = born
+            .iter()
+            .flat_map(|b| f9.segments_of(b))
+            .map(|s| s.family.clone())
+            .collect();
+        let expected = if label == "f" { "P5" } else { "P4" };
+        assert!(
+            families.iter().all(|f| f == expected),
+            "{label}: {families:?}"
+        );
+    }
 }

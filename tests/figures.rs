@@ -15,7 +15,7 @@ mod handmade_sweep;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
-use stickwhirl::continuation::Control;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::{Figure, compute_figure, fig9};
 use stickwhirl::model::Params;
 use stickwhirl::plot::text::{Rect, char_em};
@@ -24,7 +24,7 @@ use stickwhirl::plot::{FigureStyle, SimulationTrace, figure_svg, simulation_svg,
 /// Fig. 9, computed once per test binary (it costs seconds).
 fn figure9() -> &'static Figure {
     static FIG: OnceLock<Figure> = OnceLock::new();
-    FIG.get_or_init(|| compute_figure(9, &Params::leine2002(), 6.0, &Control::new()).unwrap())
+    FIG.get_or_init(|| compute_figure(9, &Params::leine2002(), 6.0, &Watch::default()).unwrap())
 }
 
 /// Every SVG the project writes, at the default size and at one column's width.
@@ -34,7 +34,7 @@ fn figures() -> &'static [PathBuf] {
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("figures");
         std::fs::create_dir_all(&dir).unwrap();
         let p = Params::leine2002();
-        let fig = |n| compute_figure(n, &p, 6.0, &Control::new()).unwrap();
+        let fig = |n| compute_figure(n, &p, 6.0, &Watch::default()).unwrap();
         let f9 = figure9();
         let mut figs: Vec<Figure> = vec![fig(6), fig(7), fig(8)];
         figs.extend((10..=12).map(|n| fig9::zoom(f9.clone(), n)));

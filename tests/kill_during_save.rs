@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
-use stickwhirl::continuation::Control;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::compute_figure;
 use stickwhirl::session::{self, Session};
 
@@ -20,7 +20,7 @@ fn contents() -> [Session; 2] {
     big.name = "big".into();
     big.figures.insert(
         6,
-        compute_figure(6, &big.params, 6.0, &Control::new()).unwrap(),
+        compute_figure(6, &big.params, 6.0, &Watch::default()).unwrap(),
     );
     [big, Session::leine2002()]
 }

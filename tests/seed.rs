@@ -3,8 +3,9 @@
 
 use nalgebra::SVector;
 use std::sync::OnceLock;
-use stickwhirl::diagram::fig7::PeriodicSettings;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::fig9::{figure9, stick_slip_whirl_piece};
+use stickwhirl::diagram::periodic_branches::PeriodicSettings;
 use stickwhirl::diagram::seed::{self, ON_BRANCH, PERIOD_AGREEMENT, SETTLED};
 use stickwhirl::diagram::{Figure, SolutionKind};
 use stickwhirl::model::Params;
@@ -38,7 +39,14 @@ fn whirl_at_2_4(t_settle: f64) -> Result<seed::Seed, seed::SeedError> {
 
 fn fig9() -> &'static Figure {
     static FIG: OnceLock<Figure> = OnceLock::new();
-    FIG.get_or_init(|| figure9(&Params::leine2002(), &PeriodicSettings::default()).unwrap())
+    FIG.get_or_init(|| {
+        figure9(
+            &Params::leine2002(),
+            &PeriodicSettings::default(),
+            &Watch::default(),
+        )
+        .unwrap()
+    })
 }
 
 /// The period the shooting converges to is the simulated one, to 1e-8 s: after 1500 s the
@@ -213,7 +221,13 @@ fn the_seeded_branch_does_not_depend_on_the_step_length() {
             branches: Vec::new(),
             bifurcations: Vec::new(),
         };
-        seed::add_seeded(&seeded, &cont, stick_slip_whirl_piece, &mut fig);
+        seed::add_seeded(
+            &seeded,
+            &cont,
+            stick_slip_whirl_piece,
+            &mut fig,
+            &Watch::default(),
+        );
         let doubled = |b: &stickwhirl::diagram::Bifurcation| {
             fig.segments_of(b).any(|x| x.family.ends_with("x2"))
         };

@@ -4,7 +4,7 @@
 
 use proptest::prelude::*;
 use std::path::Path;
-use stickwhirl::continuation::Control;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::compute_figure;
 use stickwhirl::model::Params;
 use stickwhirl::session::{
@@ -154,7 +154,7 @@ fn a_session_with_a_stored_figure_round_trips_through_a_file() {
     let mut s = Session::leine2002();
     s.figures.insert(
         6,
-        compute_figure(6, &s.params, 6.0, &Control::new()).unwrap(),
+        compute_figure(6, &s.params, 6.0, &Watch::default()).unwrap(),
     );
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.yaml");

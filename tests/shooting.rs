@@ -9,7 +9,9 @@
 use nalgebra::{DVector, SVector};
 use stickwhirl::continuation::periodic::Periodic;
 use stickwhirl::continuation::{Problem, Quiet, Settings, continue_branch};
-use stickwhirl::diagram::fig7::{PeriodicSettings, figure7, settle_on_section};
+use stickwhirl::diagram::Watch;
+use stickwhirl::diagram::fig7::figure7;
+use stickwhirl::diagram::periodic_branches::{PeriodicSettings, settle_on_section};
 use stickwhirl::dynamics::*;
 use stickwhirl::model::*;
 
@@ -162,7 +164,7 @@ fn stick_slip_cycle_by_shooting_matches_simulation() {
 #[test]
 fn p1_loses_its_stick_phase_where_the_return_to_w_zero_is_at_the_stick_limit() {
     let params = Params::leine2002();
-    let fig = figure7(&params, &PeriodicSettings::default()).unwrap();
+    let fig = figure7(&params, &PeriodicSettings::default(), &Watch::default()).unwrap();
     let b = fig
         .bifurcations
         .iter()

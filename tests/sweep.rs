@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
-use stickwhirl::continuation::Control;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::{BifurcationType, Figure, PointData, compute_figure};
 use stickwhirl::dynamics::{Filippov, Options};
 use stickwhirl::model::{FullStationary, Params};
@@ -18,7 +18,7 @@ use stickwhirl::sweep::{
 fn fig9() -> &'static Figure {
     static FIG: OnceLock<Figure> = OnceLock::new();
     FIG.get_or_init(|| {
-        compute_figure(9, &Params::leine2002(), 3.0, &Control::new()).expect("Fig. 9")
+        compute_figure(9, &Params::leine2002(), 3.0, &Watch::default()).expect("Fig. 9")
     })
 }
 
@@ -406,7 +406,7 @@ fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
         ("stable-e3", stable_e3),
         ("T0 = 0.3, delta = 0.5", t0_delta),
     ] {
-        let f9 = compute_figure(9, &p, 3.0, &Control::new()).expect("Fig. 9");
+        let f9 = compute_figure(9, &p, 3.0, &Watch::default()).expect("Fig. 9");
         let s = SweepSettings {
             to: 3.0,
             ..SweepSettings::default()

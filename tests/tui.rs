@@ -7,7 +7,7 @@ use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use std::path::Path;
 use std::sync::OnceLock;
-use stickwhirl::continuation::Control;
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::{Figure, compute_figure};
 use stickwhirl::model::Params;
 use stickwhirl::session::{self, Projection, Session};
@@ -29,7 +29,7 @@ fn figure(n: u32) -> Figure {
         [6, 7, 8]
             .iter()
             .map(|&n| {
-                let f = compute_figure(n, &Params::leine2002(), 6.0, &Control::new()).unwrap();
+                let f = compute_figure(n, &Params::leine2002(), 6.0, &Watch::default()).unwrap();
                 (n, f)
             })
             .collect()
@@ -324,6 +324,38 @@ fn a_result_of_a_replaced_job_is_dropped() {
     dispatch(&mut a, &mut w, new);
     assert!(a.job.is_none() && a.session.figures.contains_key(&7));
     assert_eq!(a.session.params.c, 0.35);
+}
+
+#[test]
+fn a_figure_being_computed_is_drawn_branch_by_branch() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "2");
+    let sc = screen(&a, 80, 24);
+    assert!(sc.contains("Esc cancels"), "{sc}");
+    // Fig. 7's equilibrium branch is finished long before its periodic branch.
+    let first = loop {
+        match w.wait_any(std::time::Duration::from_secs(60)) {
+            Some(m @ Msg::Branches { .. }) => break m,
+            Some(Msg::Computed { .. }) => panic!("the figure finished before any branch came"),
+            Some(_) => {}
+            None => panic!("no branch streamed within a minute"),
+        }
+    };
+    let Msg::Branches { branches, .. } = &first else {
+        unreachable!()
+    };
+    let labels: Vec<String> = branches.iter().map(|b| b.label.clone()).collect();
+    dispatch(&mut a, &mut w, first);
+    let sc = screen(&a, 80, 24);
+    assert!(sc.contains("provisional"), "{sc}");
+    assert!(
+        labels.iter().any(|l| sc.contains(l.as_str())),
+        "a streamed branch is drawn with its label ({labels:?})\n{sc}"
+    );
+    let done = w.wait(std::time::Duration::from_secs(60)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    assert!(a.session.figures.contains_key(&7));
+    assert!(!screen(&a, 80, 24).contains("provisional"));
 }
 
 #[test]
@@ -839,6 +871,7 @@ fn fig_9_is_drawn_under_the_sweep_and_its_computation_matches_the_jumps() {
         expected: 1,
         unit: "points",
         seconds: 0.0,
+        branches: Vec::new(),
     });
     let msg = Msg::Computed {
         id: 7,

@@ -1,7 +1,7 @@
 //! `stickwhirl continue`: a periodic attractor found by simulation, continued both ways in
 //! ω as a branch of the diagram (see [`crate::diagram::seed`]).
 
-use crate::diagram::fig7::PeriodicSettings;
+use crate::diagram::periodic_branches::PeriodicSettings;
 use crate::diagram::seed;
 use crate::diagram::{Figure, YAxis};
 use crate::session::Session;
@@ -111,7 +111,15 @@ pub fn compute(
         branches: Vec::new(),
         bifurcations: Vec::new(),
     };
-    let found = seed::continue_into(&session.params, &s, &mut fig, omega, z0, t_settle)?;
+    let found = seed::continue_into(
+        &session.params,
+        &s,
+        &mut fig,
+        omega,
+        z0,
+        t_settle,
+        &crate::diagram::Watch::default(),
+    )?;
     eprintln!(
         "seed at omega = {omega}: {} return(s) per period, simulated period {:.10} s",
         found.returns, found.simulated_period

@@ -3,7 +3,7 @@
 
 use super::table::{Align, Table, TableFormat};
 use crate::continuation::Control;
-use crate::diagram::{Figure, compute_figure};
+use crate::diagram::{Figure, Watch, compute_figure};
 use crate::plot::figure_svg;
 use crate::session::Session;
 use anyhow::{Context, bail};
@@ -57,12 +57,33 @@ pub fn compute(session: &Session, a: &DiagramArgs) -> anyhow::Result<Figure> {
             a.figure
         );
     }
-    Ok(compute_figure(
-        a.figure,
-        &session.params,
-        omega_max,
-        &Control::new(),
-    )?)
+    let (watch, bar) = progress(a.figure);
+    let fig = compute_figure(a.figure, &session.params, omega_max, &watch);
+    bar.finish_and_clear();
+    Ok(fig?)
+}
+
+/// A spinner on stderr (drawn only on a terminal) that counts the branches finished and
+/// the continuation points computed, and the watch that feeds it.
+fn progress(figure: u32) -> (Watch, indicatif::ProgressBar) {
+    let bar = super::simulate::progress_bar(
+        true,
+        0,
+        &format!("{{spinner}} computing Fig. {figure}: {{msg}} ({{elapsed}})"),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let control = Control::new();
+    let (shown, counted) = (bar.clone(), control.clone());
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let watch = Watch::streaming(&control, move |branches| {
+        let n = finished.fetch_add(branches.len(), std::sync::atomic::Ordering::Relaxed);
+        shown.set_message(format!(
+            "{} branches, {} points",
+            n + branches.len(),
+            counted.points()
+        ));
+    });
+    (watch, bar)
 }
 
 /// `stickwhirl diagram`.

@@ -3,7 +3,7 @@
 //! YAML and SVG.
 
 use super::simulate::{check_number, parse_initial, progress_bar};
-use crate::continuation::Control;
+use crate::diagram::Watch;
 use crate::diagram::{Figure, compute_figure};
 use crate::dynamics::Options;
 use crate::model::{Form, FullStationary};
@@ -191,8 +191,9 @@ pub fn sweep_command(session: &Session, a: &SweepArgs) -> anyhow::Result<()> {
     let (result, figure) = rayon::join(
         || sweep(&params, &settings, &cancel, &on_step),
         || {
-            (!a.no_match)
-                .then(|| compute_figure(9, &params, diagram_omega_max(&settings), &Control::new()))
+            (!a.no_match).then(|| {
+                compute_figure(9, &params, diagram_omega_max(&settings), &Watch::default())
+            })
         },
     );
     bar.finish_and_clear();

@@ -1,18 +1,15 @@
 //! Progress and cancellation for long computations (a whole figure is dozens of branches).
 //!
 //! A [`Control`] is shared between the thread that computes and the one that watches (the
-//! TUI's event loop, a CLI progress bar). The computing thread installs it for the
-//! duration of a closure with [`Control::run`]; every [`continue_branch`] on that thread
-//! then counts its points into it and stops with [`StopReason::Cancelled`] once it is
-//! cancelled. Installing it per thread, rather than threading it through every recipe's
-//! signature, keeps the figure recipes readable; a recipe that hands work to other
-//! threads (Fig. 9 computes its two chains of periodic branches in parallel) takes
-//! [`current`] along and installs it there with [`run_under`].
+//! TUI's event loop, a CLI progress bar). It is an [`Observer`]: every branch run it is
+//! handed to counts its points into it and stops with [`StopReason::Cancelled`] before the
+//! next step once it is cancelled. Clones share one count and one flag, so a figure that
+//! hands its branches to other threads (Fig. 9 computes its two chains of periodic
+//! branches in parallel) hands each a clone.
 //!
-//! [`continue_branch`]: super::continue_branch
 //! [`StopReason::Cancelled`]: super::StopReason::Cancelled
 
-use std::cell::RefCell;
+use super::palc::{Observer, Point};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -24,10 +21,6 @@ pub struct Control(Arc<Inner>);
 struct Inner {
     cancelled: AtomicBool,
     points: AtomicUsize,
-}
-
-thread_local! {
-    static CURRENT: RefCell<Option<Control>> = const { RefCell::new(None) };
 }
 
 impl Control {
@@ -48,68 +41,82 @@ impl Control {
     pub fn points(&self) -> usize {
         self.0.points.load(Ordering::Relaxed)
     }
+}
 
-    /// Run `f` with this control installed on the current thread (restoring the previous
-    /// one afterwards, so runs may nest).
-    pub fn run<T>(&self, f: impl FnOnce() -> T) -> T {
-        let previous = CURRENT.with(|c| c.replace(Some(self.clone())));
-        struct Restore(Option<Control>);
-        impl Drop for Restore {
-            fn drop(&mut self) {
-                CURRENT.with(|c| *c.borrow_mut() = self.0.take());
-            }
-        }
-        let _restore = Restore(previous);
-        f()
+impl Observer for Control {
+    fn on_point(&mut self, _p: &Point) {
+        self.0.points.fetch_add(1, Ordering::Relaxed);
     }
-}
-
-/// The control installed on this thread, to install on threads the work is handed to.
-pub fn current() -> Option<Control> {
-    CURRENT.with(|c| c.borrow().clone())
-}
-
-/// Run `f` under `control` if there is one.
-pub fn run_under<T>(control: &Option<Control>, f: impl FnOnce() -> T) -> T {
-    match control {
-        Some(c) => c.run(f),
-        None => f(),
+    fn cancelled(&self) -> bool {
+        self.is_cancelled()
     }
-}
-
-/// Whether the control installed on this thread (if any) has been cancelled.
-pub(crate) fn cancelled() -> bool {
-    CURRENT.with(|c| c.borrow().as_ref().is_some_and(Control::is_cancelled))
-}
-
-/// Count one computed point into the installed control.
-pub(crate) fn count_point() {
-    CURRENT.with(|c| {
-        if let Some(c) = c.borrow().as_ref() {
-            c.0.points.fetch_add(1, Ordering::Relaxed);
-        }
-    });
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::continuation::{
+        Problem, Settings, Spectrum, SpectrumKind, StopReason, continue_branch,
+    };
+    use nalgebra::{DMatrix, DVector};
+
+    /// u² + λ² = 1: a circle, so a run never leaves its window by itself.
+    struct Circle;
+    impl Problem for Circle {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn residual(&self, u: &DVector<f64>, l: f64) -> DVector<f64> {
+            DVector::from_element(1, u[0] * u[0] + l * l - 1.0)
+        }
+        fn jacobian(&self, u: &DVector<f64>, l: f64) -> DMatrix<f64> {
+            DMatrix::from_row_slice(1, 2, &[2.0 * u[0], 2.0 * l])
+        }
+        fn spectrum(
+            &self,
+            u: &DVector<f64>,
+            _l: f64,
+        ) -> Result<Spectrum, crate::continuation::spectrum::SpectrumError> {
+            Ok(Spectrum {
+                kind: SpectrumKind::Eigenvalues,
+                values: vec![nalgebra::Complex::new(2.0 * u[0], 0.0)],
+                unstable: usize::from(u[0] > 0.0),
+            })
+        }
+    }
+
+    fn run(control: &mut Control, max_steps: usize) -> crate::continuation::Branch {
+        let s = Settings {
+            max_steps,
+            ..Settings::default()
+        };
+        let t0 = DVector::from_vec(vec![0.0, 1.0]);
+        continue_branch(
+            &Circle,
+            &DVector::from_element(1, 1.0),
+            0.0,
+            &t0,
+            &s,
+            control,
+        )
+    }
 
     #[test]
-    fn installed_only_inside_run_and_restored_after() {
-        let outer = Control::new();
-        let inner = Control::new();
-        inner.cancel();
-        assert!(!cancelled());
-        outer.run(|| {
-            count_point();
-            assert!(!cancelled());
-            inner.run(|| assert!(cancelled()));
-            assert!(!cancelled());
-            count_point();
-        });
-        assert!(!cancelled());
-        assert_eq!(outer.points(), 2);
-        assert_eq!(inner.points(), 0);
+    fn counts_every_recorded_point_across_clones() {
+        let control = Control::new();
+        let a = run(&mut control.clone(), 7);
+        let b = run(&mut control.clone(), 5);
+        assert_eq!(a.stop, StopReason::MaxSteps);
+        assert_eq!(control.points(), a.points.len() + b.points.len());
+        assert_eq!(a.points.len(), 8, "the start and one point per step");
+    }
+
+    #[test]
+    fn a_cancelled_control_stops_a_run_before_its_first_step() {
+        let control = Control::new();
+        control.cancel();
+        let b = run(&mut control.clone(), 100);
+        assert_eq!(b.stop, StopReason::Cancelled);
+        assert_eq!(b.points.len(), 1, "only the corrected start");
     }
 }

@@ -7,6 +7,7 @@
 
 pub mod control;
 pub mod equilibrium;
+pub mod extrapolate;
 pub mod hopf;
 pub mod palc;
 pub mod periodic;

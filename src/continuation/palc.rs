@@ -1,6 +1,6 @@
 //! Pseudo-arclength continuation: the project's own, one loop for every [`Problem`].
 //!
-//! The loop reads top to bottom: predict along the tangent; correct by Newton's method on
+//! The loop, [`Run::steps`], reads top to bottom: predict along the tangent; correct by Newton's method on
 //! the bordered system [F; tᵀ(x − x_pred)] = 0; compute the tangent, spectrum and region
 //! at the new point; compare with the previous point (detection is a comparison of two
 //! values); locate what changed by bisection on the step length, re-running the same
@@ -10,6 +10,7 @@
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::SpectrumError;
+use crate::dynamics::EventKind;
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// Settings of one branch, validated at construction.
@@ -71,8 +72,9 @@ pub struct Point {
     pub lambda: f64,
     pub spectrum: Spectrum,
     pub region: Vec<f64>,
-    /// The discrete event signature (empty for problems without one).
-    pub signature: Vec<u32>,
+    /// The discrete event signature: the kinds of a periodic orbit's events in their order
+    /// along it (empty for problems without one).
+    pub signature: Vec<EventKind>,
     /// Unit tangent (u, λ) at the point, oriented along the branch.
     pub tangent: DVector<f64>,
 }
@@ -100,12 +102,29 @@ pub enum Change {
     Boundary(usize),
 }
 
-/// Whether a located point met the tolerance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+/// How well a detected change is located.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Location {
+    /// Bisection closed its bracket to `locate_tol`.
     Converged,
+    /// Bisection cannot reach it: found from one side as the zero of a measure that vanishes
+    /// there, at `lambda` with the error estimate `error` (see [`super::extrapolate`]).
+    Extrapolated { lambda: f64, error: f64 },
+    /// A bracket that did not close, or none.
     Guess,
+}
+
+impl Location {
+    /// Whether the point counts as located: converged, or extrapolated to within
+    /// [`EXTRAPOLATED_TOL`](super::extrapolate::EXTRAPOLATED_TOL).
+    pub fn located(&self) -> bool {
+        match self {
+            Location::Converged => true,
+            Location::Extrapolated { error, .. } => *error <= super::extrapolate::EXTRAPOLATED_TOL,
+            Location::Guess => false,
+        }
+    }
 }
 
 /// A located change: the point on the branch where it happens.
@@ -118,6 +137,17 @@ pub struct Detection {
     pub after_index: usize,
     /// For a signature change: the located point on the old side (the bracket's other end).
     pub before: Option<Point>,
+}
+
+impl Detection {
+    /// Where the change is: the extrapolated parameter if it was extrapolated, else the
+    /// point's.
+    pub fn lambda(&self) -> f64 {
+        match self.location {
+            Location::Extrapolated { lambda, .. } => lambda,
+            _ => self.point.lambda,
+        }
+    }
 }
 
 /// Why a branch ended.
@@ -155,11 +185,22 @@ pub struct Branch {
     pub stop: StopReason,
 }
 
-/// Passive observer of a branch run; may ask to stop.
+/// What watches a branch run: it sees each recorded point (progress, streaming) and may
+/// ask the run to stop before its next step (cancellation). A figure's runs are watched by
+/// a [`Control`](super::Control) shared with the thread that shows them.
 pub trait Observer {
     fn on_point(&mut self, _p: &Point) {}
     fn cancelled(&self) -> bool {
         false
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn on_point(&mut self, p: &Point) {
+        (**self).on_point(p);
+    }
+    fn cancelled(&self) -> bool {
+        (**self).cancelled()
     }
 }
 
@@ -430,7 +471,8 @@ fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
 }
 
 /// Continue a branch from a converged (or nearly converged) start `(u0, λ0)` in the
-/// direction `t0` (a vector in (u, λ) space; only its orientation matters).
+/// direction `t0` (a vector in (u, λ) space; only its orientation matters). `obs` sees
+/// every recorded point and may cancel the run between steps.
 pub fn continue_branch<P: Problem, O: Observer>(
     p: &P,
     u0: &DVector<f64>,
@@ -439,139 +481,213 @@ pub fn continue_branch<P: Problem, O: Observer>(
     s: &Settings,
     obs: &mut O,
 ) -> Branch {
-    let mut points = Vec::new();
-    let mut detections = Vec::new();
-    let stop = run(p, u0, lambda0, t0, s, obs, &mut points, &mut detections);
+    let mut run = Run {
+        p,
+        s,
+        obs,
+        points: Vec::new(),
+        detections: Vec::new(),
+        ds: s.ds.abs(),
+        retries: 0,
+        first_try: None,
+    };
+    let stop = match s.validate().and_then(|()| start(p, u0, lambda0, t0, s)) {
+        Ok(first) => run.steps(first),
+        Err(message) => StopReason::CorrectorFailed {
+            lambda: lambda0,
+            message,
+        },
+    };
     Branch {
-        points,
-        detections,
+        points: run.points,
+        detections: run.detections,
         stop,
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run<P: Problem, O: Observer>(
+/// The first point: the start corrected on the hyperplane through it normal to `t0`.
+fn start<P: Problem>(
     p: &P,
     u0: &DVector<f64>,
     lambda0: f64,
     t0: &DVector<f64>,
     s: &Settings,
-    obs: &mut O,
-    points: &mut Vec<Point>,
-    detections: &mut Vec<Detection>,
-) -> StopReason {
-    if let Err(message) = s.validate() {
-        return StopReason::CorrectorFailed {
-            lambda: lambda0,
-            message,
-        };
-    }
-    // First point: correct the start on the hyperplane through it normal to t0.
+) -> Result<Point, String> {
     let t0 = t0.normalize();
-    let x0 = join(u0, lambda0);
-    let first = correct(p, &x0, &t0, s, f64::INFINITY).and_then(|(x, _)| {
-        let t = tangent(p, &x, &t0).ok_or("no tangent at the start")?;
-        make_point(p, x, t).map_err(|e| e.to_string())
-    });
-    let mut prev = match first {
-        Ok(pt) => pt,
-        Err(message) => {
-            return StopReason::CorrectorFailed {
-                lambda: lambda0,
-                message,
+    let (x, _) = correct(p, &join(u0, lambda0), &t0, s, f64::INFINITY)?;
+    let t = tangent(p, &x, &t0).ok_or("no tangent at the start")?;
+    make_point(p, x, t).map_err(|e| e.to_string())
+}
+
+/// One branch run: what the loop in [`Run::steps`] carries from step to step. The last
+/// recorded point is always the one the next step starts from.
+struct Run<'a, P, O> {
+    p: &'a P,
+    s: &'a Settings,
+    obs: &'a mut O,
+    points: Vec<Point>,
+    detections: Vec<Detection>,
+    /// Arclength of the next step.
+    ds: f64,
+    /// Shorter retries of a step whose change of event structure stayed a guess.
+    retries: usize,
+    /// The first of those tries, kept when its bracket was the narrowest (see `retry`).
+    first_try: Option<Step>,
+}
+
+/// A step taken: its end point, what was located on the way, the corrector's iterations,
+/// and its arclength.
+struct Step {
+    next: Point,
+    found: Vec<Detection>,
+    iters: usize,
+    ds: f64,
+}
+
+impl<P: Problem, O: Observer> Run<'_, P, O> {
+    /// The loop: predict and correct → end at a region boundary → detect and locate → record
+    /// → adapt the step.
+    fn steps(&mut self, first: Point) -> StopReason {
+        self.record(first);
+        for _ in 0..self.s.max_steps {
+            if self.obs.cancelled() {
+                return StopReason::Cancelled;
+            }
+            let (next, iters) = match self.predict_correct() {
+                Ok(step) => step,
+                Err(stop) => {
+                    if let StopReason::Boundary { index, .. } = stop {
+                        self.extrapolate_end(index);
+                    }
+                    return stop;
+                }
             };
+            if let Some(i) = next.region.iter().position(|&h| h <= 0.0) {
+                return self.end_at_boundary(i);
+            }
+            let Some(step) = self.detect(next, iters) else {
+                continue; // taken again, shorter
+            };
+            let same_structure = self.last().signature == step.next.signature;
+            let lambda = step.next.lambda;
+            for d in step.found {
+                let d = self.extrapolated(d);
+                self.detections.push(d);
+            }
+            self.record(step.next);
+            if lambda < self.s.lambda_min || lambda > self.s.lambda_max {
+                return StopReason::LeftWindow { lambda };
+            }
+            self.adapt(step.ds, same_structure, step.iters);
         }
-    };
-    super::control::count_point();
-    obs.on_point(&prev);
-    points.push(prev.clone());
-    let mut ds = s.ds.abs();
-    let mut retries = 0;
-    let mut first_try: Option<(Point, Vec<Detection>, usize, f64)> = None;
-    for _ in 0..s.max_steps {
-        if obs.cancelled() || super::control::cancelled() {
-            return StopReason::Cancelled;
-        }
-        // Predict and correct, halving the step on failure.
+        StopReason::MaxSteps
+    }
+
+    fn last(&self) -> &Point {
+        self.points
+            .last()
+            .expect("a run records its first point before any step")
+    }
+
+    fn record(&mut self, pt: Point) {
+        self.obs.on_point(&pt);
+        self.points.push(pt);
+    }
+
+    /// Predict along the tangent and correct, halving the step on failure; below ds_min the
+    /// branch ends (at a region boundary if it was about to leave its region).
+    fn predict_correct(&mut self) -> Result<(Point, usize), StopReason> {
+        let (p, s) = (self.p, self.s);
+        let prev = self.points.last().expect("a first point");
         let x_prev = join(&prev.u, prev.lambda);
-        let tried = ds;
+        let tried = self.ds;
         let (x, iters) = loop {
-            let x_pred = &x_prev + &prev.tangent * ds;
+            let x_pred = &x_prev + &prev.tangent * self.ds;
             match correct(p, &x_pred, &prev.tangent, s, f64::INFINITY) {
                 Ok(ok) => break ok,
                 Err(message) => {
-                    ds *= 0.5;
-                    if ds < s.ds_min {
-                        if let Some(i) = about_to_leave(points, tried) {
-                            detections.push(Detection {
-                                change: Change::Boundary(i),
-                                point: prev.clone(),
-                                location: Location::Guess,
-                                after_index: points.len() - 1,
-                                before: None,
-                            });
-                            return StopReason::Boundary {
-                                index: i,
-                                lambda: prev.lambda,
-                            };
-                        }
-                        return StopReason::CorrectorFailed {
-                            lambda: prev.lambda,
-                            message,
-                        };
+                    self.ds *= 0.5;
+                    if self.ds < s.ds_min {
+                        return Err(give_up(&self.points, &mut self.detections, tried, message));
                     }
                 }
             }
         };
-        let Some(t) = tangent(p, &x, &prev.tangent) else {
-            return StopReason::CorrectorFailed {
-                lambda: x[x.len() - 1],
-                message: "no tangent".into(),
-            };
-        };
-        let next = match make_point(p, x, t) {
-            Ok(pt) => pt,
-            Err(e) => {
-                return StopReason::SpectrumFailed {
-                    lambda: prev.lambda,
-                    message: e.to_string(),
-                };
+        let t = tangent(p, &x, &prev.tangent).ok_or_else(|| StopReason::CorrectorFailed {
+            lambda: x[x.len() - 1],
+            message: "no tangent".into(),
+        })?;
+        let next = make_point(p, x, t).map_err(|e| StopReason::SpectrumFailed {
+            lambda: prev.lambda,
+            message: e.to_string(),
+        })?;
+        Ok((next, iters))
+    }
+
+    /// A region value reached zero within the step: the branch ends at the located boundary
+    /// (walked up to where bisection along the tangent cannot reach it).
+    fn end_at_boundary(&mut self, i: usize) -> StopReason {
+        let prev = self.last().clone();
+        let (p, s) = (self.p, self.s);
+        let (mut pt, mut location) = locate(p, &prev, self.ds, s, |q: &Point| q.region[i]);
+        if location == Location::Guess {
+            // The last point walked is the boundary point.
+            let mut walked;
+            (walked, location) = approach(p, &prev, self.ds, s, i);
+            pt = walked.pop().unwrap_or(prev);
+            for q in walked {
+                self.record(q);
             }
-        };
-        // Detect: a region value reaching zero ends the branch at the located boundary.
-        if let Some(i) = next.region.iter().position(|&h| h <= 0.0) {
-            let (mut pt, mut location) = locate(p, &prev, ds, s, |q: &Point| q.region[i]);
-            if location == Location::Guess {
-                // Walk up to it instead; the last point walked is the boundary point.
-                let mut walked;
-                (walked, location) = approach(p, &prev, ds, s, i);
-                pt = walked.pop().unwrap_or_else(|| prev.clone());
-                for q in walked {
-                    super::control::count_point();
-                    obs.on_point(&q);
-                    points.push(q);
-                }
-            }
-            let lambda = pt.lambda;
-            detections.push(Detection {
-                change: Change::Boundary(i),
-                point: pt.clone(),
-                location,
-                after_index: points.len() - 1,
-                before: None,
-            });
-            super::control::count_point();
-            obs.on_point(&pt);
-            points.push(pt);
-            return StopReason::Boundary { index: i, lambda };
         }
-        // The event structure may change within the step (several times): locate each
-        // change. Across one the spectrum jumps, so smooth test functions are compared only
-        // within each piece of one structure — between the step's ends and the located
-        // points — and the jump path of each located boundary point classifies it instead.
-        // The detections are recorded in their order along the step.
-        let (changes, pieces) = structure_changes(p, &prev, &next, ds, s);
-        let after_index = points.len() - 1;
+        let lambda = pt.lambda;
+        self.detections.push(Detection {
+            change: Change::Boundary(i),
+            point: pt.clone(),
+            location,
+            after_index: self.points.len() - 1,
+            before: None,
+        });
+        self.record(pt);
+        self.extrapolate_end(i);
+        StopReason::Boundary { index: i, lambda }
+    }
+
+    /// A change of event structure that bisection could not locate, extrapolated from its
+    /// old side where the problem's margins allow (kept a guess otherwise).
+    fn extrapolated(&self, d: Detection) -> Detection {
+        if d.change != Change::Signature || d.location != Location::Guess {
+            return d;
+        }
+        match super::extrapolate::structure_change(self.p, &d) {
+            Some(location) => Detection { location, ..d },
+            None => d,
+        }
+    }
+
+    /// The branch stopped at region value `i`'s boundary: where the problem says the
+    /// branch truly ends beyond it, that end, extrapolated from the last points, becomes
+    /// the location of the boundary detection.
+    fn extrapolate_end(&mut self, i: usize) {
+        let Some(offset) = self.p.end_offset(i) else {
+            return;
+        };
+        if let Some(location) = super::extrapolate::branch_end(&self.points, i, offset)
+            && let Some(d) = self.detections.last_mut()
+        {
+            d.location = location;
+        }
+    }
+
+    /// Locate what changed between the last point and `next`. The event structure may
+    /// change within the step (several times): each change is located. Across one the
+    /// spectrum jumps, so smooth test functions are compared only within each piece of one
+    /// structure — between the step's ends and the located points — and the jump path of
+    /// each located boundary point classifies it instead. The detections are in their
+    /// order along the step. `None`: the step is to be taken again, shorter.
+    fn detect(&mut self, next: Point, iters: usize) -> Option<Step> {
+        let (p, s, ds) = (self.p, self.s, self.ds);
+        let (changes, pieces) = structure_changes(p, self.last(), &next, ds, s);
+        let after_index = self.points.len() - 1;
         let mut found = Vec::new();
         let mut pieces = pieces.into_iter();
         for (point, location, before) in changes {
@@ -589,13 +705,22 @@ fn run<P: Problem, O: Observer>(
         for (from, to, len) in pieces {
             found.extend(smooth_changes(p, &from, &to, len, s, after_index));
         }
-        // A change of event structure that bisection could not locate is usually one of
-        // several in a long step, on the far side of a steep layer, or beside a corner
-        // where a bisection point's corrector fails: take the step again, shorter (at
-        // most three times), before settling for the bracket. A narrow bracket that the
-        // shorter steps do not mend (beside the rolling onset on P4) is taken from the
-        // first step, whose bracket is the tightest; one they do mend (where the
-        // oscillatory whirl loses its stick phase at ω = 2.03951) is located.
+        self.retry(Step {
+            next,
+            found,
+            iters,
+            ds,
+        })
+    }
+
+    /// A change of event structure that bisection could not locate is usually one of
+    /// several in a long step, on the far side of a steep layer, or beside a corner where a
+    /// bisection point's corrector fails: take the step again, shorter (at most three
+    /// times), before settling for the bracket. A narrow bracket that the shorter steps do
+    /// not mend (beside the rolling onset on P4) is taken from the first step, whose
+    /// bracket is the tightest; one they do mend (where the oscillatory whirl loses its
+    /// stick phase at ω = 2.03951) is located.
+    fn retry(&mut self, step: Step) -> Option<Step> {
         let guess = |f: &[Detection], wide_only: bool| {
             f.iter().any(|d| {
                 d.change == Change::Signature
@@ -606,34 +731,29 @@ fn run<P: Problem, O: Observer>(
                             .is_none_or(|b| distance(b, &d.point) > WIDE))
             })
         };
-        let (mut next, mut found, mut iters) = (next, found, iters);
-        if guess(&found, false) {
-            if retries < 3 && 0.5 * ds >= s.ds_min {
-                if retries == 0 && !guess(&found, true) {
-                    first_try = Some((next, found, iters, ds));
+        let mut step = step;
+        if guess(&step.found, false) {
+            if self.retries < 3 && 0.5 * self.ds >= self.s.ds_min {
+                if self.retries == 0 && !guess(&step.found, true) {
+                    self.first_try = Some(step);
                 }
-                retries += 1;
-                ds *= 0.5;
-                continue;
+                self.retries += 1;
+                self.ds *= 0.5;
+                return None;
             }
-            if let Some(first) = first_try.take() {
-                (next, found, iters, ds) = first;
+            if let Some(first) = self.first_try.take() {
+                step = first;
             }
         }
-        first_try = None;
-        retries = 0;
-        detections.extend(found);
-        let same_structure = prev.signature == next.signature;
-        super::control::count_point();
-        obs.on_point(&next);
-        points.push(next.clone());
-        if next.lambda < s.lambda_min || next.lambda > s.lambda_max {
-            return StopReason::LeftWindow {
-                lambda: next.lambda,
-            };
-        }
-        prev = next;
-        ds = if !same_structure {
+        self.first_try = None;
+        self.retries = 0;
+        Some(step)
+    }
+
+    /// The next step's length from the one just taken (`ds`), by the corrector's work.
+    fn adapt(&mut self, ds: f64, same_structure: bool, iters: usize) {
+        let s = self.s;
+        self.ds = if !same_structure {
             // After a change of event structure, step short: the structure often changes
             // again close by, and each piece should get points of its own.
             (ds * 0.25).max(s.ds_min)
@@ -645,7 +765,34 @@ fn run<P: Problem, O: Observer>(
             ds
         };
     }
-    StopReason::MaxSteps
+}
+
+/// Why a branch ends when no step down to ds_min converged: at the region boundary it was
+/// about to cross (recorded, unlocated), or with the corrector's failure.
+fn give_up(
+    points: &[Point],
+    detections: &mut Vec<Detection>,
+    tried: f64,
+    message: String,
+) -> StopReason {
+    let prev = points.last().expect("a first point");
+    if let Some(i) = about_to_leave(points, tried) {
+        detections.push(Detection {
+            change: Change::Boundary(i),
+            point: prev.clone(),
+            location: Location::Guess,
+            after_index: points.len() - 1,
+            before: None,
+        });
+        return StopReason::Boundary {
+            index: i,
+            lambda: prev.lambda,
+        };
+    }
+    StopReason::CorrectorFailed {
+        lambda: prev.lambda,
+        message,
+    }
 }
 
 /// The region value that the branch was about to take through zero when no step down to
@@ -653,7 +800,7 @@ fn run<P: Problem, O: Observer>(
 /// `tried` (arclength). The problem is undefined beyond its region (an orbit shrinking onto
 /// an equilibrium cannot be shot below a size of about 1e-5), so there the corrector fails
 /// just before the boundary instead of stepping past it; the branch ends at that boundary,
-/// unlocated (a figure extrapolates it, see `diagram::fig7`).
+/// unlocated (a figure extrapolates it, see `diagram::periodic_branches`).
 fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
     let [.., b, a] = points else {
         return None;

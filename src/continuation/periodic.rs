@@ -22,7 +22,8 @@
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
 use crate::dynamics::{
-    Event, Filippov, Friction, IntegrationError, Observer, Options, StepView, Wall, integrate,
+    Event, EventKind, Filippov, Friction, IntegrationError, Observer, Options, StepView, Wall,
+    integrate,
 };
 use crate::model::Form;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
@@ -48,7 +49,7 @@ struct Shot<const N: usize> {
     end: SVector<f64, N>,
     phi: SMatrix<f64, N, N>,
     f_end: SVector<f64, N>,
-    signature: Vec<u32>,
+    signature: Vec<EventKind>,
     measures: Measures,
     /// ∂φ_T(z0)/∂ω by central differences (NaN where a shot failed), when asked for.
     omega_column: Option<SVector<f64, N>>,
@@ -85,7 +86,7 @@ pub struct Periodic<F, const N: usize, M> {
 /// Tracks the event kinds, min w and max r along a shot (8 dense-output points a step).
 struct Track<'a, F, const N: usize> {
     form: &'a F,
-    kinds: Vec<u32>,
+    kinds: Vec<EventKind>,
     w_min: f64,
     r_max: f64,
     z0: SVector<f64, N>,
@@ -145,7 +146,7 @@ impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
         }
     }
     fn on_event(&mut self, e: &Event<N>) {
-        self.kinds.push(e.kind as u32 + 1);
+        self.kinds.push(e.kind);
     }
 }
 
@@ -371,6 +372,12 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
         }
     }
 
+    /// The collapse boundary stops the branch at size [`COLLAPSED`]; the branch ends where
+    /// the size reaches zero, on the equilibrium.
+    fn end_offset(&self, i: usize) -> Option<f64> {
+        (i == 0).then_some(COLLAPSED)
+    }
+
     fn region_name(&self, i: usize) -> &'static str {
         if Some(i) == self.tangency_region() {
             return "section_tangency";
@@ -390,7 +397,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
             .unwrap_or_default()
     }
 
-    fn signature(&self, u: &DVector<f64>, omega: f64) -> Vec<u32> {
+    fn signature(&self, u: &DVector<f64>, omega: f64) -> Vec<EventKind> {
         self.shot(u, omega, false)
             .map(|s| s.signature)
             .unwrap_or_default()

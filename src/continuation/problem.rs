@@ -4,6 +4,7 @@
 //! reaching 0 marks a boundary point of the non-smooth system).
 
 use super::spectrum::SpectrumError;
+use crate::dynamics::EventKind;
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// What the spectrum of a solution is.
@@ -49,9 +50,16 @@ pub trait Problem {
     fn region_name(&self, i: usize) -> &'static str {
         if i == 0 { "region" } else { "boundary" }
     }
+    /// Region value `i` stops a branch short of where it ends (the problem is singular at
+    /// the end itself): the branch ends where region[i] + offset reaches zero, extrapolated
+    /// from its last points (see [`super::extrapolate::branch_end`]). `None`: the region
+    /// value's own zero is the end.
+    fn end_offset(&self, _i: usize) -> Option<f64> {
+        None
+    }
     /// The discrete event signature of a solution (a periodic orbit's sequence of events);
     /// a change marks a boundary point that the branch passes through.
-    fn signature(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<u32> {
+    fn signature(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<EventKind> {
         Vec::new()
     }
     /// Margins: continuous measures, positive, of how far a solution is from a change of

@@ -17,9 +17,7 @@ use super::{
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::first_lyapunov;
 use crate::continuation::spectrum::eigenvalues;
-use crate::continuation::{
-    Change, Detection, Location, Quiet, Settings, SpectrumKind, continue_branch,
-};
+use crate::continuation::{Change, Detection, Location, Settings, SpectrumKind, continue_branch};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DVector, SVector};
@@ -78,6 +76,7 @@ pub fn equilibria<FS, FP, MS, MP, const NS: usize, const NP: usize>(
     polar_mode: Mode,
     polar_start: impl Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP>,
     s: &EquilibriumSettings,
+    watch: &super::Watch,
 ) -> Result<Figure, DiagramError>
 where
     FS: Form<NS>,
@@ -96,7 +95,14 @@ where
     let e1 = Equilibrium::new(trivial, trivial_mode, &SVector::zeros(), 0.1);
     let mut t0 = DVector::zeros(NS + 1);
     t0[NS] = 1.0;
-    let b1 = continue_branch(&e1, &DVector::zeros(NS), 0.05, &t0, &cont, &mut Quiet);
+    let b1 = continue_branch(
+        &e1,
+        &DVector::zeros(NS),
+        0.05,
+        &t0,
+        &cont,
+        &mut watch.observer(),
+    );
     let c = lateral_hopf(&e1, &b1.detections)
         .ok_or_else(|| {
         fail(format!(
@@ -139,7 +145,7 @@ where
     let z0 = polar_start(&c.point.u, whirl_speed, s.start_radius);
     let mut t0 = DVector::zeros(NP + 1);
     t0[0] = 1.0;
-    let pieces = follow(polar, polar_mode, z0, omega_c, t0, &cont, 4);
+    let pieces = follow(polar, polar_mode, z0, omega_c, t0, &cont, 4, watch);
     let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
     let junction_labels = ["f", "d", "g", "h"];
     let lyapunov = |mode: Mode, pt: &crate::continuation::Point, frequency: f64| {
@@ -172,12 +178,13 @@ where
         )
         .map_err(fail)?;
     }
+    watch.computed(&branches);
     Ok(Figure {
         figure: recipe.figure,
         title: recipe.title.into(),
         x_label: "rotary speed ω [rad/s]".into(),
         y_label: "radial displacement r [m]".into(),
-        y_axis: super::YAxis::Radius,
+        y_axis: super::y_axis(recipe.figure),
         window: None,
         branches,
         bifurcations,

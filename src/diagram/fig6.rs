@@ -1,14 +1,18 @@
 //! Fig. 6 of the paper: the Whirl Model's equilibrium branches e1a, e1b, e2, e3, e4 and the
 //! points c (pitchfork), f (e2 reaches the wall) and d (rolling begins), in (ω, r).
 
-use super::Figure;
 use super::equilibria::{DiagramError, EquilibriumSettings, Recipe, equilibria};
+use super::{Figure, Watch};
 use crate::dynamics::{Filippov, Mode, Wall};
 use crate::model::{Params, WhirlPolar, WhirlStationary};
 use nalgebra::SVector;
 
 /// Compute Fig. 6.
-pub fn figure6(params: &Params, s: &EquilibriumSettings) -> Result<Figure, DiagramError> {
+pub fn figure6(
+    params: &Params,
+    s: &EquilibriumSettings,
+    watch: &Watch,
+) -> Result<Figure, DiagramError> {
     let p = *params;
     let free = Mode {
         bit: None,
@@ -26,5 +30,6 @@ pub fn figure6(params: &Params, s: &EquilibriumSettings) -> Result<Figure, Diagr
         free,
         |_, whirl_speed, eps| SVector::from([eps, 0.0, whirl_speed]),
         s,
+        watch,
     )
 }

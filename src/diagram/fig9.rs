@@ -15,54 +15,52 @@
 //! The two chains need only Fig. 8 and are computed in parallel.
 
 use super::equilibria::{DiagramError, EquilibriumSettings};
-use super::fig7::{
+use super::fig8::figure8;
+use super::periodic_branches::{
     PeriodicSettings, SECTION_SPEED, both_ways_branch, periodic_points, settle_on_section,
 };
-use super::fig8::figure8;
 use super::segments::{Runs, add_periodic, name_segments};
-use super::{Figure, PointData, YAxis};
+use super::{Figure, PointData, Watch};
 use crate::continuation::Problem;
-use crate::continuation::control::run_under;
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::{cycle_start, eigenvector};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::spectrum::eigenvalues;
-use crate::continuation::{Point, Quiet, Settings, continue_branch, solve_at};
+use crate::continuation::{Point, Settings, continue_branch, solve_at};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
 use crate::model::{Form, FullPolar, FullStationary, Params, Sign, StickSlip};
 use nalgebra::{DVector, SVector};
 
 /// Compute Fig. 9 (with the zooms of Figs. 10–12 being views of the same data).
-pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramError> {
+pub fn figure9(
+    params: &Params,
+    s: &PeriodicSettings,
+    watch: &Watch,
+) -> Result<Figure, DiagramError> {
     let eq = EquilibriumSettings {
         omega_max: s.omega_max,
         ..EquilibriumSettings::default()
     };
-    let mut fig = figure8(params, &eq)?;
+    let mut fig = figure8(params, &eq, watch)?;
     fig.figure = 9;
     fig.title = "Stick-slip Whirl Model, periodic branches".into();
     fig.y_label = "r (equilibria), max r (periodic) [m]".into();
 
     // The chain from P1's Neimark–Sacker point and the one from E2's Hopf point need only
     // Fig. 8: they are computed in parallel.
-    let control = crate::continuation::control::current();
     let base = fig.bifurcations.len();
     let base_branches = fig.branches.len();
     let (from_p1, from_e2) = rayon::join(
         || {
-            run_under(&control, || {
-                let mut f = fig.clone();
-                add_p1(params, s, &mut f)?;
-                add_p2(params, s, &mut f)?;
-                Ok::<_, DiagramError>(f)
-            })
+            let mut f = fig.clone();
+            add_p1(params, s, &mut f, watch)?;
+            add_p2(params, s, &mut f, watch)?;
+            Ok::<_, DiagramError>(f)
         },
         || {
-            run_under(&control, || {
-                let mut f = fig.clone();
-                add_p6(params, s, &mut f)?;
-                Ok::<_, DiagramError>(f)
-            })
+            let mut f = fig.clone();
+            add_p6(params, s, &mut f, watch)?;
+            Ok::<_, DiagramError>(f)
         },
     );
     let (mut fig, from_e2) = (from_p1?, from_e2?);
@@ -71,9 +69,9 @@ pub fn figure9(params: &Params, s: &PeriodicSettings) -> Result<Figure, DiagramE
         from_e2.branches.into_iter().skip(base_branches).collect(),
         from_e2.bifurcations.into_iter().skip(base).collect(),
     );
-    fig.y_axis = YAxis::Radius;
+    fig.y_axis = super::y_axis(9);
     // The motions the losses of stability jump to, where no branch above reaches them.
-    super::seed::add_jump_branches(params, s, &window(s), &mut fig);
+    super::seed::add_jump_branches(params, s, &window(s), &mut fig, watch);
     // Branches that are one, met from two sides at a corner neither continuation passes.
     super::junction::join_ends(params, s.integration, &window(s), &mut fig);
     name_segments(&mut fig);
@@ -87,7 +85,12 @@ fn window(s: &PeriodicSettings) -> Settings {
 }
 
 /// P1 (both ways from `omega_start`), added to `fig`.
-pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
+pub fn add_p1(
+    params: &Params,
+    s: &PeriodicSettings,
+    fig: &mut Figure,
+    watch: &Watch,
+) -> Result<(), DiagramError> {
     let fail = |message: String| DiagramError::Failed { figure: 9, message };
     let p = *params;
     let cont = window(s);
@@ -121,14 +124,20 @@ pub fn add_p1(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
         "periodic, r = 0 (stationary coordinates)",
         y,
         fig,
+        watch,
     );
     Ok(())
 }
 
 /// P6 from the Hopf point on E2 of `fig` (a Fig. 8), through the wall into P5 and on to
 /// where P5 shrinks onto the junction f; with the period-doubled branches of its flips.
-pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
-    let Some((p6, b6)) = branch_p6(params, s, fig, false)? else {
+pub fn add_p6(
+    params: &Params,
+    s: &PeriodicSettings,
+    fig: &mut Figure,
+    watch: &Watch,
+) -> Result<(), DiagramError> {
+    let Some((p6, b6)) = branch_p6(params, s, fig, false, watch)? else {
         return Ok(());
     };
     let y6 = |q: &Point| {
@@ -144,8 +153,10 @@ pub fn add_p6(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
         }
     };
     let family = |p: &PointData| class(p).to_string();
+    let before = fig.branches.len();
     add_periodic(&p6, Runs::One(&b6), family, POLAR, y6, fig);
-    add_period_doubled(p6.make, &p6, &b6, class, &window(s), fig);
+    watch.computed(&fig.branches[before..]);
+    add_period_doubled(p6.make, &p6, &b6, class, &window(s), fig, watch);
     Ok(())
 }
 
@@ -158,6 +169,7 @@ pub fn branch_p6(
     s: &PeriodicSettings,
     fig: &Figure,
     stop_at_wall: bool,
+    watch: &Watch,
 ) -> Result<
     Option<(
         Periodic<FullPolar, 5, impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>>,
@@ -226,7 +238,7 @@ pub fn branch_p6(
         let u0 = DVector::from_iterator(6, x0.iter().copied().chain([t_period]));
         let mut t0 = DVector::zeros(7);
         t0.rows_mut(0, 5).copy_from(&dir);
-        let b6 = continue_branch(&p6, &u0, h.omega, &t0, &cont, &mut Quiet);
+        let b6 = continue_branch(&p6, &u0, h.omega, &t0, &cont, &mut watch.observer());
         Ok(Some((p6, b6)))
     }
 }
@@ -237,7 +249,12 @@ pub fn branch_p6(
 /// isotropic, so that mode is a circular whirl: in polar coordinates its ṙ/r and Ω do not
 /// depend on its amplitude or phase, and the torus born there is a periodic orbit with
 /// P1's period. The start is that mode at radius ε on P1's section φ̇ = [`SECTION_SPEED`].
-pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result<(), DiagramError> {
+pub fn add_p2(
+    params: &Params,
+    s: &PeriodicSettings,
+    fig: &mut Figure,
+    watch: &Watch,
+) -> Result<(), DiagramError> {
     let fail = |message: String| DiagramError::Failed { figure: 9, message };
     let p = *params;
     let cont = window(s);
@@ -289,7 +306,7 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     let u0 = DVector::from_vec(vec![eps, eps * rate, whirl, x[4], x[5], x[6]]);
     let mut t0 = DVector::zeros(7);
     t0[0] = 1.0;
-    let b2 = continue_branch(&p2, &u0, ns.omega, &t0, &cont, &mut Quiet);
+    let b2 = continue_branch(&p2, &u0, ns.omega, &t0, &cont, &mut watch.observer());
     let y2 = |q: &Point| {
         p2.measures(&q.u, q.lambda)
             .map(|m| m.r_max)
@@ -297,8 +314,10 @@ pub fn add_p2(params: &Params, s: &PeriodicSettings, fig: &mut Figure) -> Result
     };
     let class = stick_slip_whirl_piece;
     let family = |p: &PointData| class(p).to_string();
+    let before = fig.branches.len();
     add_periodic(&p2, Runs::One(&b2), family, POLAR, y2, fig);
-    add_period_doubled(polar, &p2, &b2, class, &cont, fig);
+    watch.computed(&fig.branches[before..]);
+    add_period_doubled(polar, &p2, &b2, class, &cont, fig, watch);
     Ok(())
 }
 
@@ -334,6 +353,7 @@ pub(super) fn add_period_doubled<
     class: impl Fn(&PointData) -> &'static str + Copy,
     cont: &Settings,
     fig: &mut Figure,
+    watch: &Watch,
 ) {
     let flips = b
         .detections
@@ -342,7 +362,7 @@ pub(super) fn add_period_doubled<
         .filter(|(_, d)| d.change == crate::continuation::Change::PeriodDoubling);
     // A flip inside a grazing layer is the stiff-wall limit's discontinuous flip: its
     // doubled branch is not one this smooth branch switch can start.
-    let layers = super::fig7::boundary_layers(b);
+    let layers = super::periodic_branches::boundary_layers(b);
     for (_, d) in flips.filter(|(i, _)| !layers.iter().any(|&(_, j)| j == *i)) {
         let Some(start) = doubled_start(base, &d.point) else {
             continue;
@@ -358,7 +378,7 @@ pub(super) fn add_period_doubled<
         };
         let (u0, t0) = start;
         let omega0 = d.point.lambda + DOUBLED_START * t0[N + 1];
-        let branch = continue_branch(&doubled, &u0, omega0, &t0, &settings, &mut Quiet);
+        let branch = continue_branch(&doubled, &u0, omega0, &t0, &settings, &mut watch.observer());
         if !truly_doubled(base, &branch) {
             continue;
         }
@@ -369,6 +389,7 @@ pub(super) fn add_period_doubled<
                 .map(|m| m.r_max)
                 .unwrap_or(f64::NAN)
         };
+        let before = fig.branches.len();
         add_periodic(
             &doubled,
             Runs::One(&branch),
@@ -377,6 +398,7 @@ pub(super) fn add_period_doubled<
             y,
             fig,
         );
+        watch.computed(&fig.branches[before..]);
     }
 }
 

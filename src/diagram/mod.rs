@@ -10,27 +10,31 @@ pub mod fig8;
 pub mod fig9;
 pub mod jump;
 pub mod junction;
+pub mod periodic_branches;
 pub mod piecewise;
 pub mod seed;
 pub mod segments;
+pub mod watch;
 
 use crate::continuation::{Branch, Point, SpectrumKind, StopReason};
 pub use equilibria::DiagramError;
 use nalgebra::Complex;
 use serde::{Deserialize, Serialize};
+pub use watch::Watch;
 
 /// Compute the paper's figure `number` (6–12; 10–12 are zooms of 9) for `params` up to
-/// ω = `omega_max`, with the default settings, under `control`: its continuation points
-/// are counted into it, and once it is cancelled the figure stops at the next continuation
-/// step with [`DiagramError::Cancelled`] rather than returning a partial figure.
+/// ω = `omega_max`, with the default settings, watched by `watch`: its continuation points
+/// are counted into its control, its branches streamed as they are finished, and once it is
+/// cancelled the figure stops at the next continuation step with
+/// [`DiagramError::Cancelled`] rather than returning a partial figure.
 pub fn compute_figure(
     number: u32,
     params: &crate::model::Params,
     omega_max: f64,
-    control: &crate::continuation::Control,
+    watch: &Watch,
 ) -> Result<Figure, DiagramError> {
     use equilibria::EquilibriumSettings;
-    use fig7::PeriodicSettings;
+    use periodic_branches::PeriodicSettings;
     let eq = EquilibriumSettings {
         omega_max,
         ..EquilibriumSettings::default()
@@ -39,22 +43,32 @@ pub fn compute_figure(
         omega_max,
         ..PeriodicSettings::default()
     };
-    let fig = control.run(|| match number {
-        6 => fig6::figure6(params, &eq),
-        7 => fig7::figure7(params, &per),
-        8 => fig8::figure8(params, &eq),
-        9 => fig9::figure9(params, &per),
-        10..=12 => fig9::figure9(params, &per).map(|f| fig9::zoom(f, number)),
+    let fig = match number {
+        6 => fig6::figure6(params, &eq, watch),
+        7 => fig7::figure7(params, &per, watch),
+        8 => fig8::figure8(params, &eq, watch),
+        9 => fig9::figure9(params, &per, watch),
+        10..=12 => fig9::figure9(params, &per, watch).map(|f| fig9::zoom(f, number)),
         n => Err(DiagramError::Failed {
             figure: n,
             message: "the paper has no such bifurcation diagram; its diagrams are figures 6 to 12"
                 .into(),
         }),
-    });
-    if control.is_cancelled() {
+    };
+    if watch.is_cancelled() {
         return Err(DiagramError::Cancelled);
     }
     fig
+}
+
+/// What the vertical axis of figure `number` shows: min ϕ̇ for Fig. 7 (the paper's
+/// Fig. 7b; the Stick-slip Model has no lateral motion), r or max r for the others.
+pub fn y_axis(number: u32) -> YAxis {
+    if number == 7 {
+        YAxis::WMin
+    } else {
+        YAxis::Radius
+    }
 }
 
 /// A figure: branches and bifurcation points.
@@ -381,15 +395,7 @@ pub fn with_detections(b: &Branch) -> Vec<Point> {
     out
 }
 
-/// Event names of a periodic solution's signature (codes of `EventKind` + 1).
-pub fn event_names(signature: &[u32]) -> Vec<String> {
-    signature
-        .iter()
-        .map(
-            |&c| match crate::dynamics::EventKind::ALL.get((c as usize).wrapping_sub(1)) {
-                Some(k) => k.name().to_string(),
-                None => format!("event{c}"),
-            },
-        )
-        .collect()
+/// Event names of a periodic solution's signature, as the YAML files write them.
+pub fn event_names(signature: &[crate::dynamics::EventKind]) -> Vec<String> {
+    signature.iter().map(|k| k.name().to_string()).collect()
 }

@@ -5,9 +5,7 @@
 
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::palc::tangent;
-use crate::continuation::{
-    Branch, Problem, Quiet, Settings, Spectrum, StopReason, continue_branch,
-};
+use crate::continuation::{Branch, Problem, Settings, Spectrum, StopReason, continue_branch};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DMatrix, DVector, SVector};
@@ -48,7 +46,9 @@ fn join<const N: usize>(z: &SVector<f64, N>, omega: f64) -> DVector<f64> {
     DVector::from_iterator(N + 1, z.iter().copied().chain([omega]))
 }
 
-/// Follow from `(z0, ω0)` in `mode`, direction `t0`, through at most `max_pieces` pieces.
+/// Follow from `(z0, ω0)` in `mode`, direction `t0`, through at most `max_pieces` pieces,
+/// each run watched by `watch`.
+#[allow(clippy::too_many_arguments)]
 pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
     make: M,
     mut mode: Mode,
@@ -57,13 +57,14 @@ pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
     t0: DVector<f64>,
     settings: &Settings,
     max_pieces: usize,
+    watch: &super::Watch,
 ) -> Vec<Piece<N>> {
     let (mut z, mut omega, mut t) = (z0, omega0, t0);
     let mut pieces = Vec::new();
     for _ in 0..max_pieces {
         let problem = Equilibrium::new(make, mode, &z, omega);
         let u = DVector::from_column_slice(z.as_slice());
-        let branch = continue_branch(&problem, &u, omega, &t, settings, &mut Quiet);
+        let branch = continue_branch(&problem, &u, omega, &t, settings, &mut watch.observer());
         let StopReason::Boundary { index, .. } = branch.stop else {
             pieces.push(Piece {
                 mode,

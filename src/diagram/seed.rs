@@ -14,7 +14,7 @@
 //! every motion with reversals or stick crosses once per period), and the period is the
 //! time of the smallest number of returns after which the section point repeats.
 
-use super::fig7::SECTION_SPEED;
+use super::periodic_branches::SECTION_SPEED;
 use crate::continuation::periodic::Periodic;
 use crate::continuation::{Point, Problem, Settings, solve_at};
 use crate::dynamics::{Filippov, IntegrationError, NoObserver, Observer, Options, StepView};
@@ -261,6 +261,7 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
     cont: &Settings,
     class: impl Fn(&super::PointData) -> &'static str + Copy,
     fig: &mut super::Figure,
+    watch: &super::Watch,
 ) {
     let problem = &seeded.problem;
     let n = seeded.point.u.len();
@@ -276,7 +277,7 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
             omega0,
             &t,
             cont,
-            &mut crate::continuation::Quiet,
+            &mut watch.observer(),
         )
     };
     let (up, down) = rayon::join(|| half(t.clone()), || half(-t.clone()));
@@ -304,7 +305,9 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         up: &up,
     };
     let family = |p: &super::PointData| class(p).to_string();
+    let before = fig.branches.len();
     let labels = super::segments::add_periodic(problem, runs, family, POLAR, y, fig);
+    watch.computed(&fig.branches[before..]);
     // The down half's end is the first segment along the branch, the up half's the last.
     let ends = [labels.first(), labels.last()];
     for (j, end) in junctions.into_iter().zip(ends) {
@@ -325,12 +328,12 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         fig.bifurcations.push(j);
     }
     for b in [&down, &up] {
-        super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig);
+        super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig, watch);
     }
     let halves = [(&down, labels.first()), (&up, labels.last())];
     for (half, end) in halves {
         if let Some(end) = end {
-            add_past_tangency(problem, half, end, cont, class, fig);
+            add_past_tangency(problem, half, end, cont, class, fig, watch);
         }
     }
 }
@@ -353,6 +356,7 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
     cont: &Settings,
     class: impl Fn(&super::PointData) -> &'static str + Copy,
     fig: &mut super::Figure,
+    watch: &super::Watch,
 ) {
     let crate::continuation::StopReason::Boundary { index, .. } = half.stop else {
         return;
@@ -384,7 +388,7 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         start.lambda,
         &t,
         cont,
-        &mut crate::continuation::Quiet,
+        &mut watch.observer(),
     );
     let y = |q: &Point| {
         switched
@@ -394,6 +398,7 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
     };
     let located = fig.bifurcations.len();
     let family = |p: &super::PointData| class(p).to_string();
+    let before = fig.branches.len();
     let more = super::segments::add_periodic(
         &switched,
         super::segments::Runs::One(&b),
@@ -402,6 +407,7 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         y,
         fig,
     );
+    watch.computed(&fig.branches[before..]);
     let tangency = half
         .detections
         .iter()
@@ -415,7 +421,7 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
             x.branch = format!("{end} → {next}");
         }
     }
-    super::fig9::add_period_doubled(switched.make, &switched, &b, class, cont, fig);
+    super::fig9::add_period_doubled(switched.make, &switched, &b, class, cont, fig, watch);
 }
 
 /// The mode of the seeded branches.
@@ -541,11 +547,15 @@ pub fn jump_starts(fig: &super::Figure) -> Vec<(f64, SVector<f64, 6>)> {
 /// at the centre, or one still drifting) seed nothing.
 pub fn add_jump_branches(
     params: &Params,
-    s: &super::fig7::PeriodicSettings,
+    s: &super::periodic_branches::PeriodicSettings,
     cont: &Settings,
     fig: &mut super::Figure,
+    watch: &super::Watch,
 ) {
     for (omega, z0) in jump_starts(fig) {
+        if watch.is_cancelled() {
+            return;
+        }
         if omega < s.omega_min || omega > s.omega_max {
             continue;
         }
@@ -572,7 +582,13 @@ pub fn add_jump_branches(
         {
             continue;
         }
-        add_seeded(&seeded, cont, super::fig9::stick_slip_whirl_piece, fig);
+        add_seeded(
+            &seeded,
+            cont,
+            super::fig9::stick_slip_whirl_piece,
+            fig,
+            watch,
+        );
     }
 }
 
@@ -591,11 +607,12 @@ pub enum ContinueError {
 /// `stickwhirl continue` and the notebook's `c` do.
 pub fn continue_into(
     params: &Params,
-    s: &super::fig7::PeriodicSettings,
+    s: &super::periodic_branches::PeriodicSettings,
     fig: &mut super::Figure,
     omega: f64,
     z0: SVector<f64, 6>,
     t_settle: f64,
+    watch: &super::Watch,
 ) -> Result<Seed, ContinueError> {
     let found = find_attractor(params, omega, z0, t_settle, 60.0, &s.integration, SETTLED)?;
     let seeded = converge(
@@ -613,7 +630,13 @@ pub fn continue_into(
     }
     let mut cont = s.continuation;
     (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
-    add_seeded(&seeded, &cont, super::fig9::stick_slip_whirl_piece, fig);
+    add_seeded(
+        &seeded,
+        &cont,
+        super::fig9::stick_slip_whirl_piece,
+        fig,
+        watch,
+    );
     super::segments::name_segments(fig);
     Ok(seeded.seed)
 }

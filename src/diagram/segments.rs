@@ -13,7 +13,7 @@
 //! that labels are unique in a diagram; [`name_segments`] drops the letter of a family
 //! that has one segment only (P2, as the paper names it).
 
-use super::fig7::{located_points, periodic_points};
+use super::periodic_branches::{located_points, periodic_points};
 use super::{Bifurcation, BranchData, Figure, PointData, SolutionKind};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::{Branch, Change, Point};

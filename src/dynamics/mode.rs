@@ -216,7 +216,7 @@ pub enum EventKind {
 }
 
 impl EventKind {
-    /// Every kind, in declaration order (a kind's code in a signature is its index + 1).
+    /// Every kind, in declaration order.
     pub const ALL: [EventKind; 9] = [
         EventKind::StickStart,
         EventKind::StickEnd,

@@ -214,6 +214,11 @@ pub enum Msg {
         points: usize,
         seconds: f64,
     },
+    /// Branches the running figure `id` has finished (provisional: see [`super::app::Job`]).
+    Branches {
+        id: u64,
+        branches: Vec<crate::diagram::BranchData>,
+    },
     Simulated(u64, Result<SimTrace, String>),
     /// A sweep finished (or failed, or was cancelled); its jumps are matched to Fig. 9
     /// when that was stored.

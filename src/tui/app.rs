@@ -190,6 +190,9 @@ pub struct Job {
     pub unit: &'static str,
     /// Seconds since the start, as of the last progress message (the view reads no clock).
     pub seconds: f64,
+    /// The branches a figure has finished so far, streamed by the worker: drawn while the
+    /// figure is not stored yet (provisional; the finished figure replaces them).
+    pub branches: Vec<crate::diagram::BranchData>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -225,6 +228,9 @@ pub struct App {
     pub projection: Projection,
     /// The displayed figure (the stored one, projected); none while it is being computed.
     pub shown: Option<Figure>,
+    /// The branches of the figure being computed that are finished, projected: drawn
+    /// while `shown` is none (see [`App::drawn`]).
+    pub provisional: Option<Figure>,
     /// The window [ω0, ω1, y0, y1] zoomed to; none: the whole figure.
     pub zoom: Option<[f64; 4]>,
     pub cursor: Option<Cursor>,
@@ -249,6 +255,7 @@ impl App {
             figure: session.view.figure,
             projection: session.view.projection,
             zoom: session.view.zoom,
+            provisional: None,
             template: session.shipped,
             session,
             read_only: None,
@@ -309,6 +316,43 @@ impl App {
         if n >= 10 { 9 } else { n }
     }
 
+    /// What the diagram pane draws: the stored figure, else, while it is being computed,
+    /// its branches finished so far.
+    pub fn drawn(&self) -> Option<&Figure> {
+        self.shown
+            .as_ref()
+            .or_else(|| self.job.as_ref().and(self.provisional.as_ref()))
+    }
+
+    /// The figure being computed, as far as it is (its finished branches, provisional,
+    /// in the projection shown), when the figure shown is that one and is not stored yet.
+    pub fn build_provisional(&self) -> Option<Figure> {
+        let job = self.job.as_ref()?;
+        let same =
+            job.figure == self.figure || (job.figure == 9 && (10..=12).contains(&self.figure));
+        if !same || job.branches.is_empty() || self.shown.is_some() {
+            return None;
+        }
+        let y_axis = crate::diagram::y_axis(job.figure);
+        let fig = Figure {
+            figure: self.figure,
+            title: match job.branches.len() {
+                1 => "provisional: 1 branch so far".into(),
+                n => format!("provisional: {n} branches so far"),
+            },
+            x_label: "rotary speed ω [rad/s]".into(),
+            y_label: match y_axis {
+                crate::diagram::YAxis::Radius => "r, max r [m]".into(),
+                crate::diagram::YAxis::WMin => "min dϕ/dt [rad/s]".into(),
+            },
+            y_axis,
+            window: None,
+            branches: job.branches.clone(),
+            bifurcations: Vec::new(),
+        };
+        Some(project(&fig, self.projection))
+    }
+
     /// Whether the sweep figure is shown.
     pub fn on_sweep(&self) -> bool {
         self.figure == SWEEP_FIGURE
@@ -322,6 +366,7 @@ impl App {
             .session
             .figure(self.figure)
             .map(|f| project(&f, self.projection));
+        self.provisional = self.build_provisional();
         self.cursor = None;
         match keep {
             Some(r) if self.place_cursor(&r) => {}

@@ -123,6 +123,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                     .unwrap_or(typical_points(figure)),
                 unit: "points",
                 seconds: 0.0,
+                branches: Vec::new(),
             }))
         }
         Effect::Sweep => {
@@ -138,6 +139,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 expected,
                 unit: "steps",
                 seconds: 0.0,
+                branches: Vec::new(),
             }))
         }
         Effect::CancelJob => {
@@ -155,6 +157,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 expected: 400,
                 unit: "points",
                 seconds: 0.0,
+                branches: Vec::new(),
             }))
         }
         Effect::Simulate => {
@@ -172,6 +175,7 @@ pub fn perform(app: &App, worker: &mut Worker, e: Effect) -> Option<Msg> {
                 expected: 0,
                 unit: "points",
                 seconds: 0.0,
+                branches: Vec::new(),
             }))
         }
     }

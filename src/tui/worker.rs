@@ -8,7 +8,7 @@
 use super::action::Msg;
 use super::simulate::{SimRequest, simulate};
 use crate::continuation::Control;
-use crate::diagram::{DiagramError, compute_figure};
+use crate::diagram::{DiagramError, Watch, compute_figure};
 use crate::model::Params;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -80,10 +80,17 @@ impl Worker {
     /// Compute figure `figure` in the background; returns the job's number.
     pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
         let (id, control, tx) = self.start_controlled();
+        let streamed = std::sync::Mutex::new(tx.clone());
+        let watch = Watch::streaming(&control, move |branches| {
+            if let Ok(tx) = streamed.lock() {
+                let branches = branches.to_vec();
+                let _ = tx.send(Msg::Branches { id, branches });
+            }
+        });
         std::thread::spawn(move || {
             let started = Instant::now();
             let result =
-                caught(|| compute_figure(figure, &params, omega_max, &control)).and_then(|r| {
+                caught(|| compute_figure(figure, &params, omega_max, &watch)).and_then(|r| {
                     r.map_err(|e| match e {
                         DiagramError::Cancelled => {
                             "cancelled; the stored figure is unchanged".into()
@@ -161,12 +168,13 @@ impl Worker {
         let (id, control, tx) = self.start_controlled();
         std::thread::spawn(move || {
             let started = Instant::now();
-            let s = crate::diagram::fig7::PeriodicSettings::default();
+            let s = crate::diagram::periodic_branches::PeriodicSettings::default();
             let z0 = nalgebra::SVector::from(state);
+            let watch = Watch::new(&control);
             let result = caught(|| {
-                control.run(|| {
-                    crate::diagram::seed::continue_into(&params, &s, &mut fig9, omega, z0, 400.0)
-                })
+                crate::diagram::seed::continue_into(
+                    &params, &s, &mut fig9, omega, z0, 400.0, &watch,
+                )
             })
             .and_then(|r| r.map_err(|e| e.to_string()))
             .and_then(|_| {
@@ -243,8 +251,21 @@ impl Worker {
         msgs
     }
 
-    /// Wait for the next message (tests and benchmarks).
+    /// Wait for the next message other than streamed branches (tests and benchmarks: the
+    /// result of a job, or its failure).
     pub fn wait(&mut self, timeout: std::time::Duration) -> Option<Msg> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.wait_any(left)? {
+                Msg::Branches { .. } => continue,
+                m => return Some(m),
+            }
+        }
+    }
+
+    /// Wait for the next message, streamed branches included.
+    pub fn wait_any(&mut self, timeout: std::time::Duration) -> Option<Msg> {
         let m = self.rx.recv_timeout(timeout).ok();
         if m.as_ref().is_some_and(|m| self.ends_current(m)) {
             self.control = None;

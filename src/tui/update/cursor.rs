@@ -126,7 +126,7 @@ pub(super) fn jump_bifurcation(app: &mut App, forward: bool) {
 
 /// The window shown now.
 pub fn window(app: &App) -> [f64; 4] {
-    match (app.zoom, app.shown.as_ref()) {
+    match (app.zoom, app.drawn()) {
         (Some(z), _) => z,
         (None, _) if app.on_sweep() => match &app.session.sweep {
             Some(sw) => crate::tui::sweep::full_window(sw, app.session.figures.get(&9)),

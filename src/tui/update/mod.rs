@@ -47,9 +47,19 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             }
             vec![]
         }
-        Msg::Computed { id, .. } | Msg::Simulated(id, _) | Msg::Swept { id, .. }
+        Msg::Computed { id, .. }
+        | Msg::Simulated(id, _)
+        | Msg::Swept { id, .. }
+        | Msg::Branches { id, .. }
             if !current(app, id) =>
         {
+            vec![]
+        }
+        Msg::Branches { branches, .. } => {
+            if let Some(j) = app.job.as_mut() {
+                j.branches.extend(branches);
+            }
+            app.provisional = app.build_provisional();
             vec![]
         }
         Msg::Swept {

@@ -18,20 +18,30 @@ use ratatui::widgets::{Block, Paragraph, Wrap};
 const GUTTER: u16 = 8;
 
 pub fn render(frame: &mut Frame, area: Rect, app: &App) {
-    let th = app.theme;
-    let Some(fig) = app.shown.as_ref() else {
-        let what = match &app.job {
-            Some(j) => format!("{}… the gauge below shows progress; Esc cancels.", j.what),
-            None => format!("Fig. {} is not computed: r computes it.", app.figure),
-        };
-        let block =
-            Block::bordered().title(Span::styled(format!(" Fig. {} ", app.figure), th.title()));
-        frame.render_widget(
-            Paragraph::new(what).wrap(Wrap { trim: true }).block(block),
-            area,
-        );
-        return;
+    // A figure being computed is drawn as far as it is: its finished branches.
+    match app.drawn() {
+        Some(fig) => render_figure(frame, area, app, fig),
+        None => not_computed(frame, area, app),
+    }
+}
+
+/// The pane of a figure that is neither stored nor has branches computed yet.
+fn not_computed(frame: &mut Frame, area: Rect, app: &App) {
+    let what = match &app.job {
+        Some(j) => format!("{}… the gauge below shows progress; Esc cancels.", j.what),
+        None => format!("Fig. {} is not computed: r computes it.", app.figure),
     };
+    let title = Span::styled(format!(" Fig. {} ", app.figure), app.theme.title());
+    frame.render_widget(
+        Paragraph::new(what)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered().title(title)),
+        area,
+    );
+}
+
+fn render_figure(frame: &mut Frame, area: Rect, app: &App, fig: &crate::diagram::Figure) {
+    let th = app.theme;
     let title = format!(" Fig. {} — {} ", fig.figure, fig.title);
     let block = Block::bordered()
         .title(Span::styled(title, th.title()))
