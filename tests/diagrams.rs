@@ -10,19 +10,9 @@ use stickwhirl::diagram::periodic_branches::PeriodicSettings;
 use stickwhirl::diagram::{Bifurcation, BifurcationType, Figure, Watch};
 use stickwhirl::model::Params;
 
-/// Fig. 9 at the paper's values with the default settings, computed once for the tests
-/// that read it (a minute of CPU each time).
-fn paper_fig9() -> &'static Figure {
-    static FIG: std::sync::OnceLock<Figure> = std::sync::OnceLock::new();
-    FIG.get_or_init(|| {
-        figure9(
-            &Params::leine2002(),
-            &PeriodicSettings::default(),
-            &Watch::default(),
-        )
-        .unwrap()
-    })
-}
+#[path = "common/paper_fig9.rs"]
+mod paper_fig9;
+use paper_fig9::paper_fig9;
 
 fn bif<'a>(f: &'a Figure, label: &str) -> &'a Bifurcation {
     f.bifurcations

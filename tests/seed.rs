@@ -2,9 +2,8 @@
 //! shooting and continued; Fig. 9 holds the stable oscillatory whirl the sweep up lands on.
 
 use nalgebra::SVector;
-use std::sync::OnceLock;
 use stickwhirl::diagram::Watch;
-use stickwhirl::diagram::fig9::{figure9, stick_slip_whirl_piece};
+use stickwhirl::diagram::fig9::stick_slip_whirl_piece;
 use stickwhirl::diagram::periodic_branches::PeriodicSettings;
 use stickwhirl::diagram::seed::{self, ON_BRANCH, PERIOD_AGREEMENT, SETTLED};
 use stickwhirl::diagram::{Figure, SolutionKind};
@@ -37,17 +36,9 @@ fn whirl_at_2_4(t_settle: f64) -> Result<seed::Seed, seed::SeedError> {
     )
 }
 
-fn fig9() -> &'static Figure {
-    static FIG: OnceLock<Figure> = OnceLock::new();
-    FIG.get_or_init(|| {
-        figure9(
-            &Params::leine2002(),
-            &PeriodicSettings::default(),
-            &Watch::default(),
-        )
-        .unwrap()
-    })
-}
+#[path = "common/paper_fig9.rs"]
+mod paper_fig9;
+use paper_fig9::paper_fig9 as fig9;
 
 /// The period the shooting converges to is the simulated one, to 1e-8 s: after 1500 s the
 /// oscillatory whirl at ω = 2.4 (leading multiplier ≈ 0.97 per 1.75 s period, so e⁻²⁶
