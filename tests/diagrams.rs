@@ -711,4 +711,71 @@ fn at_stable_e3_p2_and_p6_are_one_branch_joined_where_the_stick_phase_appears() 
         j.before,
         j.after
     );
+    stable_e3_numbers_are_those_docs_show(&f9, j);
+}
+
+/// docs/results.md's paragraph on `stable-e3` shows the junction, the points the two
+/// pieces come from and the orbit where they meet as this Fig. 9 gives them (issue 11).
+fn stable_e3_numbers_are_those_docs_show(f9: &Figure, j: &Bifurcation) {
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/results.md")).unwrap();
+    let text = doc[doc.find("At `stable-e3` (").unwrap()..]
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let shows = |what: &str, s: String| {
+        assert!(
+            text.contains(&s),
+            "docs/results.md, stable-e3: {what} is {s}, not shown"
+        );
+    };
+    let detail = |b: &Bifurcation, key: &str| {
+        b.details
+            .0
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| *v)
+            .unwrap()
+    };
+    shows("the junction", format!("at ω = {:.10}**", j.omega));
+    shows(
+        "its corner miss",
+        format!("miss each other by {:.1e}", detail(j, "corner_miss")),
+    );
+    shows(
+        "its gap",
+        format!("(gap {:.1e})", detail(j, "junction_gap")),
+    );
+    let ns = f9
+        .bifurcations
+        .iter()
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
+        .unwrap();
+    shows(
+        "P1's Neimark-Sacker point",
+        format!("(P1a.3, ω = {:.10})", ns.omega),
+    );
+    shows(
+        "E2's Hopf point",
+        format!("(H1, {:.10})", bif(f9, "H1").omega),
+    );
+    // The two pieces stop with a corrector failure where they meet, on one orbit.
+    let mut stops = 0;
+    for seg in f9
+        .branches
+        .iter()
+        .filter(|b| b.family == "P2" || b.family == "P6")
+    {
+        if let stickwhirl::continuation::StopReason::CorrectorFailed { lambda, .. } = seg.stop {
+            let last = seg.points.last().unwrap();
+            shows("where a piece stops", format!("{lambda:.8}"));
+            shows(
+                "its period",
+                format!("period {:.7} s", last.period.unwrap()),
+            );
+            shows("its max r", format!("{:.7}", last.r_max.unwrap()));
+            stops += 1;
+        }
+    }
+    assert_eq!(stops, 2, "P2 and P6 each stop with a corrector failure");
 }

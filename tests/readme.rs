@@ -194,8 +194,9 @@ fn examples(text: &str) -> Vec<(Vec<String>, Vec<String>)> {
 
 /// The examples that finish in a second or so are re-run and must print what README shows
 /// (a line ending in `[…]` is shown cut: its start must match; a line `[…]` stands for lines
-/// left out). The sweep and Fig. 9 take too long to re-run here; their output was pasted
-/// from a run of the same code.
+/// left out). The sweep and Fig. 9 take too long to re-run here: the sweep's rows are
+/// re-measured by tests/doc_numbers (`sweep.rs`, with `--no-match`), Fig. 9's numbers by
+/// its ignored tests.
 #[test]
 fn readme_examples_print_what_readme_shows() {
     let dir = tempfile::tempdir().unwrap();

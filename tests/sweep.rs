@@ -402,9 +402,11 @@ fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
         .with("T0", 0.3)
         .and_then(|p| p.with("delta", 0.5))
         .expect("valid parameters");
-    for (name, p) in [
-        ("stable-e3", stable_e3),
-        ("T0 = 0.3, delta = 0.5", t0_delta),
+    // docs/results.md shows each set's count in its table "Other parameter sets".
+    let doc = std::fs::read_to_string(root.join("docs/results.md")).unwrap();
+    for (name, row, p) in [
+        ("stable-e3", "| `stable-e3` (c = 3) |", stable_e3),
+        ("T0 = 0.3, delta = 0.5", "| T0 = 0.3, δ = 0.5 |", t0_delta),
     ] {
         let f9 = compute_figure(9, &p, 3.0, &Control::new()).expect("Fig. 9");
         let s = SweepSettings {
@@ -417,6 +419,11 @@ fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
         let misses = steps_on_no_branch(&out, &f9);
         let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
         eprintln!("{name}: {named} of {} steps on a branch", out.steps.len());
+        let shown = format!("{row} {named} of {} |", out.steps.len());
+        assert!(
+            doc.lines().any(|l| l.starts_with(&shown)),
+            "docs/results.md's row of {name} does not show {shown:?}"
+        );
         assert!(
             misses.is_empty(),
             "{name}: {named} steps on a branch; on none:\n{}",

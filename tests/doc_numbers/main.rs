@@ -1,45 +1,27 @@
-//! Every number README and docs/ show comes from a command they name; this test runs those
-//! commands and fails when a shown number drifts from what the code computes (issue 11).
-//! README's worked examples are re-run by tests/readme.rs; here:
+//! Every number README and docs/ show comes from a command they name; these tests run
+//! those commands and fail when a shown number drifts from what the code computes (issue
+//! 11). README's worked examples are re-run by tests/readme.rs; here:
 //!
 //! * docs/results.md's Fig. 6 block is `stickwhirl diagram --figure 6`, and its table of
 //!   closed forms against the continuation is `stickwhirl check`, row by row;
-//! * README's results table: the points of Figs. 6 and 8 are those the diagrams print.
+//! * README's results table: the points of Figs. 6 and 8 are those the diagrams print;
+//! * the numbers of Figs. 7 and 8 in docs/results.md (this file), of `simulate`
+//!   (`simulate.rs`), of the sweeps and README's sweep rows (`sweep.rs`), and of Fig. 9 in
+//!   README, docs/results.md and docs/numerics.md (`fig9.rs`): each computed value, printed
+//!   to the digits the doc shows, must stand in the doc section that shows it
+//!   (`support::Section`).
 //!
-//! The Fig. 9 numbers of README's results table (P1's Neimark–Sacker point, the P2–P4
-//! chain) take a minute of CPU or more, so the test that checks them is ignored in CI and
-//! run by hand: `cargo test --release --test doc_numbers -- --ignored`.
+//! Fig. 9 takes a minute and a half of CPU and the sweeps at steps 0.01 and 0.02 most of
+//! another minute, so the tests that need them are ignored in CI and run by hand:
+//! `cargo test --release --test doc_numbers -- --ignored` (one Fig. 9 and one default sweep
+//! are shared by all of them).
 
-use std::path::Path;
-use std::process::Command;
+mod fig9;
+mod simulate;
+mod support;
+mod sweep;
 
-fn read(doc: &str) -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(doc)).unwrap()
-}
-
-/// What `stickwhirl ARGS` prints on stdout, run in `dir`, with the shipped session.
-fn run(args: &[String], dir: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
-        .args(["--session".to_string(), session_path()])
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        out.status.success(),
-        "stickwhirl {}: {}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn session_path() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("sessions/leine2002.yaml")
-        .display()
-        .to_string()
-}
+use support::{read, run};
 
 /// Every shown line is printed, in order; `[…]` lines are gaps, a line ending in `[…]`
 /// matches a printed line that starts with what precedes it.
@@ -129,7 +111,7 @@ fn results_check_table_is_what_check_prints() {
 }
 
 /// A README results row holds `value`, and the command prints it.
-fn row_and_output(readme: &str, row: &str, value: &str, printed: &str) {
+pub(crate) fn row_and_output(readme: &str, row: &str, value: &str, printed: &str) {
     let line = readme
         .lines()
         .find(|l| l.starts_with(&format!("| {row}")))
@@ -184,7 +166,7 @@ fn readme_results_of_figs_6_and_8_are_what_diagram_prints() {
 }
 
 /// ω of the bifurcation `label` in a printed bifurcation table (label, type, ω, …).
-fn bifurcation_omega(printed: &str, label: &str) -> f64 {
+pub(crate) fn bifurcation_omega(printed: &str, label: &str) -> f64 {
     printed
         .lines()
         .skip_while(|l| !l.starts_with("bifurcations:"))
@@ -193,28 +175,6 @@ fn bifurcation_omega(printed: &str, label: &str) -> f64 {
             (w.first() == Some(&label)).then(|| w[2].parse().unwrap())
         })
         .unwrap_or_else(|| panic!("no bifurcation {label}:\n{printed}"))
-}
-
-/// The Fig. 9 numbers of README's results table.
-#[test]
-#[ignore = "a minute of CPU: cargo test --release --test doc_numbers -- --ignored"]
-fn readme_results_of_fig9_are_what_diagram_prints() {
-    let readme = read("README.md");
-    let dir = tempfile::tempdir().unwrap();
-    let nine = run(&["diagram", "--figure", "9"].map(String::from), dir.path());
-    row_and_output(&readme, "P1: Neimark–Sacker point", "2.2560104736", &nine);
-    row_and_output(
-        &readme,
-        "P2 → P3: discontinuous flip",
-        "2.3630980265",
-        &nine,
-    );
-    row_and_output(
-        &readme,
-        "P3 → P4: discontinuous fold",
-        "1.9938600814",
-        &nine,
-    );
 }
 
 /// The comparisons can fail: a number one digit off, or a line out of order, is caught.
@@ -238,4 +198,79 @@ fn a_drifted_number_is_caught() {
     );
     assert!(ok(&["c      pitchfork [...]", "[…]"]).is_err());
     assert!(ok(&["c      pitchfork […]"]).is_ok());
+}
+
+/// docs/results.md's numbers of Figs. 7 and 8 (a second of CPU; Fig. 9's are in `fig9`).
+#[test]
+fn results_figs_7_and_8_are_what_diagram_gives() {
+    use stickwhirl::diagram::Figure;
+    use support::{Section, fixed, run_str, yaml};
+    let s = Section::of("docs/results.md", "## Bifurcation diagrams");
+    s.names("stickwhirl diagram --figure 7");
+    s.names("stickwhirl diagram --figure 8");
+    let dir = tempfile::tempdir().unwrap();
+    let fig = |n: &str| -> Figure {
+        let file = format!("f{n}.yaml");
+        run_str(&["diagram", "--figure", n, "--yaml", &file], dir.path());
+        yaml(dir.path(), &file)
+    };
+    let (seven, eight) = (fig("7"), fig("8"));
+    let bif = |f: &Figure, label: &str| {
+        f.bifurcations
+            .iter()
+            .find(|b| b.label == label)
+            .unwrap()
+            .clone()
+    };
+    let hopf = bif(&eight, "H1");
+    let detail = |name: &str| hopf.details.0.iter().find(|(k, _)| k == name).unwrap().1;
+    s.shows("the Hopf point", &format!("ω = {}", fixed(hopf.omega, 10)));
+    s.shows(
+        "its frequency",
+        &format!("frequency {}", fixed(detail("frequency"), 5)),
+    );
+    let l1 = detail("first_lyapunov_coefficient");
+    assert!(l1 > 0.0);
+    s.shows(
+        "its Lyapunov coefficient",
+        &format!("coefficient +{}", fixed(l1, 4)),
+    );
+    let (no_stick, stick_edge) = (bif(&seven, "p1.2"), bif(&seven, "p1.1"));
+    s.shows(
+        "p1's loss of the stick phase",
+        &format!("ω = {}", fixed(no_stick.omega, 10)),
+    );
+    s.shows(
+        "the edge of the backward slip",
+        &format!("below ω = {}", fixed(stick_edge.omega, 10)),
+    );
+    s.shows(
+        "the same, rounded",
+        &format!("(ω − {})²", fixed(stick_edge.omega, 5)),
+    );
+    let classes = Section::of("docs/results.md", "## The hysteresis loop");
+    classes.shows(
+        "where P1 loses its stick phase",
+        &format!("ω ≈ {}", fixed(no_stick.omega, 2)),
+    );
+}
+
+/// The section lookups can fail: a number one digit off, or printed to other digits, is
+/// not found; the docs' forms of numbers are what `fixed` and `sci` print.
+#[test]
+fn a_drifted_number_is_not_found_in_its_section() {
+    use support::{Section, fixed, sci};
+    assert_eq!(sci(7.732e-9, 2), "7.7·10⁻⁹");
+    assert_eq!(sci(-1.194e-9, 2), "1.2·10⁻⁹");
+    assert_eq!(sci(3.973e-3, 1), "4·10⁻³");
+    assert_eq!(fixed(2.65329983228432, 10), "2.6532998323");
+    let s = Section::from_text("a doc", "it gives ω = 2.6532998246 ±\n  7.7·10⁻⁹, and f");
+    s.shows(
+        "the end",
+        &format!("ω = {} ± {}", fixed(2.65329982458, 10), sci(7.73e-9, 2)),
+    );
+    let fails = |shown: String| std::panic::catch_unwind(|| s.shows("x", &shown)).is_err();
+    assert!(fails(fixed(2.65329982468, 10)));
+    assert!(fails(format!("ω = {}", fixed(2.65329982458, 9))));
+    assert!(fails(sci(7.83e-9, 2)));
 }
