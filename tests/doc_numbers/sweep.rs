@@ -205,3 +205,46 @@ fn results_p4_sweep_at_step_002_is_what_sweep_gives() {
         &format!("steps at {}–{}", fixed(lo, 2), fixed(hi, 2)),
     );
 }
+
+/// The sweep's defaults that docs/results.md lists are those `stickwhirl sweep --help`
+/// gives.
+#[test]
+fn results_sweep_defaults_are_what_sweep_help_gives() {
+    let s = Section::of("docs/results.md", "## What the files hold");
+    let dir = tempfile::tempdir().unwrap();
+    let help = run_str(&["sweep", "--help"], dir.path());
+    let default = |flag: &str| -> String {
+        let line = help
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{flag} <")))
+            .unwrap_or_else(|| panic!("sweep --help lacks {flag}"));
+        let at = line.find("[default: ").unwrap() + "[default: ".len();
+        line[at..].split(']').next().unwrap().to_string()
+    };
+    for flag in [
+        "--from",
+        "--to",
+        "--step",
+        "--dwell",
+        "--transient",
+        "--direction",
+    ] {
+        s.shows(
+            &format!("the default of {flag}"),
+            &format!("{flag} {}", default(flag)),
+        );
+    }
+    s.shows(
+        "the imperfection",
+        &format!("`--imperfection EPS` [{} m]", default("--imperfection")),
+    );
+    let p = stickwhirl::session::load(std::path::Path::new(&crate::support::session_path()))
+        .unwrap()
+        .params;
+    let eps: f64 = default("--imperfection").parse().unwrap();
+    let percent = 100.0 * eps / p.clearance();
+    s.shows(
+        "the imperfection in R_c",
+        &format!("({percent:.0} % of R_c by default"),
+    );
+}
