@@ -39,7 +39,7 @@ fn allocations_during(f: impl FnOnce() -> Stats) -> (usize, Stats) {
 }
 
 #[test]
-fn integration_with_events_and_fundamental_matrix_does_not_allocate() {
+fn integration_with_events_fundamental_matrix_and_sensitivities_does_not_allocate() {
     let p = Params::leine2002();
     let ss = Filippov::exact(StickSlip {
         params: p,
@@ -72,4 +72,22 @@ fn integration_with_events_and_fundamental_matrix_does_not_allocate() {
     });
     assert!(stats.events > 0, "{stats:?}");
     assert_eq!(n, 0, "{n} allocations in {stats:?}");
+
+    // With parameter sensitivities carried too (their columns live in fixed arrays).
+    let set = ParamSet::parse("omega,mu_b,T0").unwrap();
+    let (n, stats) = allocations_during(|| {
+        integrate_with_sensitivity(
+            &full,
+            0.0,
+            z0,
+            20.0,
+            &Options::default(),
+            &set,
+            &mut NoObserver,
+        )
+        .unwrap()
+        .stats
+    });
+    assert!(stats.events > 0, "{stats:?}");
+    assert_eq!(n, 0, "{n} allocations with sensitivities in {stats:?}");
 }

@@ -36,7 +36,7 @@
 
 use nalgebra::{Complex, SMatrix, SVector};
 use std::f64::consts::PI;
-use stickwhirl::dynamics::rk::Dp5;
+use stickwhirl::dynamics::rk::{Dp5, Tangent};
 use stickwhirl::dynamics::*;
 use stickwhirl::model::*;
 
@@ -128,24 +128,24 @@ fn fixed_step_run(n: usize) -> Errors {
     let h = 2.0 * PI / n as f64;
     let mut rk = Dp5::<2>::default();
     let mut z = SVector::from(Z0);
-    let mut phi = SMatrix::<f64, 2, 2>::identity();
+    let mut tan = Tangent::<2>::start();
     let (mut dense, mut dense_local): (f64, f64) = (0.0, 0.0);
     for i in 0..n {
         let t = i as f64 * h;
-        rk.prepare(&sys, mode, &z, Some(&phi));
-        let (z1, phi1) = rk.step(&sys, mode, &z, Some(&phi), h);
+        rk.prepare(&sys, mode, &z, Some(&tan));
+        let (z1, tan1) = rk.step(&sys, mode, &z, Some(&tan), h);
         let zd = rk.dense(&z, &z1, h, THETA);
         dense = dense.max((zd - exact(t + THETA * h)).norm());
         dense_local = dense_local.max((zd - exact_from(&z, THETA * h)).norm());
         rk.accept();
         z = z1;
-        phi = phi1;
+        tan = tan1;
         assert!(z[1] + OMEGA > 0.0, "left the forward-slip region");
     }
     let t = 2.0 * PI;
     Errors {
         state: (z - exact(t)).norm(),
-        phi: (phi - rotation(t)).norm(),
+        phi: (tan.phi - rotation(t)).norm(),
         dense,
         dense_local,
     }

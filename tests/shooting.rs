@@ -31,23 +31,35 @@ impl Form<2> for HopfNormalForm {
     fn omega(&self) -> f64 {
         self.lambda
     }
-    fn derivative<D: Scalar>(&self, z: &SVector<D, 2>, _: &Closure<D>) -> SVector<D, 2> {
+    /// λ is the form's ω, so that it is the continuation parameter and its sensitivity
+    /// is the ω sensitivity.
+    fn derivative_in<D: Scalar>(
+        &self,
+        p: &Coefs<D>,
+        z: &SVector<D, 2>,
+        _: &Closure<D>,
+    ) -> SVector<D, 2> {
         let r2 = z[0] * z[0] + z[1] * z[1];
         SVector::from([
-            z[0] * self.lambda - z[1] - z[0] * r2,
-            z[0] + z[1] * self.lambda - z[1] * r2,
+            z[0] * p.omega - z[1] - z[0] * r2,
+            z[0] + z[1] * p.omega - z[1] * r2,
         ])
     }
-    fn rotor_speed<D: Scalar>(&self, _: &SVector<D, 2>) -> D {
+    fn rotor_speed_in<D: Scalar>(&self, _: &Coefs<D>, _: &SVector<D, 2>) -> D {
         D::one()
     }
     fn radius<D: Scalar>(&self, z: &SVector<D, 2>) -> D {
         (z[0] * z[0] + z[1] * z[1]).sqrt()
     }
-    fn slip_velocity<D: Scalar>(&self, _: &SVector<D, 2>) -> D {
+    fn slip_velocity_in<D: Scalar>(&self, _: &Coefs<D>, _: &SVector<D, 2>) -> D {
         D::zero()
     }
-    fn slip_rates<D: Scalar>(&self, _: &SVector<D, 2>, _: &SVector<D, 2>) -> [D; 2] {
+    fn slip_rates_in<D: Scalar>(
+        &self,
+        _: &Coefs<D>,
+        _: &SVector<D, 2>,
+        _: &SVector<D, 2>,
+    ) -> [D; 2] {
         [D::zero(), D::zero()]
     }
     fn from_stationary(&self, s: &[f64; 6]) -> SVector<f64, 2> {

@@ -25,7 +25,7 @@
 //! stay on the sliding manifold after the saltation matrix has collapsed onto it.
 
 use super::mode::{ContactId, Friction, Mode, Surface, SurfaceKind, Surfaces, Wall};
-use crate::model::{Closure, Form, Scalar, Sign, forces};
+use crate::model::{Closure, Coefs, Form, Scalar, Sign, forces};
 use nalgebra::SVector;
 
 /// How the set-valued friction is treated.
@@ -74,24 +74,43 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
 
     /// The relative velocity of a contact: w (bit) or v_rel (wall).
     pub fn relative_velocity<D: Scalar>(&self, c: ContactId, z: &SVector<D, N>) -> D {
+        self.relative_velocity_in(&self.form.coefs(), c, z)
+    }
+
+    /// [`Filippov::relative_velocity`] with the parameters `p`.
+    pub fn relative_velocity_in<D: Scalar>(
+        &self,
+        p: &Coefs<D>,
+        c: ContactId,
+        z: &SVector<D, N>,
+    ) -> D {
         match c {
-            ContactId::Bit => self.form.rotor_speed(z),
-            ContactId::Wall => self.form.slip_velocity(z),
+            ContactId::Bit => self.form.rotor_speed_in(p, z),
+            ContactId::Wall => self.form.slip_velocity_in(p, z),
         }
     }
 
     /// The friction bound at zero relative velocity: T_0 (6.5) or μ_b F_bN (6.3).
     pub fn bound<D: Scalar>(&self, c: ContactId, z: &SVector<D, N>) -> D {
-        let p = self.form.params();
+        self.bound_in(&self.form.coefs(), c, z)
+    }
+
+    fn bound_in<D: Scalar>(&self, p: &Coefs<D>, c: ContactId, z: &SVector<D, N>) -> D {
         match c {
-            ContactId::Bit => D::from(p.t0),
+            ContactId::Bit => p.t0,
             ContactId::Wall => forces::normal_force(p, self.form.radius(z)) * p.mu_b,
         }
     }
 
     /// The friction values of a mode at a state, solving the sliding closures.
     pub fn closure<D: Scalar>(&self, mode: Mode, z: &SVector<D, N>) -> Closure<D> {
-        let p = self.form.params();
+        self.closure_in(&self.form.coefs(), mode, z)
+    }
+
+    /// [`Filippov::closure`] with the parameters `p`: the sliding closure's friction values
+    /// then carry their derivatives in `p` (the equivalent T_f and F_bT move with T0, k_b,
+    /// ω, … as the condition that holds the relative velocity at zero does).
+    pub fn closure_in<D: Scalar>(&self, p: &Coefs<D>, mode: Mode, z: &SVector<D, N>) -> Closure<D> {
         let mut cl = Closure {
             contact: mode.in_contact(),
             t_f: D::zero(),
@@ -101,9 +120,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
         if let Some(f) = mode.bit {
             match f {
                 Friction::Slipping(s) => {
-                    cl.t_f = forces::bit_slip_friction(p, self.form.rotor_speed(z), s)
+                    cl.t_f = forces::bit_slip_friction(p, self.form.rotor_speed_in(p, z), s)
                 }
-                Friction::Saturated(s) => cl.t_f = D::from(s.value() * p.t0),
+                Friction::Saturated(s) => cl.t_f = p.t0 * s.value(),
                 Friction::Sticking => sticking[0] = true,
             }
         }
@@ -111,12 +130,12 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
             let f_bn = forces::normal_force(p, self.form.radius(z));
             match f {
                 Friction::Slipping(s) => cl.f_bt = forces::wall_slip_friction(p, f_bn, s),
-                Friction::Saturated(s) => cl.f_bt = f_bn * (s.value() * p.mu_b),
+                Friction::Saturated(s) => cl.f_bt = f_bn * (p.mu_b * s.value()),
                 Friction::Sticking => sticking[1] = true,
             }
         }
         if sticking != [false; 2] {
-            self.solve_sticking(z, &mut cl, sticking);
+            self.solve_sticking(p, z, &mut cl, sticking);
         }
         cl
     }
@@ -125,11 +144,15 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
     /// friction values, so W is read off two unit perturbations and W λ = −g0 solved.
     fn solve_sticking<D: Scalar>(
         &self,
+        p: &Coefs<D>,
         z: &SVector<D, N>,
         cl: &mut Closure<D>,
         sticking: [bool; 2],
     ) {
-        let rates = |c: &Closure<D>| self.form.slip_rates(z, &self.form.derivative(z, c));
+        let rates = |c: &Closure<D>| {
+            self.form
+                .slip_rates_in(p, z, &self.form.derivative_in(p, z, c))
+        };
         let g0 = rates(cl);
         let column = |i: usize| {
             let mut c = *cl;
@@ -155,7 +178,17 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
 
     /// The vector field of a mode.
     pub fn field<D: Scalar>(&self, mode: Mode, z: &SVector<D, N>) -> SVector<D, N> {
-        self.form.derivative(z, &self.closure(mode, z))
+        self.field_in(&self.form.coefs(), mode, z)
+    }
+
+    /// The vector field of a mode with the parameters `p`.
+    pub fn field_in<D: Scalar>(
+        &self,
+        p: &Coefs<D>,
+        mode: Mode,
+        z: &SVector<D, N>,
+    ) -> SVector<D, N> {
+        self.form.derivative_in(p, z, &self.closure_in(p, mode, z))
     }
 
     /// The switching surfaces of a mode.
@@ -191,6 +224,18 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
 
     /// The value h(z) of a surface of `mode`: positive inside the mode, zero on the surface.
     pub fn surface_value<D: Scalar>(&self, mode: Mode, s: Surface, z: &SVector<D, N>) -> D {
+        self.surface_value_in(&self.form.coefs(), mode, s, z)
+    }
+
+    /// [`Filippov::surface_value`] with the parameters `p` (a surface moves with them:
+    /// w = 0 with ω, r = R_c with R and R_b, the stick limit with T0 and the closure).
+    pub fn surface_value_in<D: Scalar>(
+        &self,
+        p: &Coefs<D>,
+        mode: Mode,
+        s: Surface,
+        z: &SVector<D, N>,
+    ) -> D {
         let c = s.contact;
         let friction_value = |cl: Closure<D>| match c {
             ContactId::Bit => cl.t_f,
@@ -198,21 +243,21 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
         };
         match (s.kind, mode.friction(c)) {
             (SurfaceKind::Gap, _) => {
-                let gap = self.form.radius(z) - self.form.params().clearance();
+                let gap = self.form.radius(z) - p.clearance();
                 if mode.in_contact() { gap } else { -gap }
             }
             (SurfaceKind::SlipZero, Some(Friction::Slipping(sg))) => {
-                self.relative_velocity(c, z) * sg.value() - self.eta()
+                self.relative_velocity_in(p, c, z) * sg.value() - self.eta()
             }
             (SurfaceKind::StickLimit(sg), _) => {
-                self.bound(c, z) - friction_value(self.closure(mode, z)) * sg.value()
+                self.bound_in(p, c, z) - friction_value(self.closure_in(p, mode, z)) * sg.value()
             }
             (SurfaceKind::BandEdge, Some(Friction::Saturated(sg))) => {
-                self.relative_velocity(c, z) * sg.value() + self.eta()
+                self.relative_velocity_in(p, c, z) * sg.value() + self.eta()
             }
             (SurfaceKind::Unsaturate, Some(Friction::Saturated(sg))) => {
-                let held = friction_value(self.closure(mode.with(c, Friction::Sticking), z));
-                held * sg.value() - self.bound(c, z)
+                let held = friction_value(self.closure_in(p, mode.with(c, Friction::Sticking), z));
+                held * sg.value() - self.bound_in(p, c, z)
             }
             _ => unreachable!("surface {s:?} is not a surface of mode {mode:?}"),
         }

@@ -1,7 +1,7 @@
 //! The event-driven driver: adaptive Dormand–Prince steps within a mode, location of the
 //! switching surfaces on the dense output refined on the Runge–Kutta solution itself,
 //! transitions between modes with their saltation matrices, and the fundamental matrix
-//! Φ(t, t0) carried across all of it.
+//! Φ(t, t0) carried across all of it, with the parameter sensitivities ∂z/∂p on request.
 //!
 //! The loop reads top to bottom: take a step; reject it if its error is too large; look for
 //! the first surface of the mode that the step crossed; if one was crossed, shorten the
@@ -13,8 +13,9 @@
 use super::filippov::Filippov;
 use super::locate::{bracket_root, refine};
 use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
-use super::rk::Dp5;
-use super::saltation::{SaltationError, saltation_matrix};
+use super::rk::{Dp5, Tangent};
+use super::saltation::{SaltationError, saltation_matrix, sensitivity_jump};
+use super::sensitivity::{MAX_PARAMS, ParamSet, Sensitivity, surface_parameter_derivative};
 use crate::model::Form;
 use nalgebra::{SMatrix, SVector};
 use num_dual::{DualSVec64, jacobian};
@@ -160,6 +161,8 @@ pub struct Outcome<const N: usize> {
     pub z: SVector<f64, N>,
     /// Φ(t, t0), saltation matrices included (identity when not carried).
     pub phi: SMatrix<f64, N, N>,
+    /// ∂z(t)/∂p for the parameters asked for (none by default).
+    pub sensitivity: Sensitivity<N>,
     pub mode: Mode,
     pub stats: Stats,
 }
@@ -233,6 +236,20 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
     opts: &Options,
     obs: &mut O,
 ) -> Result<Outcome<N>, IntegrationError> {
+    integrate_with_sensitivity(sys, t0, z0, t_end, opts, &ParamSet::EMPTY, obs)
+}
+
+/// [`integrate`], also carrying ∂z/∂p for each parameter of `params` (from ∂z(t0)/∂p = 0;
+/// the tangent, Φ included, is then carried whatever `opts.variational` says).
+pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    t0: f64,
+    z0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    params: &ParamSet,
+    obs: &mut O,
+) -> Result<Outcome<N>, IntegrationError> {
     opts.validate()?;
     if !z0.iter().all(|v| v.is_finite()) || !t0.is_finite() || !t_end.is_finite() {
         return Err(IntegrationError::BadInitial(format!(
@@ -240,61 +257,56 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             z0.as_slice()
         )));
     }
+    let var = opts.variational || !params.is_empty();
+    let mut run = Run {
+        sys,
+        obs,
+        stats: Stats::default(),
+        var,
+        params: *params,
+    };
     let mut z = z0;
     let mut mode = sys.initial_mode(&z);
     sys.project_initial(mode, &mut z);
     sys.form
         .check_domain(&z)
         .map_err(|reason| IntegrationError::Domain { t: t0, reason })?;
-    let mut phi = SMatrix::<f64, N, N>::identity();
-    let mut stats = Stats::default();
-    mode = switch_modes(
-        sys,
-        mode,
-        None,
-        false,
-        t0,
-        &mut z,
-        &mut phi,
-        &mut stats,
-        obs,
-        opts.variational,
-    )?;
-    let mut rk = Dp5::<N>::default();
+    let mut tan = Tangent::<N>::start();
+    mode = run.switch_modes(mode, None, t0, &mut z, &mut tan)?;
+    let mut rk = Dp5::<N>::with_params(*params);
     let mut watch = Watch::new(sys, mode, &z);
     let mut t = t0;
     let mut h = initial_step(sys, mode, &z, t_end - t0, opts);
     let mut last_rejected = false;
     // Returns to a surface at once (see below) since time last advanced.
     let mut returns = 0;
-    let var = opts.variational;
 
     while t < t_end {
-        if obs.cancelled() {
+        if run.obs.cancelled() {
             return Err(IntegrationError::Cancelled { t });
         }
-        if stats.steps >= opts.max_steps {
+        if run.stats.steps >= opts.max_steps {
             return Err(IntegrationError::MaxSteps {
                 t,
-                steps: stats.steps,
+                steps: run.stats.steps,
             });
         }
         let last = t + h >= t_end - 1e-14 * t_end.abs().max(1.0);
         if last {
             h = t_end - t;
         }
-        rk.prepare(sys, mode, &z, var.then_some(&phi));
-        let (z1, phi1) = rk.step(sys, mode, &z, var.then_some(&phi), h);
+        rk.prepare(sys, mode, &z, var.then_some(&tan));
+        let (z1, tan1) = rk.step(sys, mode, &z, var.then_some(&tan), h);
         let err = rk.error_norm(
             h,
             (&z, &z1),
-            var.then_some((&phi, &phi1)),
+            var.then_some((&tan, &tan1)),
             opts.rtol,
             opts.atol,
         );
 
         if err.is_nan() || err > 1.0 {
-            stats.rejected += 1;
+            run.stats.rejected += 1;
             let shrink = if err.is_finite() {
                 (0.9 * err.powf(-0.2)).max(0.2)
             } else {
@@ -321,13 +333,13 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
 
         if let Some((i, theta)) = first_crossing(sys, mode, &watch, &rk, (&z, &z1), h) {
             let surface = watch.surfaces[i].expect("watched surface");
-            let (theta, ze, phie) = refine(
+            let (theta, ze, tane) = refine(
                 sys,
                 mode,
                 surface,
                 &mut rk,
                 (&z, &z1),
-                var.then_some(&phi),
+                var.then_some(&tan),
                 h,
                 theta,
             );
@@ -344,8 +356,8 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             } else {
                 returns = 0;
                 let te = t + theta * h;
-                stats.steps += 1;
-                obs.on_step(&StepView {
+                run.stats.steps += 1;
+                run.obs.on_step(&StepView {
                     t0: t,
                     t1: te,
                     z0: &z,
@@ -355,20 +367,10 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
                 });
                 t = te;
                 z = ze;
-                phi = phie;
+                tan = tane;
             }
-            mode = switch_modes(
-                sys,
-                mode,
-                Some(surface),
-                back,
-                t,
-                &mut z,
-                &mut phi,
-                &mut stats,
-                obs,
-                var,
-            )?;
+            let reached = Reached { surface, back };
+            mode = run.switch_modes(mode, Some(reached), t, &mut z, &mut tan)?;
             watch = Watch::new(sys, mode, &z);
             rk.fsal = false;
             sys.form
@@ -377,8 +379,8 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             continue;
         }
 
-        stats.steps += 1;
-        obs.on_step(&StepView {
+        run.stats.steps += 1;
+        run.obs.on_step(&StepView {
             t0: t,
             t1: t + h,
             z0: &z,
@@ -388,7 +390,7 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
         });
         t = if last { t_end } else { t + h };
         z = z1;
-        phi = phi1;
+        tan = tan1;
         rk.accept();
         watch.advance(sys, mode, &z);
         sys.form
@@ -399,11 +401,16 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
         last_rejected = false;
         returns = 0;
     }
+    let mut stats = run.stats;
     stats.rhs_evals += rk.evals;
     Ok(Outcome {
         t,
         z,
-        phi,
+        phi: tan.phi,
+        sensitivity: Sensitivity {
+            params: *params,
+            columns: tan.sens,
+        },
         mode,
         stats,
     })
@@ -542,63 +549,89 @@ fn hidden_dip(value: &impl Fn(f64) -> f64, samples: &[(f64, f64); 4]) -> Option<
     (vm <= 0.0).then(|| bracket_root(value, lo, (tm, vm)))
 }
 
-/// Apply the transition at a located surface (or, with `first` = None, only the ones the
-/// mode already calls for), and any further transitions that follow at the same instant:
-/// a surface of the new mode that the trajectory is on and leaving (see [`leaving`]).
-#[allow(clippy::too_many_arguments)]
-fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
-    sys: &Filippov<F, N>,
-    mut mode: Mode,
-    first: Option<Surface>,
-    mut back: bool,
-    t: f64,
-    z: &mut SVector<f64, N>,
-    phi: &mut SMatrix<f64, N, N>,
-    stats: &mut Stats,
-    obs: &mut O,
+/// A surface reached by the trajectory; `back` if it is returned to at once (see
+/// `Filippov::transition_back`).
+#[derive(Clone, Copy, Debug)]
+struct Reached {
+    surface: Surface,
+    back: bool,
+}
+
+/// What a run holds besides its state: the system, the observer, the counters, and what
+/// the tangent carries.
+struct Run<'a, F, O, const N: usize> {
+    sys: &'a Filippov<F, N>,
+    obs: &'a mut O,
+    stats: Stats,
+    /// Whether the tangent (Φ and the sensitivities) is carried.
     var: bool,
-) -> Result<Mode, IntegrationError> {
-    const MAX_AT_ONCE: usize = 8;
-    let mut pending = first.or_else(|| leaving(sys, mode, z));
-    for _ in 0..MAX_AT_ONCE {
-        let Some(surface) = pending else {
-            return Ok(mode);
-        };
-        // `back`: the first surface is returned to at once (see `Filippov::transition_back`).
-        let next = if std::mem::take(&mut back) {
-            sys.transition_back(mode, surface, z)
-        } else {
-            sys.transition(mode, surface, z)
-        };
-        let f_minus = sys.field(mode, z);
-        let normal = surface_gradient(sys, mode, surface, z);
-        sys.project(mode, next, z);
-        let f_plus = sys.field(next, z);
-        stats.rhs_evals += 2;
-        let s = saltation_matrix(&f_minus, &f_plus, &normal)
-            .map_err(|source| IntegrationError::Saltation { t, source })?;
-        if var {
-            *phi = s * *phi;
+    params: ParamSet,
+}
+
+impl<F: Form<N>, O: Observer<N>, const N: usize> Run<'_, F, O, N> {
+    /// Apply the transition at a reached surface (or, with `first` = None, only the ones
+    /// the mode already calls for), and any further transitions that follow at the same
+    /// instant: a surface of the new mode that the trajectory is on and leaving (see
+    /// [`leaving`]). The tangent jumps at each: Φ by the saltation matrix, ∂z/∂p by it and
+    /// by the surface's own dependence on p ([`sensitivity_jump`]).
+    fn switch_modes(
+        &mut self,
+        mut mode: Mode,
+        first: Option<Reached>,
+        t: f64,
+        z: &mut SVector<f64, N>,
+        tan: &mut Tangent<N>,
+    ) -> Result<Mode, IntegrationError> {
+        const MAX_AT_ONCE: usize = 8;
+        let sys = self.sys;
+        let mut back = first.is_some_and(|r| r.back);
+        let mut pending = first.map(|r| r.surface).or_else(|| leaving(sys, mode, z));
+        for _ in 0..MAX_AT_ONCE {
+            let Some(surface) = pending else {
+                return Ok(mode);
+            };
+            let next = if std::mem::take(&mut back) {
+                sys.transition_back(mode, surface, z)
+            } else {
+                sys.transition(mode, surface, z)
+            };
+            let f_minus = sys.field(mode, z);
+            let normal = surface_gradient(sys, mode, surface, z);
+            let mut dh_dp = [0.0; MAX_PARAMS];
+            for (d, &p) in dh_dp.iter_mut().zip(self.params.as_slice()) {
+                *d = surface_parameter_derivative(sys, mode, surface, z, p);
+            }
+            sys.project(mode, next, z);
+            let f_plus = sys.field(next, z);
+            self.stats.rhs_evals += 2;
+            let salt = |source| IntegrationError::Saltation { t, source };
+            let s = saltation_matrix(&f_minus, &f_plus, &normal).map_err(salt)?;
+            if self.var {
+                tan.phi = s * tan.phi;
+                for (c, &d) in tan.sens[..self.params.len()].iter_mut().zip(&dh_dp) {
+                    *c = s * *c + sensitivity_jump(&f_minus, &f_plus, &normal, d).map_err(salt)?;
+                }
+            }
+            for kind in event_kinds(&mode, &next) {
+                self.stats.events += 1;
+                self.obs.on_event(&Event {
+                    t,
+                    kind,
+                    boundary: surface.boundary(),
+                    z: *z,
+                    before: mode,
+                    after: next,
+                    saltation: s,
+                });
+            }
+            mode = next;
+            pending = leaving(sys, mode, z);
         }
-        for kind in event_kinds(&mode, &next) {
-            stats.events += 1;
-            obs.on_event(&Event {
-                t,
-                kind,
-                boundary: surface.boundary(),
-                z: *z,
-                before: mode,
-                after: next,
-                saltation: s,
-            });
-        }
-        mode = next;
-        pending = leaving(sys, mode, z);
+        Err(IntegrationError::Zeno {
+            t,
+            count: MAX_AT_ONCE,
+        })
     }
-    Err(IntegrationError::Zeno {
-        t,
-        count: MAX_AT_ONCE,
-    })
 }
 
 /// A surface of `mode` that the state is on or past (h ≤ 0) and moving out through

@@ -10,9 +10,9 @@
 use super::filippov::Filippov;
 use super::integrate::surface_gradient;
 use super::mode::{Mode, Surface};
-use super::rk::Dp5;
+use super::rk::{Dp5, Tangent};
 use crate::model::Form;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 /// A root of `f` in [a, b] given f(a) > 0 ≥ f(b), by the Illinois variant of regula falsi.
 /// Returns a point at or just past the root (where f ≤ 0 if the iteration ended there).
@@ -48,8 +48,9 @@ pub fn bracket_root(
     b
 }
 
-/// Newton's method on the step size: re-step from (z0, Φ0) with θh until h(z(θh)) = 0.
-/// Returns (θ, z, Φ) at the event; the stepper's stages then describe the shortened step.
+/// Newton's method on the step size: re-step from (z0, tangent) with θh until
+/// h(z(θh)) = 0. Returns (θ, z, tangent) at the event; the stepper's stages then describe
+/// the shortened step.
 #[allow(clippy::too_many_arguments)]
 pub fn refine<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
@@ -57,12 +58,12 @@ pub fn refine<F: Form<N>, const N: usize>(
     surface: Surface,
     rk: &mut Dp5<N>,
     (z0, _z1): (&SVector<f64, N>, &SVector<f64, N>),
-    phi0: Option<&SMatrix<f64, N, N>>,
+    tan0: Option<&Tangent<N>>,
     h: f64,
     theta: f64,
-) -> (f64, SVector<f64, N>, SMatrix<f64, N, N>) {
+) -> (f64, SVector<f64, N>, Tangent<N>) {
     let mut theta = theta;
-    let (mut z, mut phi) = rk.step(sys, mode, z0, phi0, theta * h);
+    let (mut z, mut tan) = rk.step(sys, mode, z0, tan0, theta * h);
     for _ in 0..6 {
         let value = sys.surface_value(mode, surface, &z);
         let rate = surface_gradient(sys, mode, surface, &z).dot(rk.end_derivative());
@@ -75,10 +76,10 @@ pub fn refine<F: Form<N>, const N: usize>(
         }
         let converged = (next - theta).abs() <= 4.0 * f64::EPSILON;
         theta = next;
-        (z, phi) = rk.step(sys, mode, z0, phi0, theta * h);
+        (z, tan) = rk.step(sys, mode, z0, tan0, theta * h);
         if converged {
             break;
         }
     }
-    (theta, z, phi)
+    (theta, z, tan)
 }

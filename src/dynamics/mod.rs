@@ -5,7 +5,8 @@
 //! here: [`mode`] names the discrete states and boundaries, [`filippov`] gives each mode its
 //! vector field and switching surfaces and decides the transitions (exactly, or by the
 //! switch model), [`rk`] is the Dormand–Prince stepper with dense output, [`locate`] finds a
-//! surface within a step, [`saltation`] gives the jump of the fundamental matrix, and
+//! surface within a step, [`saltation`] gives the jump of the fundamental matrix (and of
+//! the parameter sensitivities of [`sensitivity`]), and
 //! [`integrate`] is the loop that ties them together.
 
 pub mod filippov;
@@ -15,10 +16,13 @@ pub mod mode;
 pub mod record;
 pub mod rk;
 pub mod saltation;
+pub mod sensitivity;
 
 pub use filippov::{Filippov, Policy};
 pub use integrate::{
     Event, IntegrationError, NoObserver, Observer, Options, Outcome, Stats, StepView, integrate,
+    integrate_with_sensitivity,
 };
 pub use mode::{Boundary, ContactId, EventKind, Friction, Mode, Wall};
 pub use record::{Limit, Record, Recorder};
+pub use sensitivity::{MAX_PARAMS, ParamSet, Sensitivity};

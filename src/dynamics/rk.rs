@@ -1,6 +1,7 @@
 //! The Dormand–Prince 5(4) embedded Runge–Kutta pair with its dense output of order 4
 //! (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.5 and II.6), applied to the state and,
-//! optionally, to the fundamental matrix through the variational equation Φ̇ = J(z) Φ.
+//! optionally, to the fundamental matrix through the variational equation Φ̇ = J(z) Φ and
+//! to parameter sensitivities through ṡ = J(z) s + ∂f/∂p.
 //!
 //! The stepper only takes steps of a given size in a given mode; step-size control, events
 //! and modes belong to the driver in `integrate`. Stage storage lives in the struct, on the
@@ -8,6 +9,7 @@
 
 use super::filippov::Filippov;
 use super::mode::Mode;
+use super::sensitivity::{Columns, MAX_PARAMS, ParamSet, field_parameter_derivatives};
 use crate::model::Form;
 use nalgebra::{SMatrix, SVector};
 use num_dual::{DualSVec64, jacobian};
@@ -73,12 +75,48 @@ pub fn field_and_jacobian<F: Form<N>, const N: usize>(
     jacobian(|zd: SVector<DualSVec64<N>, N>| sys.field(mode, &zd), z)
 }
 
-/// One Dormand–Prince step's stages, for the state (`kz`) and the fundamental matrix (`kp`).
+/// What is carried beside the state: the fundamental matrix Φ and the parameter
+/// sensitivities ∂z/∂p (the first `ParamSet::len` columns).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangent<const N: usize> {
+    pub phi: SMatrix<f64, N, N>,
+    pub sens: Columns<N>,
+}
+
+impl<const N: usize> Tangent<N> {
+    /// Φ = I and ∂z/∂p = 0: the tangent at the start of a run.
+    pub fn start() -> Self {
+        Tangent {
+            phi: SMatrix::identity(),
+            sens: [SVector::zeros(); MAX_PARAMS],
+        }
+    }
+
+    fn zeros() -> Self {
+        Tangent {
+            phi: SMatrix::zeros(),
+            sens: [SVector::zeros(); MAX_PARAMS],
+        }
+    }
+
+    /// self += k · a, over Φ and the first `m` sensitivity columns.
+    fn add_scaled(&mut self, k: &Tangent<N>, a: f64, m: usize) {
+        self.phi += k.phi * a;
+        for (s, ks) in self.sens[..m].iter_mut().zip(&k.sens[..m]) {
+            *s += ks * a;
+        }
+    }
+}
+
+/// One Dormand–Prince step's stages, for the state (`kz`) and its tangent (`kt`: Φ̇ = J Φ
+/// and ṡ = J s + ∂f/∂p).
 #[derive(Clone, Debug)]
 pub struct Dp5<const N: usize> {
     kz: [SVector<f64, N>; 7],
-    kp: [SMatrix<f64, N, N>; 7],
-    /// Whether `kz[0]`/`kp[0]` hold the field at the current point (first same as last).
+    kt: [Tangent<N>; 7],
+    /// The parameters whose sensitivities the tangent carries.
+    pub params: ParamSet,
+    /// Whether `kz[0]`/`kt[0]` hold the field at the current point (first same as last).
     pub fsal: bool,
     /// Number of evaluations of the vector field (with or without Jacobian).
     pub evals: u64,
@@ -88,7 +126,8 @@ impl<const N: usize> Default for Dp5<N> {
     fn default() -> Self {
         Dp5 {
             kz: [SVector::zeros(); 7],
-            kp: [SMatrix::zeros(); 7],
+            kt: [Tangent::zeros(); 7],
+            params: ParamSet::EMPTY,
             fsal: false,
             evals: 0,
         }
@@ -96,20 +135,36 @@ impl<const N: usize> Default for Dp5<N> {
 }
 
 impl<const N: usize> Dp5<N> {
+    /// A stepper whose tangent carries the sensitivities to `params`.
+    pub fn with_params(params: ParamSet) -> Self {
+        Dp5 {
+            params,
+            ..Dp5::default()
+        }
+    }
+
     fn eval<F: Form<N>>(
         &mut self,
         sys: &Filippov<F, N>,
         mode: Mode,
         i: usize,
         z: &SVector<f64, N>,
-        phi: Option<&SMatrix<f64, N, N>>,
+        tan: Option<&Tangent<N>>,
     ) {
         self.evals += 1;
-        match phi {
-            Some(phi) => {
+        match tan {
+            Some(tan) => {
                 let (f, j) = field_and_jacobian(sys, mode, z);
                 self.kz[i] = f;
-                self.kp[i] = j * phi;
+                let k = &mut self.kt[i];
+                k.phi = j * tan.phi;
+                let m = self.params.len();
+                if m > 0 {
+                    field_parameter_derivatives(sys, mode, z, &self.params, &mut k.sens);
+                    for (ks, s) in k.sens[..m].iter_mut().zip(&tan.sens[..m]) {
+                        *ks += j * s;
+                    }
+                }
             }
             None => self.kz[i] = sys.field(mode, z),
         }
@@ -121,10 +176,10 @@ impl<const N: usize> Dp5<N> {
         sys: &Filippov<F, N>,
         mode: Mode,
         z: &SVector<f64, N>,
-        phi: Option<&SMatrix<f64, N, N>>,
+        tan: Option<&Tangent<N>>,
     ) {
         if !self.fsal {
-            self.eval(sys, mode, 0, z, phi);
+            self.eval(sys, mode, 0, z, tan);
             self.fsal = true;
         }
     }
@@ -139,19 +194,21 @@ impl<const N: usize> Dp5<N> {
         &self.kz[6]
     }
 
-    /// Take one step of size `h` from (z, Φ); returns the 5th-order (z, Φ) at t + h.
+    /// Take one step of size `h` from (z, tangent); returns the 5th-order (z, tangent) at
+    /// t + h (the tangent all zeros when none is carried).
     /// Stage 7 is the field at the new point, kept for the next step (FSAL).
     pub fn step<F: Form<N>>(
         &mut self,
         sys: &Filippov<F, N>,
         mode: Mode,
         z: &SVector<f64, N>,
-        phi: Option<&SMatrix<f64, N, N>>,
+        tan: Option<&Tangent<N>>,
         h: f64,
-    ) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    ) -> (SVector<f64, N>, Tangent<N>) {
         debug_assert!(self.fsal, "prepare() before step()");
+        let m = self.params.len();
         let mut zi = *z;
-        let mut pi = SMatrix::<f64, N, N>::zeros();
+        let mut ti = Tangent::zeros();
         for (i, row) in A.iter().enumerate().skip(1) {
             zi = *z;
             for (k, &a) in self.kz.iter().zip(&row[..i]) {
@@ -159,34 +216,34 @@ impl<const N: usize> Dp5<N> {
                     zi += k * (h * a);
                 }
             }
-            let stage_phi = phi.map(|phi| {
-                pi = *phi;
-                for (k, &a) in self.kp.iter().zip(&row[..i]) {
+            let stage = tan.map(|tan| {
+                ti = *tan;
+                for (k, &a) in self.kt.iter().zip(&row[..i]) {
                     if a != 0.0 {
-                        pi += k * (h * a);
+                        ti.add_scaled(k, h * a, m);
                     }
                 }
-                pi
+                ti
             });
-            self.eval(sys, mode, i, &zi, stage_phi.as_ref());
+            self.eval(sys, mode, i, &zi, stage.as_ref());
         }
-        (zi, pi)
+        (zi, ti)
     }
 
     /// Stage 7 becomes stage 1 of the next step (call after accepting a step).
     pub fn accept(&mut self) {
         self.kz[0] = self.kz[6];
-        self.kp[0] = self.kp[6];
+        self.kt[0] = self.kt[6];
         self.fsal = true;
     }
 
     /// The RMS error estimate of the last step, scaled by atol + rtol·|y|
-    /// (Hairer's norm); Φ is included when `phi` is given.
+    /// (Hairer's norm); the tangent (Φ and the sensitivities) is included when given.
     pub fn error_norm(
         &self,
         h: f64,
         (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
-        phi: Option<(&SMatrix<f64, N, N>, &SMatrix<f64, N, N>)>,
+        tan: Option<(&Tangent<N>, &Tangent<N>)>,
         rtol: f64,
         atol: f64,
     ) -> f64 {
@@ -195,21 +252,29 @@ impl<const N: usize> Dp5<N> {
             ez += k * (h * e);
         }
         let mut sum = 0.0;
-        for i in 0..N {
-            let sc = atol + rtol * z0[i].abs().max(z1[i].abs());
-            sum += (ez[i] / sc).powi(2);
-        }
+        let mut add = |e: &[f64], y0: &[f64], y1: &[f64]| {
+            for ((e, a), b) in e.iter().zip(y0).zip(y1) {
+                let sc = atol + rtol * a.abs().max(b.abs());
+                sum += (e / sc).powi(2);
+            }
+        };
+        add(ez.as_slice(), z0.as_slice(), z1.as_slice());
         let mut count = N;
-        if let Some((p0, p1)) = phi {
-            let mut ep = SMatrix::<f64, N, N>::zeros();
-            for (e, k) in E.iter().zip(&self.kp) {
-                ep += k * (h * e);
+        if let Some((t0, t1)) = tan {
+            let m = self.params.len();
+            let mut et = Tangent::zeros();
+            for (e, k) in E.iter().zip(&self.kt) {
+                et.add_scaled(k, h * e, m);
             }
-            for i in 0..N * N {
-                let sc = atol + rtol * p0[i].abs().max(p1[i].abs());
-                sum += (ep[i] / sc).powi(2);
+            add(et.phi.as_slice(), t0.phi.as_slice(), t1.phi.as_slice());
+            for c in 0..m {
+                add(
+                    et.sens[c].as_slice(),
+                    t0.sens[c].as_slice(),
+                    t1.sens[c].as_slice(),
+                );
             }
-            count += N * N;
+            count += N * N + m * N;
         }
         (sum / count as f64).sqrt()
     }

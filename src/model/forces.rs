@@ -1,14 +1,15 @@
 //! Force laws of the model as small pure functions: fluid (5.1, 6.7–6.8), wall contact
 //! (6.1–6.4, 6.6) and bit friction (6.5).
 //!
-//! Every function is generic over [`Scalar`], so that the same code gives values (f64) and
-//! forward-mode derivatives (num-dual). None of them tests which side of a switching
+//! Every function is generic over [`Scalar`], parameters included (a [`Coefs`]), so that the
+//! same code gives values (f64) and forward-mode derivatives (num-dual) in the state and in
+//! any parameter. None of them tests which side of a switching
 //! boundary the state is on: that is the job of the mode (see `dynamics`). A mode fixes the
 //! slip direction and whether the rotor is in contact, and the force law of that mode is then
 //! a smooth function that extends a little past its boundary, which is what event location
 //! and saltation matrices need.
 
-use super::Params;
+use super::Coefs;
 use num_dual::DualNum;
 
 /// A real number or a dual number carrying derivatives: what every model function takes.
@@ -44,42 +45,48 @@ impl Sign {
 }
 
 /// Nonlinear fluid stiffness ψ1 = B_1 r² (5.3), from r² directly.
-pub fn psi1<D: Scalar>(p: &Params, r2: D) -> D {
+pub fn psi1<D: Scalar>(p: &Coefs<D>, r2: D) -> D {
     r2 * p.b1
 }
 
 /// Nonlinear fluid damping ψ2 = B_2 r² (5.3), from r² directly.
-pub fn psi2<D: Scalar>(p: &Params, r2: D) -> D {
+pub fn psi2<D: Scalar>(p: &Coefs<D>, r2: D) -> D {
     r2 * p.b2
 }
 
 /// Normal wall force F_bN = k_b (r − R_c) (6.1), in a contact mode.
-pub fn normal_force<D: Scalar>(p: &Params, r: D) -> D {
+pub fn normal_force<D: Scalar>(p: &Coefs<D>, r: D) -> D {
     (r - p.clearance()) * p.k_b
 }
 
 /// Slipping wall friction F_bT = −μ_b sign(v_rel) F_bN (6.2), on the slip side `side`.
-pub fn wall_slip_friction<D: Scalar>(p: &Params, f_bn: D, side: Sign) -> D {
-    f_bn * (-p.mu_b * side.value())
+pub fn wall_slip_friction<D: Scalar>(p: &Coefs<D>, f_bn: D, side: Sign) -> D {
+    f_bn * p.mu_b * -side.value()
 }
 
 /// Bit friction while slipping on side `side` (6.5): T_f = −s T_0 / (1 + δ s w).
 ///
 /// On its own side (s w > 0) this is −sign(w) T_0 / (1 + δ|w|); written with s instead of
 /// sign(w) it is smooth across w = 0, as a mode's vector field must be.
-pub fn bit_slip_friction<D: Scalar>(p: &Params, w: D, side: Sign) -> D {
+pub fn bit_slip_friction<D: Scalar>(p: &Coefs<D>, w: D, side: Sign) -> D {
     let s = side.value();
-    (w * (p.delta * s) + 1.0).recip() * (-s * p.t0)
+    (w * p.delta * s + 1.0).recip() * (p.t0 * -s)
 }
 
 /// Rotor–wall contact torque T_b = F_bT R (6.6).
-pub fn contact_torque<D: Scalar>(p: &Params, f_bt: D) -> D {
+pub fn contact_torque<D: Scalar>(p: &Coefs<D>, f_bt: D) -> D {
     f_bt * p.r
 }
 
 /// Lateral accelerations (r̈, Ω̇) of the polar form (9.1), with rotor speed w, normal force
 /// F_bN and tangential force F_bT given.
-pub fn lateral_polar<D: Scalar>(p: &Params, [r, rd, om]: [D; 3], w: D, f_bn: D, f_bt: D) -> (D, D) {
+pub fn lateral_polar<D: Scalar>(
+    p: &Coefs<D>,
+    [r, rd, om]: [D; 3],
+    w: D,
+    f_bn: D,
+    f_bt: D,
+) -> (D, D) {
     let r2 = r * r;
     let damp = psi2(p, r2) + p.c + p.d;
     let stiff = psi1(p, r2) + p.k - w * w * (p.m_f / 4.0) + w * om * p.m_f;
@@ -92,7 +99,7 @@ pub fn lateral_polar<D: Scalar>(p: &Params, [r, rd, om]: [D; 3], w: D, f_bn: D, 
 
 /// Fluid torque on the rotor in polar form, T_d = −F_fα r (6.8) with F_fα of (6.7):
 /// T_d = r [ m_f (Ω̇ r + 2 ṙ Ω − w ṙ) + (Ω − w/2)(D + ψ2) r ].
-pub fn fluid_torque_polar<D: Scalar>(p: &Params, [r, rd, om]: [D; 3], om_d: D, w: D) -> D {
+pub fn fluid_torque_polar<D: Scalar>(p: &Coefs<D>, [r, rd, om]: [D; 3], om_d: D, w: D) -> D {
     let r2 = r * r;
     r * ((om_d * r + rd * om * 2.0 - w * rd) * p.m_f + (om - w * 0.5) * (psi2(p, r2) + p.d) * r)
 }
@@ -106,7 +113,7 @@ pub fn contact_forces_xy<D: Scalar>(x: D, y: D, r: D, f_bn: D, f_bt: D) -> (D, D
 /// Lateral accelerations (ẍ, ÿ) of the stationary form (9.1 restated in x, y), with the
 /// contact forces (F_bx, F_by) given.
 pub fn lateral_stationary<D: Scalar>(
-    p: &Params,
+    p: &Coefs<D>,
     [x, y, xd, yd]: [D; 4],
     w: D,
     (f_bx, f_by): (D, D),
@@ -123,7 +130,7 @@ pub fn lateral_stationary<D: Scalar>(
 
 /// Fluid force (F_fx, F_fy) of (5.1) with ω replaced by the rotor speed w (6.7).
 pub fn fluid_force_xy<D: Scalar>(
-    p: &Params,
+    p: &Coefs<D>,
     [x, y, xd, yd]: [D; 4],
     [xdd, ydd]: [D; 2],
     w: D,
@@ -143,6 +150,6 @@ pub fn fluid_torque_xy<D: Scalar>(x: D, y: D, (f_fx, f_fy): (D, D)) -> D {
 }
 
 /// Torsional acceleration φ̈ = (−k_φ φ + T_f + T_b + T_d) / J (9.1, third line).
-pub fn torsion<D: Scalar>(p: &Params, phi: D, t_f: D, t_b: D, t_d: D) -> D {
+pub fn torsion<D: Scalar>(p: &Coefs<D>, phi: D, t_f: D, t_b: D, t_d: D) -> D {
     (-(phi * p.k_phi) + t_f + t_b + t_d) / p.j
 }

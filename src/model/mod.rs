@@ -4,10 +4,12 @@
 //! This layer knows nothing of events or sliding: every function is smooth once the
 //! friction values are given. See `dynamics` for the Filippov treatment.
 
+pub mod coefs;
 pub mod forces;
 pub mod forms;
 pub mod params;
 
+pub use coefs::{Coefs, PARAM_NAMES, Param};
 pub use forces::{Scalar, Sign};
 pub use forms::{
     Closure, Contacts, Coordinates, Form, FullPolar, FullStationary, ModelKind, StickSlip,

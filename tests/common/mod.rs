@@ -106,3 +106,99 @@ pub fn check_fundamental<F: Form<N>, const N: usize>(
 pub fn params_with(field: &str, value: f64) -> Params {
     Params::leine2002().with(field, value).unwrap()
 }
+
+/// The system at perturbed parameters: `params` and ω with `param` moved by `delta`.
+pub fn perturbed(params: &Params, omega: f64, param: Param, delta: f64) -> (Params, f64) {
+    if param == Param::OMEGA {
+        return (*params, omega + delta);
+    }
+    let value = params.fields()[param.index()].1;
+    let p = params
+        .with(param.name(), value + delta)
+        .expect("a small perturbation stays valid");
+    (p, omega)
+}
+
+/// The total derivative d z(t_end)/dp of a run from `start(ω)` of the system `make(params,
+/// ω)`, by central differences with step `rel_step`·max(|p|, 1), checking that both
+/// perturbed runs have the event sequence of the unperturbed one.
+#[allow(clippy::too_many_arguments)]
+pub fn parameter_fd<F: Form<N>, const N: usize>(
+    make: &impl Fn(Params, f64) -> Filippov<F, N>,
+    start: &impl Fn(f64) -> SVector<f64, N>,
+    params: &Params,
+    omega: f64,
+    param: Param,
+    t_end: f64,
+    opts: &Options,
+    rel_step: f64,
+) -> SVector<f64, N> {
+    let value = stickwhirl::model::coefs::values(params, omega)[param.index()];
+    let eps = rel_step * value.abs().max(1.0);
+    let shot = |delta: f64| {
+        let (p, w) = perturbed(params, omega, param, delta);
+        run(&make(p, w), start(w), t_end, opts)
+    };
+    let (_, reference) = run(&make(*params, omega), start(omega), t_end, opts);
+    let ((op, ep), (om, em)) = (shot(eps), shot(-eps));
+    for (e, side) in [(&ep, "+"), (&em, "-")] {
+        assert_eq!(
+            kinds(e),
+            kinds(&reference),
+            "event sequence changed under {side}perturbation of {}",
+            param.name()
+        );
+    }
+    (op.z - om.z) / (2.0 * eps)
+}
+
+/// ∂z(t_end)/∂p from the integrator's sensitivities (plus Φ·dz0/dp where the start moves
+/// with ω) against [`parameter_fd`], for each parameter named, for a run whose event log
+/// must contain each of `expect` (in order, as a subsequence). Returns the largest
+/// relative difference, max |exact − FD| / max(1, max |FD|), as for Φ.
+pub fn check_sensitivity<F: Form<N>, const N: usize>(
+    make: impl Fn(Params, f64) -> Filippov<F, N>,
+    start: impl Fn(f64) -> SVector<f64, N>,
+    omega: f64,
+    t_end: f64,
+    expect: &[EventKind],
+    names: &[&str],
+) -> f64 {
+    let opts = tight();
+    let params = Params::leine2002();
+    let set = ParamSet::parse(&names.join(",")).unwrap();
+    let sys = make(params, omega);
+    let z0 = start(omega);
+    let mut rec = Recorder::new(Record::Nothing);
+    let out = integrate_with_sensitivity(&sys, 0.0, z0, t_end, &opts, &set, &mut rec)
+        .expect("integration succeeds");
+    let ks = kinds(&rec.events);
+    let mut it = ks.iter();
+    for e in expect {
+        assert!(
+            it.any(|k| k == e),
+            "expected {e:?} in the event sequence {ks:?}"
+        );
+    }
+    eprintln!("events {ks:?}");
+    let mut worst: f64 = 0.0;
+    for &param in set.as_slice() {
+        let mut exact = out.sensitivity.get(param).unwrap();
+        if param == Param::OMEGA {
+            // The start may move with ω (a start on w = 0 does): its part goes through Φ.
+            let h = 1e-3;
+            let dz0 = (start(omega + h) - start(omega - h)) / (2.0 * h);
+            exact += out.phi * dz0;
+        }
+        let fd = parameter_fd(&make, &start, &params, omega, param, t_end, &opts, 1e-5);
+        let d = rel_diff(&exact, &fd);
+        eprintln!(
+            "d/d{}: exact {:?}\n        FD    {:?}\n  relative difference {d:e}",
+            param.name(),
+            exact.as_slice(),
+            fd.as_slice()
+        );
+        worst = worst.max(d);
+    }
+    worst
+}
