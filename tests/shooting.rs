@@ -210,3 +210,126 @@ fn p1_loses_its_stick_phase_where_the_return_to_w_zero_is_at_the_stick_limit() {
         "|k phi| = {torque} at omega = {omega}"
     );
 }
+
+fn with_column(method: OmegaColumn) -> Options {
+    Options {
+        omega_column: method,
+        ..opts()
+    }
+}
+
+/// On the cycle r = √λ of the Hopf normal form the radial sensitivity obeys
+/// ṡ = (λ − 3r²) s + r = −2λ s + √λ from s(0) = 0 (the angle does not depend on λ), so
+/// after one period from (√λ, 0): ∂z(T)/∂λ = (√λ (1 − e^{−2λT}) / (2λ), 0). The ω column
+/// of the shooting Jacobian must be that, to the integration accuracy (rtol 1e-12 on an
+/// O(1) column).
+#[test]
+fn the_omega_column_on_the_hopf_cycle_is_the_closed_form_sensitivity() {
+    let params = Params::leine2002();
+    let make = move |lambda| Filippov::exact(HopfNormalForm { params, lambda });
+    let lambda: f64 = 0.3;
+    let period = 2.0 * std::f64::consts::PI;
+    let problem = Periodic::new(make, (1, 0.0), opts());
+    let u = DVector::from_vec(vec![lambda.sqrt(), 0.0, period]);
+    let j = problem.jacobian(&u, lambda);
+    let s = lambda.sqrt() * (1.0 - (-2.0 * lambda * period).exp()) / (2.0 * lambda);
+    eprintln!(
+        "omega column {:?}, closed form ({s}, 0)",
+        [j[(0, 3)], j[(1, 3)]]
+    );
+    assert!((j[(0, 3)] - s).abs() < 1e-10, "{} vs {s}", j[(0, 3)]);
+    assert!(j[(1, 3)].abs() < 1e-10, "{}", j[(1, 3)]);
+    // The period column is f at the end: (−y + ..., x + ...) = (0, √λ) on the cycle.
+    assert!((j[(1, 2)] - lambda.sqrt()).abs() < 1e-10 && j[(0, 2)].abs() < 1e-10);
+}
+
+/// A point of the stick-slip cycle at ω = 1 (with its stick phase) and its period.
+fn stick_slip_point() -> (DVector<f64>, f64) {
+    let p = Params::leine2002();
+    let sys = Filippov::exact(StickSlip {
+        params: p,
+        omega: 1.0,
+    });
+    let (z0, period) =
+        settle_on_section(&sys, SVector::from([0.0, 0.5]), 300.0, (1, 0.0), &opts()).unwrap();
+    (DVector::from_vec(vec![z0[0], z0[1], period]), 1.0)
+}
+
+/// With the sensitivity asked for, a Newton step (residual and Jacobian) costs one shot and
+/// the ω column is the shot's own ∂z/∂ω, bit for bit; with central differences it costs
+/// three and the column differs (by the differences' noise). Either a column from finite
+/// differences or an extra shot under `Sensitivity` fails this test.
+#[test]
+fn the_omega_column_comes_from_the_sensitivity_when_asked_for() {
+    let p = Params::leine2002();
+    let make = move |omega| Filippov::exact(StickSlip { params: p, omega });
+    let (u, omega) = stick_slip_point();
+    let exact = Periodic::new(make, (1, 0.0), with_column(OmegaColumn::Sensitivity));
+    let _ = exact.residual(&u, omega);
+    let j = exact.jacobian(&u, omega);
+    assert_eq!(exact.shots(), 1, "one shot per Newton step");
+    let z0 = SVector::from([u[0], u[1]]);
+    let set = ParamSet::new(&[Param::OMEGA]).unwrap();
+    let out = integrate_with_sensitivity(
+        &make(omega),
+        0.0,
+        z0,
+        u[2],
+        &with_column(OmegaColumn::Sensitivity),
+        &set,
+        &mut NoObserver,
+    )
+    .unwrap();
+    let s = out.sensitivity.get(Param::OMEGA).unwrap();
+    assert_eq!(
+        [j[(0, 3)], j[(1, 3)]],
+        [s[0], s[1]],
+        "the column is ∂z/∂ω itself"
+    );
+
+    let fd = Periodic::new(make, (1, 0.0), with_column(OmegaColumn::CentralDifferences));
+    let _ = fd.residual(&u, omega);
+    let jf = fd.jacobian(&u, omega);
+    assert_eq!(fd.shots(), 3);
+    assert_ne!([jf[(0, 3)], jf[(1, 3)]], [s[0], s[1]]);
+    // The two agree to the differences' accuracy: noise rtol·|z|/h = 1e-12/1e-6 = 1e-6 of
+    // an O(1) column, truncation h² ≈ 1e-12; 1e-5 leaves a factor 10 for the noise's
+    // amplification over a period.
+    let d = ((jf[(0, 3)] - s[0]).abs()).max((jf[(1, 3)] - s[1]).abs()) / s.amax().max(1.0);
+    eprintln!(
+        "exact column {s:?}, central differences {:?}: {d:e}",
+        [jf[(0, 3)], jf[(1, 3)]]
+    );
+    assert!(d < 1e-5, "relative difference {d:e}");
+}
+
+/// Fig. 7 with the exact ω column locates the same bifurcation and boundary points as with
+/// the central-difference column (the former path): both correct to the continuation's
+/// Newton tolerance and locate to 1e-9 in arclength, so 1e-8 in ω (the bound).
+#[test]
+fn figure7_points_are_the_same_with_exact_and_difference_columns() {
+    let params = Params::leine2002();
+    let run = |method| {
+        let mut s = PeriodicSettings::default();
+        s.integration.omega_column = method;
+        figure7(&params, &s).unwrap()
+    };
+    let (exact, fd) = (
+        run(OmegaColumn::Sensitivity),
+        run(OmegaColumn::CentralDifferences),
+    );
+    let points = |f: &stickwhirl::diagram::Figure| {
+        f.bifurcations
+            .iter()
+            .map(|b| (b.branch.clone(), b.kind, b.omega))
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (points(&exact), points(&fd));
+    eprintln!("exact {a:?}\nfd    {b:?}");
+    assert_eq!(a.len(), b.len());
+    assert!(!a.is_empty());
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!((&x.0, x.1), (&y.0, y.1));
+        assert!((x.2 - y.2).abs() < 1e-8, "{x:?} vs {y:?}");
+    }
+}

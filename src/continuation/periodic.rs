@@ -5,28 +5,29 @@
 //! [[Φ(T) − I, f(φ_T(z0)), ∂φ_T/∂ω], [e_kᵀ, 0, 0]], with the monodromy matrix Φ(T)
 //! carried through every event by saltation matrices — which is why the multipliers of an
 //! orbit with a stick phase include an exact 0, and why a Newton step across events is
-//! exact to first order. The ω column comes from central differences of the flow with a
-//! step of 1e-6 (two shots without variational equations): its error (integration noise
-//! ≈ rtol/1e-6 ≈ 1e-5 relative) only slows the corrector from quadratic to fast linear
-//! convergence, whereas a larger step can cross a boundary near grazing (where the
-//! branch's r_max changes by ~10 per rad/s) and make the column inconsistent with the
-//! shot. (A forward difference saves a shot per iteration, 25 % of P6's time, but its
-//! O(h) error was enough to send the continuation back along P6 at the sharp P6–P5
-//! corner instead of on into P5.)
+//! exact to first order. The period column f(φ_T(z0)) is exact too.
+//!
+//! The ω column is, by default ([`OmegaColumn::Sensitivity`]), the sensitivity ∂z/∂ω that
+//! the shot carries beside Φ (forward sensitivity equations between events, and the jump
+//! at each event from the event time's dependence on ω): the Jacobian is then exact and a
+//! Newton step costs one shot. [`OmegaColumn::CentralDifferences`] keeps the former path:
+//! central differences of the flow with a step of 1e-6, two more shots without
+//! variational equations, whose error (integration noise ≈ rtol/1e-6 ≈ 1e-5 relative)
+//! slows the corrector from quadratic to fast linear convergence; those two shots run in
+//! parallel with the first (rayon).
 //!
 //! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
-//! and signature all ask for the same shot. The shot with the monodromy matrix and the two
-//! shots of the ω column are independent, so they run in parallel (rayon): on two cores
-//! an iterate costs one shot with variational equations rather than that plus two more.
+//! and signature all ask for the same shot.
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
 use super::spectrum::{SpectrumError, eigenvalues, outside_unit_circle};
 use crate::dynamics::{
-    Event, Filippov, Friction, IntegrationError, Observer, Options, StepView, Wall, integrate,
+    Event, Filippov, Friction, IntegrationError, Observer, OmegaColumn, Options, ParamSet,
+    StepView, Wall, integrate_with_sensitivity,
 };
-use crate::model::Form;
+use crate::model::{Form, Param};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 /// Measures of one orbit, for the diagrams.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,7 +51,7 @@ struct Shot<const N: usize> {
     f_end: SVector<f64, N>,
     signature: Vec<u32>,
     measures: Measures,
-    /// ∂φ_T(z0)/∂ω by central differences (NaN where a shot failed), when asked for.
+    /// ∂φ_T(z0)/∂ω (NaN where a shot failed), when asked for.
     omega_column: Option<SVector<f64, N>>,
 }
 
@@ -79,6 +80,7 @@ pub struct Periodic<F, const N: usize, M> {
     /// (region value `section_tangency`).
     pub upward_section: bool,
     cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
+    shots: Cell<u64>,
     _form: std::marker::PhantomData<F>,
 }
 
@@ -149,14 +151,15 @@ impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
     }
 }
 
-/// One shot of `make(ω)` from z0 over `period`, tracking events and measures (the ω column
-/// left empty).
+/// One shot of `make(ω)` from z0 over `period`, tracking events and measures; with
+/// `sensitivity`, the ω column is the shot's own ∂z/∂ω, otherwise it is left empty.
 fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
     make: &M,
     z0: &SVector<f64, N>,
     period: f64,
     omega: f64,
     opts: &Options,
+    sensitivity: bool,
 ) -> Result<Shot<N>, IntegrationError> {
     let sys = make(omega);
     let mut track = Track {
@@ -173,7 +176,12 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
             "period {period} must be > 0"
         )));
     }
-    let out = integrate(&sys, 0.0, *z0, period, opts, &mut track)?;
+    let params = if sensitivity {
+        ParamSet::new(&[Param::OMEGA]).expect("one parameter")
+    } else {
+        ParamSet::EMPTY
+    };
+    let out = integrate_with_sensitivity(&sys, 0.0, *z0, period, opts, &params, &mut track)?;
     let f_end = sys.field(out.mode, &out.z);
     Ok(Shot {
         key: (z0.iter().copied().chain([period]).collect(), omega),
@@ -188,7 +196,7 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
             size: track.size,
             wall_slip_min: track.wall_slip_min,
         },
-        omega_column: None,
+        omega_column: out.sensitivity.get(Param::OMEGA),
     })
 }
 
@@ -207,8 +215,8 @@ fn omega_column<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>
         ..*opts
     };
     let (plus, minus) = rayon::join(
-        || shoot(make, z0, period, omega + h, &fd),
-        || shoot(make, z0, period, omega - h, &fd),
+        || shoot(make, z0, period, omega + h, &fd, false),
+        || shoot(make, z0, period, omega - h, &fd, false),
     );
     match (plus, minus) {
         (Ok(p), Ok(m)) => (p.end - m.end) / (2.0 * h),
@@ -225,14 +233,15 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
             stop_at_grazing: false,
             upward_section: false,
             cache: RefCell::new(None),
+            shots: Cell::new(0),
             _form: std::marker::PhantomData,
         }
     }
 
     /// The shot through u (cached: residual, Jacobian, spectrum and signature all ask for
-    /// the same one), with the ω column if `column`. Newton asks for both, and the shot
-    /// with its monodromy matrix and the two shots of the column are independent: they
-    /// run in parallel. Measures of points already computed need no column.
+    /// the same one), with the ω column if `column`: from the shot's own sensitivity, or
+    /// (see [`OmegaColumn`]) from two more shots run in parallel with it. Measures of
+    /// points already computed need no column.
     fn shot(
         &self,
         u: &DVector<f64>,
@@ -241,6 +250,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
     ) -> Result<Shot<N>, IntegrationError> {
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
         let (make, opts) = (&self.make, &self.opts);
+        let exact = opts.omega_column == OmegaColumn::Sensitivity;
         let cached = self
             .cache
             .borrow()
@@ -250,15 +260,24 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
                     .is_ok_and(|s| s.key.0.as_slice() == u.as_slice() && s.key.1 == omega)
             })
             .cloned();
+        let count = |n: u64| self.shots.set(self.shots.get() + n);
         let shot = match cached {
             Some(Ok(s)) if !column || s.omega_column.is_some() => return Ok(s),
-            Some(Ok(s)) => Ok(Shot {
-                omega_column: Some(omega_column(make, &z0, u[N], omega, opts)),
-                ..s
-            }),
+            _ if exact => {
+                count(1);
+                shoot(make, &z0, u[N], omega, opts, column)
+            }
+            Some(Ok(s)) => {
+                count(2);
+                Ok(Shot {
+                    omega_column: Some(omega_column(make, &z0, u[N], omega, opts)),
+                    ..s
+                })
+            }
             _ if column => {
+                count(3);
                 let (shot, col) = rayon::join(
-                    || shoot(make, &z0, u[N], omega, opts),
+                    || shoot(make, &z0, u[N], omega, opts, false),
                     || omega_column(make, &z0, u[N], omega, opts),
                 );
                 shot.map(|s| Shot {
@@ -266,10 +285,19 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
                     ..s
                 })
             }
-            _ => shoot(make, &z0, u[N], omega, opts),
+            _ => {
+                count(1);
+                shoot(make, &z0, u[N], omega, opts, false)
+            }
         };
         *self.cache.borrow_mut() = Some(shot.clone());
         shot
+    }
+
+    /// The number of integrations over a period made so far (the central-difference ω
+    /// column counts its two).
+    pub fn shots(&self) -> u64 {
+        self.shots.get()
     }
 
     /// ż\[k\] at the start of the orbit through u, in units of z\[k\] per period: how fast

@@ -33,6 +33,29 @@ pub struct Options {
     pub variational: bool,
     /// Stop with an error after this many accepted steps.
     pub max_steps: u64,
+    /// How shooting (`continuation::periodic`) gets the ω column of its Jacobian; the
+    /// integrator itself does not read it. Left out of YAML while it is the default.
+    #[serde(default, skip_serializing_if = "OmegaColumn::is_default")]
+    pub omega_column: OmegaColumn,
+}
+
+/// Where the ω column ∂φ_T(z0)/∂ω of a shooting Jacobian comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OmegaColumn {
+    /// The sensitivity ∂z/∂ω carried through the shot itself: exact, one shot per
+    /// Newton step.
+    #[default]
+    Sensitivity,
+    /// Central differences of two more shots without variational equations (step
+    /// 1e-6·max(|ω|, 1)): the former path, kept to check the exact one against.
+    CentralDifferences,
+}
+
+impl OmegaColumn {
+    fn is_default(&self) -> bool {
+        *self == OmegaColumn::default()
+    }
 }
 
 impl Default for Options {
@@ -43,6 +66,7 @@ impl Default for Options {
             h_max: 0.25,
             variational: true,
             max_steps: 50_000_000,
+            omega_column: OmegaColumn::Sensitivity,
         }
     }
 }

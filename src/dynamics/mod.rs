@@ -20,8 +20,8 @@ pub mod sensitivity;
 
 pub use filippov::{Filippov, Policy};
 pub use integrate::{
-    Event, IntegrationError, NoObserver, Observer, Options, Outcome, Stats, StepView, integrate,
-    integrate_with_sensitivity,
+    Event, IntegrationError, NoObserver, Observer, OmegaColumn, Options, Outcome, Stats, StepView,
+    integrate, integrate_with_sensitivity,
 };
 pub use mode::{Boundary, ContactId, EventKind, Friction, Mode, Wall};
 pub use record::{Limit, Record, Recorder};
