@@ -678,3 +678,94 @@ fn continue_writes_the_branch_through_a_simulated_attractor() {
         b.kind == stickwhirl::diagram::BifurcationType::Fold && (b.omega - 2.4357).abs() < 1e-3
     }));
 }
+
+/// `--sensitivity omega,mu_b`: the events YAML holds the final ∂z/∂p keyed like
+/// `final_state`, the CSV's last row the same numbers, and the ω entry agrees with central
+/// differences of two more runs at ω ± 1e-5 (rtol 1e-12: noise/step ≈ 1e-7, truncation
+/// ≈ 1e-10, hence 1e-6 as in tests/sensitivity.rs). A bad name is refused, named.
+#[test]
+fn simulate_writes_final_sensitivities_into_the_events_and_the_csv() {
+    let run = |omega: f64, name: &str, extra: &[&str]| {
+        let (csv, events) = (tmp(&format!("{name}.csv")), tmp(&format!("{name}.yaml")));
+        let omega = omega.to_string();
+        let mut args = vec![
+            "simulate",
+            "--model",
+            "whirl",
+            "--omega",
+            &omega,
+            "--t-end",
+            "1.5",
+            "--rtol",
+            "1e-12",
+            "--atol",
+            "1e-14",
+            "--initial",
+            "r=0.8,rdot=1,Omega=0.5",
+            "--quiet",
+        ];
+        let (c, e) = (csv.to_str().unwrap(), events.to_str().unwrap());
+        args.extend(["--csv", c, "--events", e]);
+        args.extend(extra);
+        let (ok, _, err) = stickwhirl(&args);
+        assert!(ok, "{err}");
+        let yaml: yaml_serde::Value =
+            yaml_serde::from_str(&std::fs::read_to_string(&events).unwrap()).unwrap();
+        (yaml, std::fs::read_to_string(&csv).unwrap())
+    };
+    let extra = ["--sensitivity", "omega,mu_b", "--csv-sensitivity"];
+    let (yaml, csv) = run(1.5, "sens", &extra);
+    let keys = |v: &yaml_serde::Value| {
+        v.as_mapping()
+            .unwrap()
+            .iter()
+            .map(|(k, x)| (k.as_str().unwrap().to_string(), x.as_f64().unwrap()))
+            .collect::<Vec<_>>()
+    };
+    let state = keys(&yaml["final_state"]);
+    let (d_omega, d_mu) = (
+        keys(&yaml["sensitivity"]["omega"]),
+        keys(&yaml["sensitivity"]["mu_b"]),
+    );
+    let names = |v: &[(String, f64)]| v.iter().map(|(k, _)| k.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&d_omega), names(&state));
+    assert_eq!(names(&d_mu), names(&state));
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.ends_with(",dr/domega,drdot/domega,dOmega/domega,dr/dmu_b,drdot/dmu_b,dOmega/dmu_b"),
+        "{header}"
+    );
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let from_yaml: Vec<f64> = d_omega.iter().chain(&d_mu).map(|(_, v)| *v).collect();
+    assert_eq!(last[last.len() - 6..], from_yaml[..]);
+
+    let h = 1e-5;
+    let (plus, _) = run(1.5 + h, "plus", &[]);
+    let (minus, _) = run(1.5 - h, "minus", &[]);
+    let (p, m) = (keys(&plus["final_state"]), keys(&minus["final_state"]));
+    for (i, (name, exact)) in d_omega.iter().enumerate() {
+        let fd = (p[i].1 - m[i].1) / (2.0 * h);
+        assert!(
+            (exact - fd).abs() < 1e-6 * exact.abs().max(1.0),
+            "d{name}/domega {exact} vs {fd}"
+        );
+    }
+
+    let (ok, _, err) = stickwhirl(&[
+        "simulate",
+        "--sensitivity",
+        "omega,nope",
+        "--csv",
+        tmp("bad.csv").to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("--sensitivity: unknown parameter `nope`"),
+        "{err}"
+    );
+}

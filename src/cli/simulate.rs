@@ -1,8 +1,10 @@
 //! `stickwhirl simulate`: one time integration, with CSV samples, a YAML event log and an
 //! SVG figure.
 
+use crate::dynamics::sensitivity::Columns;
 use crate::dynamics::{
-    Event, Filippov, IntegrationError, Limit, Options, Outcome, Policy, Record, Recorder, integrate,
+    Event, Filippov, IntegrationError, Limit, Options, Outcome, ParamSet, Policy, Record, Recorder,
+    integrate_with_sensitivity,
 };
 use crate::model::{
     Coordinates, Form, FullPolar, FullStationary, ModelKind, Params, StickSlip, WhirlPolar,
@@ -100,6 +102,17 @@ pub struct SimulateArgs {
     /// YAML file of the run: settings, final state, counters and every event.
     #[arg(long, value_name = "FILE.yaml")]
     pub events: Option<PathBuf>,
+    /// Carry the exact sensitivities ∂z/∂p for these parameters, comma-separated: `omega`
+    /// or parameter names as in a session file (m, c, k, m_f, D, R, R_b, k_b, c_b, mu_b, B1,
+    /// B2, J, k_phi, T0, delta), at most 8, e.g. `omega,mu_b`. The final ∂z/∂p goes into
+    /// the --events file as `sensitivity: {omega: {x: …, …}, mu_b: {…}}` (keyed by the
+    /// state names of `final_state`) and into the summary.
+    #[arg(long, value_name = "LIST")]
+    pub sensitivity: Option<String>,
+    /// Also write ∂z/∂p at every sample into the CSV, one column `d<state>/d<param>` per
+    /// state component and parameter (e.g. `dx/domega`), after w and v_rel.
+    #[arg(long, requires = "sensitivity")]
+    pub csv_sensitivity: bool,
     /// SVG figure: ϕ̇(t), r(t) and the (φ, ϕ̇) phase portrait.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
@@ -130,6 +143,9 @@ struct RunSpec<'a> {
     initial: Option<&'a str>,
     options: Options,
     record: Record,
+    /// The parameters whose sensitivities are carried, and whether the CSV gets them.
+    sensitivity: ParamSet,
+    csv_sensitivity: bool,
     csv: Option<&'a Path>,
     events: Option<&'a Path>,
     svg: Option<&'a Path>,
@@ -177,6 +193,10 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
             );
         }
     }
+    let sensitivity = match &a.sensitivity {
+        Some(list) => ParamSet::parse(list).map_err(|e| anyhow::anyhow!("--sensitivity: {e}"))?,
+        None => ParamSet::EMPTY,
+    };
     super::check_outputs(&[
         ("--csv", Some(&a.csv)),
         ("--events", a.events.as_deref()),
@@ -202,6 +222,8 @@ pub fn simulate(session: &Session, a: &SimulateArgs) -> anyhow::Result<()> {
             ..Options::default()
         },
         record,
+        sensitivity,
+        csv_sensitivity: a.csv_sensitivity,
         csv: Some(&a.csv),
         events: a.events.as_deref(),
         svg: a.svg.as_deref(),
@@ -325,7 +347,11 @@ fn run_form<F: Form<N>, const N: usize>(
     if let Some(limit) = s.limit {
         rec = rec.with_limit(limit);
     }
-    let result = integrate(&sys, 0.0, z0, s.t_end, &s.options, &mut rec);
+    if s.csv_sensitivity {
+        rec = rec.with_sensitivities();
+    }
+    let result =
+        integrate_with_sensitivity(&sys, 0.0, z0, s.t_end, &s.options, &s.sensitivity, &mut rec);
     bar.finish_and_clear();
     if let (Err(IntegrationError::Cancelled { t }), true) = (&result, rec.over_limit()) {
         bail!(
@@ -341,7 +367,10 @@ fn run_form<F: Form<N>, const N: usize>(
     let _ = summary.print(&mut super::out::stdout());
     let mut wrote = Vec::new();
     if let Some(path) = s.csv {
-        write_csv(&sys, &rec.samples, path).context("--csv")?;
+        let sens = s
+            .csv_sensitivity
+            .then_some((&s.sensitivity, &rec.sensitivities[..]));
+        write_csv(&sys, &rec.samples, sens, path).context("--csv")?;
         wrote.push(format!("{} ({} rows)", path.display(), rec.samples.len()));
     }
     if let Some(path) = s.events {
@@ -387,26 +416,43 @@ pub(super) fn progress_bar(show: bool, len: u64, template: &str) -> ProgressBar 
     bar
 }
 
+/// The CSV of the samples; with `sens`, the columns d<state>/d<param> per parameter.
 fn write_csv<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
     samples: &[(f64, SVector<f64, N>)],
+    sens: Option<(&ParamSet, &[Columns<N>])>,
     path: &Path,
 ) -> anyhow::Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
     let mut w = std::io::BufWriter::new(file);
-    writeln!(w, "t,{},w,v_rel", F::NAMES.join(","))?;
-    for (t, z) in samples {
+    write!(w, "t,{},w,v_rel", F::NAMES.join(","))?;
+    let params = sens.map_or(&[][..], |(set, _)| set.as_slice());
+    for p in params {
+        for n in F::NAMES {
+            write!(w, ",d{n}/d{}", p.name())?;
+        }
+    }
+    writeln!(w)?;
+    for (i, (t, z)) in samples.iter().enumerate() {
         write!(w, "{t}")?;
         for v in z.iter() {
             write!(w, ",{v}")?;
         }
-        writeln!(
+        write!(
             w,
             ",{},{}",
             sys.form.rotor_speed(z),
             sys.form.slip_velocity(z)
         )?;
+        if let Some((_, columns)) = sens {
+            for c in &columns[i][..params.len()] {
+                for v in c.iter() {
+                    write!(w, ",{v}")?;
+                }
+            }
+        }
+        writeln!(w)?;
     }
     w.flush()
         .with_context(|| format!("writing {}", path.display()))?;
@@ -438,6 +484,9 @@ struct Summary {
     atol: f64,
     initial: Named,
     final_state: Named,
+    /// ∂(final state)/∂p per parameter asked for with --sensitivity.
+    #[serde(skip_serializing_if = "Sensitivities::is_empty")]
+    sensitivity: Sensitivities,
     final_mode: String,
     stats: crate::dynamics::Stats,
     event_counts: BTreeMap<String, usize>,
@@ -453,10 +502,10 @@ struct EventRecord {
     state: Named,
 }
 
-/// State components by name, serialised as a YAML map in the form's order.
-struct Named(Vec<(&'static str, f64)>);
+/// Values by name, serialised as a YAML map in this order.
+struct Ordered<V>(Vec<(&'static str, V)>);
 
-impl Serialize for Named {
+impl<V: Serialize> Serialize for Ordered<V> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
         let mut m = s.serialize_map(Some(self.0.len()))?;
@@ -467,8 +516,20 @@ impl Serialize for Named {
     }
 }
 
+impl<V> Ordered<V> {
+    fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+/// State components by name, in the form's order.
+type Named = Ordered<f64>;
+
+/// Final sensitivities by parameter name, in the order asked for.
+type Sensitivities = Ordered<Named>;
+
 fn named<const N: usize>(names: &[&'static str; N], z: &SVector<f64, N>) -> Named {
-    Named(names.iter().copied().zip(z.iter().copied()).collect())
+    Ordered(names.iter().copied().zip(z.iter().copied()).collect())
 }
 
 impl Summary {
@@ -496,6 +557,12 @@ impl Summary {
             atol: s.options.atol,
             initial: named(&F::NAMES, z0),
             final_state: named(&F::NAMES, &out.z),
+            sensitivity: Ordered(
+                out.sensitivity
+                    .iter()
+                    .map(|(p, s)| (p.name(), named(&F::NAMES, s)))
+                    .collect(),
+            ),
             final_mode: out.mode.describe(),
             stats: out.stats,
             event_counts: counts,
@@ -548,6 +615,10 @@ impl Summary {
             .map(|(k, v)| format!("{k} = {v:.6}"))
             .collect();
         writeln!(out, "  final state: {}", state.join(", "))?;
+        for (p, s) in &self.sensitivity.0 {
+            let d: Vec<String> = s.0.iter().map(|(k, v)| format!("{k} {v:.6}")).collect();
+            writeln!(out, "  d(final state)/d{p}: {}", d.join(", "))?;
+        }
         writeln!(out, "  final mode: {}", self.final_mode)?;
         if let Some(last) = self.events.last() {
             writeln!(out, "  last event: {:?} at t = {:.6} s", last.kind, last.t)?;

@@ -15,7 +15,9 @@ use super::locate::{bracket_root, refine};
 use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
 use super::rk::{Dp5, Tangent};
 use super::saltation::{SaltationError, saltation_matrix, sensitivity_jump};
-use super::sensitivity::{MAX_PARAMS, ParamSet, Sensitivity, surface_parameter_derivative};
+use super::sensitivity::{
+    Columns, MAX_PARAMS, ParamSet, Sensitivity, surface_parameter_derivative,
+};
 use crate::model::Form;
 use nalgebra::{SMatrix, SVector};
 use num_dual::{DualSVec64, jacobian};
@@ -140,6 +142,9 @@ pub struct StepView<'a, const N: usize> {
     pub z0: &'a SVector<f64, N>,
     pub z1: &'a SVector<f64, N>,
     pub mode: Mode,
+    /// ∂z/∂p at t0 and at t1 (before the jump of an event that ends the step), for the
+    /// stepper's parameters.
+    sens: (&'a Columns<N>, &'a Columns<N>),
     stepper: &'a Dp5<N>,
 }
 
@@ -151,6 +156,22 @@ impl<const N: usize> StepView<'_, N> {
             return *self.z1;
         }
         self.stepper.dense(self.z0, self.z1, h, (t - self.t0) / h)
+    }
+
+    /// The parameters whose sensitivities the run carries.
+    pub fn params(&self) -> &ParamSet {
+        &self.stepper.params
+    }
+
+    /// ∂z/∂p at t ∈ [t0, t1] from the dense output, one column per parameter of
+    /// [`StepView::params`].
+    pub fn sensitivity_at(&self, t: f64) -> Columns<N> {
+        let h = self.t1 - self.t0;
+        if h == 0.0 {
+            return *self.sens.1;
+        }
+        let (s0, s1) = self.sens;
+        self.stepper.dense_sensitivity(s0, s1, h, (t - self.t0) / h)
     }
 }
 
@@ -387,6 +408,7 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
                     z0: &z,
                     z1: &ze,
                     mode,
+                    sens: (&tan.sens, &tane.sens),
                     stepper: &rk,
                 });
                 t = te;
@@ -410,6 +432,7 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
             z0: &z,
             z1: &z1,
             mode,
+            sens: (&tan.sens, &tan1.sens),
             stepper: &rk,
         });
         t = if last { t_end } else { t + h };

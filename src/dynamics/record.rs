@@ -3,6 +3,7 @@
 //! progress and honour a cancellation flag.
 
 use super::integrate::{Event, Observer, StepView};
+use super::sensitivity::Columns;
 use nalgebra::SVector;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -22,6 +23,9 @@ pub enum Record {
 pub struct Recorder<'a, const N: usize> {
     record: Record,
     pub samples: Vec<(f64, SVector<f64, N>)>,
+    /// ∂z/∂p at each sample, when asked for ([`Recorder::with_sensitivities`]).
+    pub sensitivities: Vec<Columns<N>>,
+    keep_sensitivities: bool,
     pub events: Vec<Event<N>>,
     next_index: u64,
     started: bool,
@@ -45,6 +49,8 @@ impl<'a, const N: usize> Recorder<'a, N> {
         Recorder {
             record,
             samples: Vec::new(),
+            sensitivities: Vec::new(),
+            keep_sensitivities: false,
             events: Vec::new(),
             next_index: 0,
             started: false,
@@ -70,6 +76,20 @@ impl<'a, const N: usize> Recorder<'a, N> {
         })
     }
 
+    /// Keep ∂z/∂p beside every sample (the run must carry sensitivities).
+    pub fn with_sensitivities(mut self) -> Self {
+        self.keep_sensitivities = true;
+        self
+    }
+
+    /// Keep a sample at t (and its sensitivities, if kept).
+    fn keep(&mut self, step: &StepView<'_, N>, t: f64, z: SVector<f64, N>) {
+        self.samples.push((t, z));
+        if self.keep_sensitivities {
+            self.sensitivities.push(step.sensitivity_at(t));
+        }
+    }
+
     /// Call `f(t)` after every step.
     pub fn with_progress(mut self, f: impl FnMut(f64) + 'a) -> Self {
         self.progress = Some(Box::new(f));
@@ -90,19 +110,19 @@ impl<const N: usize> Observer<N> for Recorder<'_, N> {
             self.started = true;
             self.t_first = step.t0;
             if self.record == Record::Steps {
-                self.samples.push((step.t0, *step.z0));
+                self.keep(step, step.t0, *step.z0);
             }
         }
         match self.record {
             Record::Nothing => {}
-            Record::Steps => self.samples.push((step.t1, *step.z1)),
+            Record::Steps => self.keep(step, step.t1, *step.z1),
             Record::Every(dt) => loop {
                 let t = self.t_first + self.next_index as f64 * dt;
                 // A tiny dt puts any number of samples into one step: stop at the limit.
                 if t > step.t1 || self.over_limit() {
                     break;
                 }
-                self.samples.push((t, step.at(t)));
+                self.keep(step, t, step.at(t));
                 self.next_index += 1;
             },
         }

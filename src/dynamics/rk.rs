@@ -287,17 +287,45 @@ impl<const N: usize> Dp5<N> {
         h: f64,
         theta: f64,
     ) -> SVector<f64, N> {
-        let k = &self.kz;
-        let r2 = z1 - z0;
-        let r3 = k[0] * h - r2;
-        let r4 = r2 - k[6] * h - r3;
-        let mut r5 = SVector::<f64, N>::zeros();
-        for (d, ki) in D.iter().zip(k) {
-            if *d != 0.0 {
-                r5 += ki * (h * d);
-            }
-        }
-        let t1 = 1.0 - theta;
-        z0 + (r2 + (r3 + (r4 + r5 * t1) * theta) * t1) * theta
+        dense_of(&self.kz, z0, z1, h, theta)
     }
+
+    /// Dense output of the sensitivity columns at θ ∈ [0, 1] of the last step (the same
+    /// interpolant as the state's, on their own stages; the columns past the stepper's
+    /// parameters are zero).
+    pub fn dense_sensitivity(
+        &self,
+        s0: &Columns<N>,
+        s1: &Columns<N>,
+        h: f64,
+        theta: f64,
+    ) -> Columns<N> {
+        let mut out = [SVector::zeros(); MAX_PARAMS];
+        for (c, o) in out.iter_mut().enumerate().take(self.params.len()) {
+            let k: [SVector<f64, N>; 7] = std::array::from_fn(|i| self.kt[i].sens[c]);
+            *o = dense_of(&k, &s0[c], &s1[c], h, theta);
+        }
+        out
+    }
+}
+
+/// Hairer's dense output of order 4 from the seven stages `k` of a step y0 → y1 of size h.
+fn dense_of<const N: usize>(
+    k: &[SVector<f64, N>; 7],
+    y0: &SVector<f64, N>,
+    y1: &SVector<f64, N>,
+    h: f64,
+    theta: f64,
+) -> SVector<f64, N> {
+    let r2 = y1 - y0;
+    let r3 = k[0] * h - r2;
+    let r4 = r2 - k[6] * h - r3;
+    let mut r5 = SVector::<f64, N>::zeros();
+    for (d, ki) in D.iter().zip(k) {
+        if *d != 0.0 {
+            r5 += ki * (h * d);
+        }
+    }
+    let t1 = 1.0 - theta;
+    y0 + (r2 + (r3 + (r4 + r5 * t1) * theta) * t1) * theta
 }
