@@ -1,6 +1,7 @@
 //! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (all its
 //! branches; Figs. 10–12 are views of it), and branch P6 alone from the Hopf point on E2
-//! until it reaches the wall.
+//! until it reaches the wall, with the exact ω column (default) and with the former
+//! central-difference column.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -9,6 +10,7 @@ use stickwhirl::diagram::fig6::figure6;
 use stickwhirl::diagram::fig7::PeriodicSettings;
 use stickwhirl::diagram::fig8::figure8;
 use stickwhirl::diagram::fig9::{branch_p6, figure9};
+use stickwhirl::dynamics::OmegaColumn;
 use stickwhirl::model::Params;
 
 fn bench(c: &mut Criterion) {
@@ -19,8 +21,25 @@ fn bench(c: &mut Criterion) {
         b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap())
     });
     let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    // Points and shots of one P6 run: the cost per continuation point is the time per run
+    // over the points.
+    let (p6, b6) = branch_p6(&p, &PeriodicSettings::default(), &f8, true)
+        .unwrap()
+        .unwrap();
+    eprintln!(
+        "P6: {} points, {} shots, stop {:?}",
+        b6.points.len(),
+        p6.shots(),
+        b6.stop
+    );
     g.bench_function("branch_p6", |b| {
         b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
+    });
+    // The former path, in the same binary: the ω column by central differences.
+    let mut fd = PeriodicSettings::default();
+    fd.integration.omega_column = OmegaColumn::CentralDifferences;
+    g.bench_function("branch_p6_central_differences", |b| {
+        b.iter(|| branch_p6(black_box(&p), &fd, &f8, true).unwrap())
     });
     g.bench_function("figure9", |b| {
         b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap())

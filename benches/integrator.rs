@@ -2,6 +2,9 @@
 //! at ω = 2 with its 2×2 fundamental matrix, and a run of the same length of the full model
 //! (stationary form) with its 6×6 fundamental matrix, both at rtol = 1e-10.
 //!
+//! The same full-model run also carries one sensitivity column (∂z/∂ω) and two (ω, μ_b)
+//! beside Φ: the target is under 1.3× the time without the column.
+//!
 //! The number of right-hand-side evaluations per run is printed once, so that evaluations
 //! per second follow from criterion's time per run.
 
@@ -84,6 +87,29 @@ fn bench(c: &mut Criterion) {
             .unwrap()
         })
     });
+    for (name, list) in [
+        ("full_model_period_length_phi6x6_sens_omega", "omega"),
+        (
+            "full_model_period_length_phi6x6_sens_omega_mu_b",
+            "omega,mu_b",
+        ),
+    ] {
+        let set = ParamSet::parse(list).unwrap();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                integrate_with_sensitivity(
+                    &full,
+                    0.0,
+                    black_box(z_full),
+                    period,
+                    &opts(),
+                    &set,
+                    &mut NoObserver,
+                )
+                .unwrap()
+            })
+        });
+    }
     g.finish();
 }
 

@@ -3,7 +3,7 @@
 //!
 //! * the Jacobian of each mode's vector field (`rk::field_and_jacobian`), which drives the
 //!   variational equation Φ̇ = J Φ;
-//! * the gradient of each switching surface of each mode (`integrate::surface_gradient`),
+//! * the gradient of each switching surface of each mode (`Filippov::surface_gradient`),
 //!   the normal n of every saltation matrix.
 //!
 //! All five forms, with the paper's parameters (and with B_2 = 0.3, so that the ψ2 terms
@@ -35,7 +35,6 @@
 //! derivative term is of order 1 relative. (Measured: below 1e-9.)
 
 use nalgebra::{SMatrix, SVector};
-use stickwhirl::dynamics::integrate::surface_gradient;
 use stickwhirl::dynamics::rk::field_and_jacobian;
 use stickwhirl::dynamics::{Filippov, Friction, Mode, Wall};
 use stickwhirl::model::*;
@@ -186,7 +185,7 @@ fn check<F: Form<N> + Copy, const N: usize>(
             worst.checked_fields += 1;
 
             for &surface in sys.surfaces(mode).as_slice() {
-                let grad = surface_gradient(sys, mode, surface, &z);
+                let grad = sys.surface_gradient(mode, surface, &z);
                 let g = |z: &SVector<f64, N>| {
                     SVector::<f64, 1>::from([sys.surface_value(mode, surface, z)])
                 };

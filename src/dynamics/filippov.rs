@@ -27,6 +27,7 @@
 use super::mode::{ContactId, Friction, Mode, Surface, SurfaceKind, Surfaces, Wall};
 use crate::model::{Closure, Coefs, Form, Scalar, Sign, forces};
 use nalgebra::SVector;
+use num_dual::{DualSVec64, jacobian};
 
 /// How the set-valued friction is treated.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -261,6 +262,18 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
             }
             _ => unreachable!("surface {s:?} is not a surface of mode {mode:?}"),
         }
+    }
+
+    /// ∇h of a surface of `mode` at z (forward-mode AD of [`Filippov::surface_value`]):
+    /// the normal of the saltation matrix and of the event time's derivative.
+    pub fn surface_gradient(&self, mode: Mode, s: Surface, z: &SVector<f64, N>) -> SVector<f64, N> {
+        let (_, g) = jacobian(
+            |zd: SVector<DualSVec64<N>, N>| {
+                SVector::<_, 1>::from([self.surface_value(mode, s, &zd)])
+            },
+            z,
+        );
+        g.transpose()
     }
 
     /// The mode a trajectory of a form enters when it starts at `z`.

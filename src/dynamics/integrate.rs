@@ -20,7 +20,6 @@ use super::sensitivity::{
 };
 use crate::model::Form;
 use nalgebra::{SMatrix, SVector};
-use num_dual::{DualSVec64, jacobian};
 
 /// Integration settings.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -247,7 +246,7 @@ impl Watch {
             w.start[i] = sys.surface_value(mode, s, z);
             w.armed[i] = w.start[i] > 0.0;
             if !w.armed[i] {
-                let rate = surface_gradient(sys, mode, s, z).dot(&sys.field(mode, z));
+                let rate = sys.surface_gradient(mode, s, z).dot(&sys.field(mode, z));
                 if rate > 0.0 {
                     w.rate[i] = rate;
                 }
@@ -643,7 +642,7 @@ impl<F: Form<N>, O: Observer<N>, const N: usize> Run<'_, F, O, N> {
                 sys.transition(mode, surface, z)
             };
             let f_minus = sys.field(mode, z);
-            let normal = surface_gradient(sys, mode, surface, z);
+            let normal = sys.surface_gradient(mode, surface, z);
             let mut dh_dp = [0.0; MAX_PARAMS];
             for (d, &p) in dh_dp.iter_mut().zip(self.params.as_slice()) {
                 *d = surface_parameter_derivative(sys, mode, surface, z, p);
@@ -697,23 +696,9 @@ fn leaving<F: Form<N>, const N: usize>(
         if sys.surface_value(mode, s, z) > 0.0 {
             return false;
         }
-        let (n, f) = (surface_gradient(sys, mode, s, z), sys.field(mode, z));
+        let (n, f) = (sys.surface_gradient(mode, s, z), sys.field(mode, z));
         n.dot(&f) < -1e-9 * n.norm() * f.norm()
     })
-}
-
-/// ∇h of a surface at z (forward-mode AD).
-pub fn surface_gradient<F: Form<N>, const N: usize>(
-    sys: &Filippov<F, N>,
-    mode: Mode,
-    s: Surface,
-    z: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    let (_, g) = jacobian(
-        |zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([sys.surface_value(mode, s, &zd)]),
-        z,
-    );
-    g.transpose()
 }
 
 #[cfg(test)]

@@ -8,7 +8,6 @@
 //! event time accurate to a few ulps.
 
 use super::filippov::Filippov;
-use super::integrate::surface_gradient;
 use super::mode::{Mode, Surface};
 use super::rk::{Dp5, Tangent};
 use crate::model::Form;
@@ -66,7 +65,9 @@ pub fn refine<F: Form<N>, const N: usize>(
     let (mut z, mut tan) = rk.step(sys, mode, z0, tan0, theta * h);
     for _ in 0..6 {
         let value = sys.surface_value(mode, surface, &z);
-        let rate = surface_gradient(sys, mode, surface, &z).dot(rk.end_derivative());
+        let rate = sys
+            .surface_gradient(mode, surface, &z)
+            .dot(rk.end_derivative());
         if value == 0.0 || !(rate.is_finite() && rate != 0.0) {
             break;
         }
