@@ -21,23 +21,26 @@ fn bench(c: &mut Criterion) {
         b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap())
     });
     let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
-    // Points and shots of one P6 run: the cost per continuation point is the time per run
-    // over the points.
-    let (p6, b6) = branch_p6(&p, &PeriodicSettings::default(), &f8, true)
-        .unwrap()
-        .unwrap();
-    eprintln!(
-        "P6: {} points, {} shots, stop {:?}",
-        b6.points.len(),
-        p6.shots(),
-        b6.stop
-    );
-    g.bench_function("branch_p6", |b| {
-        b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
-    });
     // The former path, in the same binary: the ω column by central differences.
     let mut fd = PeriodicSettings::default();
     fd.integration.omega_column = OmegaColumn::CentralDifferences;
+    // Points and shots of one P6 run with each column: the cost per continuation point is
+    // the time per run over the points.
+    for (name, s) in [
+        ("exact", PeriodicSettings::default()),
+        ("central differences", fd),
+    ] {
+        let (p6, b6) = branch_p6(&p, &s, &f8, true).unwrap().unwrap();
+        eprintln!(
+            "P6 ({name} ω column): {} points, {} shots, stop {:?}",
+            b6.points.len(),
+            p6.shots(),
+            b6.stop
+        );
+    }
+    g.bench_function("branch_p6", |b| {
+        b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
+    });
     g.bench_function("branch_p6_central_differences", |b| {
         b.iter(|| branch_p6(black_box(&p), &fd, &f8, true).unwrap())
     });

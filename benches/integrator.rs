@@ -2,13 +2,21 @@
 //! at ω = 2 with its 2×2 fundamental matrix, and a run of the same length of the full model
 //! (stationary form) with its 6×6 fundamental matrix, both at rtol = 1e-10.
 //!
+//! Each is measured twice: criterion's wall time (group `integrator`) and the process's CPU
+//! time (group `integrator_cpu`, see common/cpu_time.rs).
+//!
 //! The same full-model run also carries one sensitivity column (∂z/∂ω) and two (ω, μ_b)
 //! beside Φ: the target is under 1.3× the time without the column.
 //!
 //! The number of right-hand-side evaluations per run is printed once, so that evaluations
 //! per second follow from criterion's time per run.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+use cpu_time::ProcessCpu;
+use criterion::measurement::Measurement;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;
 use stickwhirl::dynamics::*;
@@ -43,13 +51,24 @@ fn cycle_at_omega_2() -> (SVector<f64, 2>, f64) {
     (a.z, b.t - a.t)
 }
 
-fn bench(c: &mut Criterion) {
+/// The systems and start of the runs: (stick-slip, full model, its start, the period).
+fn setup() -> (
+    Filippov<StickSlip, 2>,
+    SVector<f64, 2>,
+    Filippov<FullStationary, 6>,
+    SVector<f64, 6>,
+    f64,
+) {
     let (z0, period) = cycle_at_omega_2();
     let params = Params::leine2002();
     let stick_slip = Filippov::exact(StickSlip { params, omega: 2.0 });
     let full = Filippov::exact(FullStationary { params, omega: 2.0 });
     let z_full = SVector::from([0.01, 0.0, 0.0, 0.0, z0[0], z0[1]]);
+    (stick_slip, z0, full, z_full, period)
+}
 
+fn bench<M: Measurement>(c: &mut Criterion<M>, group: &str) {
+    let (stick_slip, z0, full, z_full, period) = setup();
     let s = integrate(&stick_slip, 0.0, z0, period, &opts(), &mut NoObserver)
         .unwrap()
         .stats;
@@ -59,7 +78,7 @@ fn bench(c: &mut Criterion) {
         .stats;
     eprintln!("full model over T: {s:?}");
 
-    let mut g = c.benchmark_group("integrator");
+    let mut g = c.benchmark_group(group);
     g.sample_size(30);
     g.bench_function("stick_slip_period_omega2_phi2x2", |b| {
         b.iter(|| {
@@ -87,6 +106,17 @@ fn bench(c: &mut Criterion) {
             .unwrap()
         })
     });
+    sensitivity_benches(&mut g, &full, z_full, period);
+    g.finish();
+}
+
+/// The 6×6 run carrying one (∂z/∂ω) and two (ω, μ_b) sensitivity columns beside Φ.
+fn sensitivity_benches<M: Measurement>(
+    g: &mut BenchmarkGroup<'_, M>,
+    full: &Filippov<FullStationary, 6>,
+    z_full: SVector<f64, 6>,
+    period: f64,
+) {
     for (name, list) in [
         ("full_model_period_length_phi6x6_sens_omega", "omega"),
         (
@@ -98,7 +128,7 @@ fn bench(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| {
                 integrate_with_sensitivity(
-                    &full,
+                    full,
                     0.0,
                     black_box(z_full),
                     period,
@@ -110,12 +140,24 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
-    g.finish();
+}
+
+fn wall(c: &mut Criterion) {
+    bench(c, "integrator");
+}
+
+fn cpu(c: &mut Criterion<ProcessCpu>) {
+    bench(c, "integrator_cpu");
 }
 
 criterion_group! {
-    name = benches;
+    name = wall_time;
     config = Criterion::default().warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
-    targets = bench
+    targets = wall
 }
-criterion_main!(benches);
+criterion_group! {
+    name = cpu_time;
+    config = Criterion::default().with_measurement(ProcessCpu).warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
+    targets = cpu
+}
+criterion_main!(wall_time, cpu_time);

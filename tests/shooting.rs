@@ -11,6 +11,7 @@ use stickwhirl::continuation::periodic::Periodic;
 use stickwhirl::continuation::{Problem, Quiet, Settings, continue_branch};
 use stickwhirl::diagram::fig7::{PeriodicSettings, figure7, settle_on_section};
 use stickwhirl::dynamics::*;
+use stickwhirl::model::coefs::{Coef, Mixed};
 use stickwhirl::model::*;
 
 #[derive(Clone, Copy)]
@@ -33,9 +34,9 @@ impl Form<2> for HopfNormalForm {
     }
     /// λ is the form's ω, so that it is the continuation parameter and its sensitivity
     /// is the ω sensitivity.
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 2>,
         _: &Closure<D>,
     ) -> SVector<D, 2> {
@@ -45,18 +46,18 @@ impl Form<2> for HopfNormalForm {
             z[0] + z[1] * p.omega - z[1] * r2,
         ])
     }
-    fn rotor_speed_in<D: Scalar>(&self, _: &Coefs<D>, _: &SVector<D, 2>) -> D {
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, _: &Coefs<P>, _: &SVector<D, 2>) -> D {
         D::one()
     }
     fn radius<D: Scalar>(&self, z: &SVector<D, 2>) -> D {
         (z[0] * z[0] + z[1] * z[1]).sqrt()
     }
-    fn slip_velocity_in<D: Scalar>(&self, _: &Coefs<D>, _: &SVector<D, 2>) -> D {
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, _: &Coefs<P>, _: &SVector<D, 2>) -> D {
         D::zero()
     }
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        _: &Coefs<D>,
+        _: &Coefs<P>,
         _: &SVector<D, 2>,
         _: &SVector<D, 2>,
     ) -> [D; 2] {

@@ -25,6 +25,7 @@
 //! stay on the sliding manifold after the saltation matrix has collapsed onto it.
 
 use super::mode::{ContactId, Friction, Mode, Surface, SurfaceKind, Surfaces, Wall};
+use crate::model::coefs::{Coef, Mixed};
 use crate::model::{Closure, Coefs, Form, Scalar, Sign, forces};
 use nalgebra::SVector;
 use num_dual::{DualSVec64, jacobian};
@@ -79,9 +80,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
     }
 
     /// [`Filippov::relative_velocity`] with the parameters `p`.
-    pub fn relative_velocity_in<D: Scalar>(
+    pub fn relative_velocity_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         c: ContactId,
         z: &SVector<D, N>,
     ) -> D {
@@ -96,9 +97,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
         self.bound_in(&self.form.coefs(), c, z)
     }
 
-    fn bound_in<D: Scalar>(&self, p: &Coefs<D>, c: ContactId, z: &SVector<D, N>) -> D {
+    fn bound_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, c: ContactId, z: &SVector<D, N>) -> D {
         match c {
-            ContactId::Bit => p.t0,
+            ContactId::Bit => D::lift(p.t0),
             ContactId::Wall => forces::normal_force(p, self.form.radius(z)) * p.mu_b,
         }
     }
@@ -111,7 +112,12 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
     /// [`Filippov::closure`] with the parameters `p`: the sliding closure's friction values
     /// then carry their derivatives in `p` (the equivalent T_f and F_bT move with T0, k_b,
     /// ω, … as the condition that holds the relative velocity at zero does).
-    pub fn closure_in<D: Scalar>(&self, p: &Coefs<D>, mode: Mode, z: &SVector<D, N>) -> Closure<D> {
+    pub fn closure_in<P: Coef, D: Mixed<P>>(
+        &self,
+        p: &Coefs<P>,
+        mode: Mode,
+        z: &SVector<D, N>,
+    ) -> Closure<D> {
         let mut cl = Closure {
             contact: mode.in_contact(),
             t_f: D::zero(),
@@ -123,7 +129,7 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
                 Friction::Slipping(s) => {
                     cl.t_f = forces::bit_slip_friction(p, self.form.rotor_speed_in(p, z), s)
                 }
-                Friction::Saturated(s) => cl.t_f = p.t0 * s.value(),
+                Friction::Saturated(s) => cl.t_f = D::lift(p.t0 * s.value()),
                 Friction::Sticking => sticking[0] = true,
             }
         }
@@ -143,9 +149,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
 
     /// Solve for the sticking friction values: (ẇ, v̇_rel) = g0 + W λ is affine in the
     /// friction values, so W is read off two unit perturbations and W λ = −g0 solved.
-    fn solve_sticking<D: Scalar>(
+    fn solve_sticking<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, N>,
         cl: &mut Closure<D>,
         sticking: [bool; 2],
@@ -183,9 +189,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
     }
 
     /// The vector field of a mode with the parameters `p`.
-    pub fn field_in<D: Scalar>(
+    pub fn field_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         mode: Mode,
         z: &SVector<D, N>,
     ) -> SVector<D, N> {
@@ -230,9 +236,9 @@ impl<F: Form<N>, const N: usize> Filippov<F, N> {
 
     /// [`Filippov::surface_value`] with the parameters `p` (a surface moves with them:
     /// w = 0 with ω, r = R_c with R and R_b, the stick limit with T0 and the closure).
-    pub fn surface_value_in<D: Scalar>(
+    pub fn surface_value_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         mode: Mode,
         s: Surface,
         z: &SVector<D, N>,

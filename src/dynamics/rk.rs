@@ -100,6 +100,7 @@ impl<const N: usize> Tangent<N> {
     }
 
     /// self += k · a, over Φ and the first `m` sensitivity columns.
+    #[inline(always)]
     fn add_scaled(&mut self, k: &Tangent<N>, a: f64, m: usize) {
         self.phi += k.phi * a;
         for (s, ks) in self.sens[..m].iter_mut().zip(&k.sens[..m]) {
@@ -217,7 +218,8 @@ impl<const N: usize> Dp5<N> {
                 }
             }
             let stage = tan.map(|tan| {
-                ti = *tan;
+                ti.phi = tan.phi;
+                ti.sens[..m].copy_from_slice(&tan.sens[..m]);
                 for (k, &a) in self.kt.iter().zip(&row[..i]) {
                     if a != 0.0 {
                         ti.add_scaled(k, h * a, m);

@@ -10,6 +10,49 @@
 use super::Params;
 use super::forces::Scalar;
 use num_dual::Dual64;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// What a parameter can be: a number (`f64`), or a first-order dual number (`Dual64`) when
+/// a derivative with respect to it is taken.
+pub trait Coef:
+    Copy
+    + From<f64>
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+    + Neg<Output = Self>
+{
+}
+impl Coef for f64 {}
+impl Coef for Dual64 {}
+
+/// A state scalar that combines with parameters of type `P`. With `P = f64` (the values,
+/// and the Jacobians in z) the parameters stay plain numbers in every operation, as
+/// before they could be differentiated; with `P = D = Dual64` they carry their derivative.
+pub trait Mixed<P: Coef>:
+    Scalar
+    + Add<P, Output = Self>
+    + Sub<P, Output = Self>
+    + Mul<P, Output = Self>
+    + Div<P, Output = Self>
+{
+    /// A parameter as a state scalar.
+    fn lift(p: P) -> Self;
+}
+
+impl<D: Scalar> Mixed<f64> for D {
+    fn lift(p: f64) -> D {
+        D::from(p)
+    }
+}
+
+impl Mixed<Dual64> for Dual64 {
+    fn lift(p: Dual64) -> Dual64 {
+        p
+    }
+}
 
 /// The names of the parameters that can be differentiated with respect to, in the order of
 /// [`Coefs`]: the YAML names of `Params` (as in `ParamValues::fields`), then `omega`.
@@ -74,52 +117,54 @@ pub struct Coefs<D> {
     pub omega: D,
 }
 
-impl<D: Scalar> Coefs<D> {
-    /// From the values in the order of [`PARAM_NAMES`].
-    pub fn from_values(v: [D; 17]) -> Self {
-        let [
-            m,
-            c,
-            k,
-            m_f,
-            d,
-            r,
-            r_b,
-            k_b,
-            c_b,
-            mu_b,
-            b1,
-            b2,
-            j,
-            k_phi,
-            t0,
-            delta,
-            omega,
-        ] = v;
+impl<D: Coef> Coefs<D> {
+    /// The parameters and ω as constants of type `D` (field by field: this runs at every
+    /// evaluation of a vector field).
+    #[inline(always)]
+    pub fn of(p: &Params, omega: f64) -> Self {
+        let c = D::from;
         Coefs {
-            m,
-            c,
-            k,
-            m_f,
-            d,
-            r,
-            r_b,
-            k_b,
-            c_b,
-            mu_b,
-            b1,
-            b2,
-            j,
-            k_phi,
-            t0,
-            delta,
-            omega,
+            m: c(p.m),
+            c: c(p.c),
+            k: c(p.k),
+            m_f: c(p.m_f),
+            d: c(p.d),
+            r: c(p.r),
+            r_b: c(p.r_b),
+            k_b: c(p.k_b),
+            c_b: c(p.c_b),
+            mu_b: c(p.mu_b),
+            b1: c(p.b1),
+            b2: c(p.b2),
+            j: c(p.j),
+            k_phi: c(p.k_phi),
+            t0: c(p.t0),
+            delta: c(p.delta),
+            omega: c(omega),
         }
     }
 
-    /// The parameters and ω as constants of type `D`.
-    pub fn of(p: &Params, omega: f64) -> Self {
-        Self::from_values(values(p, omega).map(D::from))
+    /// The entry of a parameter.
+    pub fn entry_mut(&mut self, param: Param) -> &mut D {
+        match param.index() {
+            0 => &mut self.m,
+            1 => &mut self.c,
+            2 => &mut self.k,
+            3 => &mut self.m_f,
+            4 => &mut self.d,
+            5 => &mut self.r,
+            6 => &mut self.r_b,
+            7 => &mut self.k_b,
+            8 => &mut self.c_b,
+            9 => &mut self.mu_b,
+            10 => &mut self.b1,
+            11 => &mut self.b2,
+            12 => &mut self.j,
+            13 => &mut self.k_phi,
+            14 => &mut self.t0,
+            15 => &mut self.delta,
+            _ => &mut self.omega,
+        }
     }
 
     /// Clearance R_c = R_b − R.
@@ -137,9 +182,9 @@ impl Coefs<Dual64> {
     /// The parameters and ω with `param` made the variable of a first-order dual number
     /// (derivative 1 with respect to it, 0 for every other entry).
     pub fn seeded(p: &Params, omega: f64, param: Param) -> Self {
-        let mut v = values(p, omega).map(Dual64::from);
-        v[param.index()].eps = 1.0;
-        Coefs::from_values(v)
+        let mut c: Coefs<Dual64> = Coefs::of(p, omega);
+        c.entry_mut(param).eps = 1.0;
+        c
     }
 }
 
@@ -166,9 +211,16 @@ mod tests {
 
     #[test]
     fn a_seeded_entry_carries_the_only_derivative() {
-        let c = Coefs::seeded(&Params::leine2002(), 3.0, Param::parse("mu_b").unwrap());
-        assert_eq!((c.mu_b.re, c.mu_b.eps), (0.5, 1.0));
-        assert_eq!((c.omega.re, c.omega.eps), (3.0, 0.0));
-        assert_eq!(c.k_b.eps, 0.0);
+        let p = Params::leine2002();
+        for (i, value) in values(&p, 3.0).into_iter().enumerate() {
+            let param = Param(i);
+            let mut c = Coefs::seeded(&p, 3.0, param);
+            assert_eq!(
+                (c.entry_mut(param).re, c.entry_mut(param).eps),
+                (value, 1.0)
+            );
+            let total: f64 = (0..17).map(|j| c.entry_mut(Param(j)).eps).sum();
+            assert_eq!(total, 1.0, "only {} is seeded", param.name());
+        }
     }
 }

@@ -10,6 +10,7 @@
 //! and saltation matrices need.
 
 use super::Coefs;
+use super::coefs::{Coef, Mixed};
 use num_dual::DualNum;
 
 /// A real number or a dual number carrying derivatives: what every model function takes.
@@ -45,22 +46,22 @@ impl Sign {
 }
 
 /// Nonlinear fluid stiffness ψ1 = B_1 r² (5.3), from r² directly.
-pub fn psi1<D: Scalar>(p: &Coefs<D>, r2: D) -> D {
+pub fn psi1<P: Coef, D: Mixed<P>>(p: &Coefs<P>, r2: D) -> D {
     r2 * p.b1
 }
 
 /// Nonlinear fluid damping ψ2 = B_2 r² (5.3), from r² directly.
-pub fn psi2<D: Scalar>(p: &Coefs<D>, r2: D) -> D {
+pub fn psi2<P: Coef, D: Mixed<P>>(p: &Coefs<P>, r2: D) -> D {
     r2 * p.b2
 }
 
 /// Normal wall force F_bN = k_b (r − R_c) (6.1), in a contact mode.
-pub fn normal_force<D: Scalar>(p: &Coefs<D>, r: D) -> D {
+pub fn normal_force<P: Coef, D: Mixed<P>>(p: &Coefs<P>, r: D) -> D {
     (r - p.clearance()) * p.k_b
 }
 
 /// Slipping wall friction F_bT = −μ_b sign(v_rel) F_bN (6.2), on the slip side `side`.
-pub fn wall_slip_friction<D: Scalar>(p: &Coefs<D>, f_bn: D, side: Sign) -> D {
+pub fn wall_slip_friction<P: Coef, D: Mixed<P>>(p: &Coefs<P>, f_bn: D, side: Sign) -> D {
     f_bn * p.mu_b * -side.value()
 }
 
@@ -68,20 +69,20 @@ pub fn wall_slip_friction<D: Scalar>(p: &Coefs<D>, f_bn: D, side: Sign) -> D {
 ///
 /// On its own side (s w > 0) this is −sign(w) T_0 / (1 + δ|w|); written with s instead of
 /// sign(w) it is smooth across w = 0, as a mode's vector field must be.
-pub fn bit_slip_friction<D: Scalar>(p: &Coefs<D>, w: D, side: Sign) -> D {
+pub fn bit_slip_friction<P: Coef, D: Mixed<P>>(p: &Coefs<P>, w: D, side: Sign) -> D {
     let s = side.value();
     (w * p.delta * s + 1.0).recip() * (p.t0 * -s)
 }
 
 /// Rotor–wall contact torque T_b = F_bT R (6.6).
-pub fn contact_torque<D: Scalar>(p: &Coefs<D>, f_bt: D) -> D {
+pub fn contact_torque<P: Coef, D: Mixed<P>>(p: &Coefs<P>, f_bt: D) -> D {
     f_bt * p.r
 }
 
 /// Lateral accelerations (r̈, Ω̇) of the polar form (9.1), with rotor speed w, normal force
 /// F_bN and tangential force F_bT given.
-pub fn lateral_polar<D: Scalar>(
-    p: &Coefs<D>,
+pub fn lateral_polar<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
     [r, rd, om]: [D; 3],
     w: D,
     f_bn: D,
@@ -99,7 +100,12 @@ pub fn lateral_polar<D: Scalar>(
 
 /// Fluid torque on the rotor in polar form, T_d = −F_fα r (6.8) with F_fα of (6.7):
 /// T_d = r [ m_f (Ω̇ r + 2 ṙ Ω − w ṙ) + (Ω − w/2)(D + ψ2) r ].
-pub fn fluid_torque_polar<D: Scalar>(p: &Coefs<D>, [r, rd, om]: [D; 3], om_d: D, w: D) -> D {
+pub fn fluid_torque_polar<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
+    [r, rd, om]: [D; 3],
+    om_d: D,
+    w: D,
+) -> D {
     let r2 = r * r;
     r * ((om_d * r + rd * om * 2.0 - w * rd) * p.m_f + (om - w * 0.5) * (psi2(p, r2) + p.d) * r)
 }
@@ -112,8 +118,8 @@ pub fn contact_forces_xy<D: Scalar>(x: D, y: D, r: D, f_bn: D, f_bt: D) -> (D, D
 
 /// Lateral accelerations (ẍ, ÿ) of the stationary form (9.1 restated in x, y), with the
 /// contact forces (F_bx, F_by) given.
-pub fn lateral_stationary<D: Scalar>(
-    p: &Coefs<D>,
+pub fn lateral_stationary<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
     [x, y, xd, yd]: [D; 4],
     w: D,
     (f_bx, f_by): (D, D),
@@ -129,8 +135,8 @@ pub fn lateral_stationary<D: Scalar>(
 }
 
 /// Fluid force (F_fx, F_fy) of (5.1) with ω replaced by the rotor speed w (6.7).
-pub fn fluid_force_xy<D: Scalar>(
-    p: &Coefs<D>,
+pub fn fluid_force_xy<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
     [x, y, xd, yd]: [D; 4],
     [xdd, ydd]: [D; 2],
     w: D,
@@ -150,6 +156,6 @@ pub fn fluid_torque_xy<D: Scalar>(x: D, y: D, (f_fx, f_fy): (D, D)) -> D {
 }
 
 /// Torsional acceleration φ̈ = (−k_φ φ + T_f + T_b + T_d) / J (9.1, third line).
-pub fn torsion<D: Scalar>(p: &Coefs<D>, phi: D, t_f: D, t_b: D, t_d: D) -> D {
+pub fn torsion<P: Coef, D: Mixed<P>>(p: &Coefs<P>, phi: D, t_f: D, t_b: D, t_d: D) -> D {
     (-(phi * p.k_phi) + t_f + t_b + t_d) / p.j
 }

@@ -16,6 +16,7 @@
 //! values; `dynamics` does the rest. The polar forms are singular at r = 0 (α undefined):
 //! use a stationary form wherever r = 0 is visited (the pure stick-slip branch P1).
 
+use super::coefs::{Coef, Mixed};
 use super::forces::{self, Scalar};
 use super::{Coefs, Params};
 use nalgebra::SVector;
@@ -73,27 +74,27 @@ pub trait Form<const N: usize>: Sync {
     fn params(&self) -> &Params;
     /// The rotary-table speed ω.
     fn omega(&self) -> f64;
-    /// The parameters and ω as constants of the scalar type `D` (see [`Coefs`]).
-    fn coefs<D: Scalar>(&self) -> Coefs<D> {
+    /// The parameters and ω (see [`Coefs`]).
+    fn coefs(&self) -> Coefs<f64> {
         Coefs::of(self.params(), self.omega())
     }
     /// ż for the given friction values, with the parameters `p`.
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, N>,
         cl: &Closure<D>,
     ) -> SVector<D, N>;
     /// Rotor speed w = ϕ̇ = ω + φ̇ (ω itself where torsion is not modelled).
-    fn rotor_speed_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, N>) -> D;
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, N>) -> D;
     /// Radial displacement r.
     fn radius<D: Scalar>(&self, z: &SVector<D, N>) -> D;
     /// Relative wall velocity v_rel = Ω r + w R (6.2).
-    fn slip_velocity_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, N>) -> D;
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, N>) -> D;
     /// Time derivatives (ẇ, v̇_rel) along ż: the rates the sticking closures hold at zero.
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, N>,
         zdot: &SVector<D, N>,
     ) -> [D; 2];
@@ -133,7 +134,7 @@ pub trait Form<const N: usize>: Sync {
     fn to_stationary(&self, z: &SVector<f64, N>, alpha: f64) -> [f64; 6];
 }
 
-fn normal_force<D: Scalar>(p: &Coefs<D>, r: D, contact: bool) -> D {
+fn normal_force<P: Coef, D: Mixed<P>>(p: &Coefs<P>, r: D, contact: bool) -> D {
     if contact {
         forces::normal_force(p, r)
     } else {
@@ -173,28 +174,28 @@ impl Form<2> for StickSlip {
     };
     form_common!();
 
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 2>,
         cl: &Closure<D>,
     ) -> SVector<D, 2> {
         let zero = D::zero();
         SVector::from([z[1], forces::torsion(p, z[0], cl.t_f, zero, zero)])
     }
-    fn rotor_speed_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 2>) -> D {
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 2>) -> D {
         z[1] + p.omega
     }
     fn radius<D: Scalar>(&self, _z: &SVector<D, 2>) -> D {
         D::zero()
     }
     /// With r ≡ 0 the rotor surface moves at v_rel = w R (it never touches the wall).
-    fn slip_velocity_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 2>) -> D {
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 2>) -> D {
         self.rotor_speed_in(p, z) * p.r
     }
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        _p: &Coefs<D>,
+        _p: &Coefs<P>,
         _z: &SVector<D, 2>,
         zdot: &SVector<D, 2>,
     ) -> [D; 2] {
@@ -215,7 +216,12 @@ impl Form<2> for StickSlip {
 }
 
 /// Polar lateral part shared by the Whirl and full polar forms: (ṙ, r̈, Ω̇) and T_b + T_d.
-fn polar_lateral<D: Scalar>(p: &Coefs<D>, lat: [D; 3], w: D, cl: &Closure<D>) -> ([D; 3], D) {
+fn polar_lateral<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
+    lat: [D; 3],
+    w: D,
+    cl: &Closure<D>,
+) -> ([D; 3], D) {
     let (f_bn, f_bt) = (normal_force(p, lat[0], cl.contact), tangential_force(cl));
     let (r_dd, om_d) = forces::lateral_polar(p, lat, w, f_bn, f_bt);
     let torque = forces::contact_torque(p, f_bt) + forces::fluid_torque_polar(p, lat, om_d, w);
@@ -231,7 +237,7 @@ fn polar_check(r: f64) -> Result<(), &'static str> {
 }
 
 /// v̇_rel = Ω̇ r + Ω ṙ + ẇ R for the polar forms.
-fn polar_slip_rate<D: Scalar>(p: &Coefs<D>, [r, rd, om]: [D; 3], om_d: D, w_d: D) -> D {
+fn polar_slip_rate<P: Coef, D: Mixed<P>>(p: &Coefs<P>, [r, rd, om]: [D; 3], om_d: D, w_d: D) -> D {
     om_d * r + om * rd + w_d * p.r
 }
 
@@ -262,27 +268,27 @@ impl Form<3> for WhirlPolar {
     };
     form_common!();
 
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 3>,
         cl: &Closure<D>,
     ) -> SVector<D, 3> {
-        let w = p.omega;
+        let w = D::lift(p.omega);
         SVector::from(polar_lateral(p, [z[0], z[1], z[2]], w, cl).0)
     }
-    fn rotor_speed_in<D: Scalar>(&self, p: &Coefs<D>, _z: &SVector<D, 3>) -> D {
-        p.omega
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, _z: &SVector<D, 3>) -> D {
+        D::lift(p.omega)
     }
     fn radius<D: Scalar>(&self, z: &SVector<D, 3>) -> D {
         z[0]
     }
-    fn slip_velocity_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 3>) -> D {
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 3>) -> D {
         z[2] * z[0] + p.omega * p.r
     }
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 3>,
         zd: &SVector<D, 3>,
     ) -> [D; 2] {
@@ -316,9 +322,9 @@ impl Form<5> for FullPolar {
     };
     form_common!();
 
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 5>,
         cl: &Closure<D>,
     ) -> SVector<D, 5> {
@@ -327,18 +333,18 @@ impl Form<5> for FullPolar {
         let phi_dd = forces::torsion(p, z[3], cl.t_f, torque, D::zero());
         SVector::from([rd, r_dd, om_d, z[4], phi_dd])
     }
-    fn rotor_speed_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 5>) -> D {
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 5>) -> D {
         z[4] + p.omega
     }
     fn radius<D: Scalar>(&self, z: &SVector<D, 5>) -> D {
         z[0]
     }
-    fn slip_velocity_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 5>) -> D {
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 5>) -> D {
         z[2] * z[0] + self.rotor_speed_in(p, z) * p.r
     }
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 5>,
         zd: &SVector<D, 5>,
     ) -> [D; 2] {
@@ -366,7 +372,12 @@ impl Form<5> for FullPolar {
 
 /// Stationary lateral part shared by the Whirl and full stationary forms:
 /// (ẋ, ẏ, ẍ, ÿ) and the torque T_b + T_d on the rotor.
-fn stationary_lateral<D: Scalar>(p: &Coefs<D>, lat: [D; 4], w: D, cl: &Closure<D>) -> ([D; 4], D) {
+fn stationary_lateral<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
+    lat: [D; 4],
+    w: D,
+    cl: &Closure<D>,
+) -> ([D; 4], D) {
     let [x, y, xd, yd] = lat;
     let f_b = if cl.contact {
         let r = (x * x + y * y).sqrt();
@@ -382,13 +393,13 @@ fn stationary_lateral<D: Scalar>(p: &Coefs<D>, lat: [D; 4], w: D, cl: &Closure<D
 }
 
 /// v_rel = (x ẏ − y ẋ)/r + w R in stationary coordinates.
-fn stationary_slip_velocity<D: Scalar>(p: &Coefs<D>, [x, y, xd, yd]: [D; 4], w: D) -> D {
+fn stationary_slip_velocity<P: Coef, D: Mixed<P>>(p: &Coefs<P>, [x, y, xd, yd]: [D; 4], w: D) -> D {
     (x * yd - y * xd) / (x * x + y * y).sqrt() + w * p.r
 }
 
 /// v̇_rel = (x ÿ − y ẍ)/r − (x ẏ − y ẋ) ṙ / r² + ẇ R, ṙ = (x ẋ + y ẏ)/r.
-fn stationary_slip_rate<D: Scalar>(
-    p: &Coefs<D>,
+fn stationary_slip_rate<P: Coef, D: Mixed<P>>(
+    p: &Coefs<P>,
     [x, y, xd, yd]: [D; 4],
     [xdd, ydd]: [D; 2],
     w_d: D,
@@ -414,27 +425,27 @@ impl Form<4> for WhirlStationary {
     };
     form_common!();
 
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 4>,
         cl: &Closure<D>,
     ) -> SVector<D, 4> {
-        let w = p.omega;
+        let w = D::lift(p.omega);
         SVector::from(stationary_lateral(p, [z[0], z[1], z[2], z[3]], w, cl).0)
     }
-    fn rotor_speed_in<D: Scalar>(&self, p: &Coefs<D>, _z: &SVector<D, 4>) -> D {
-        p.omega
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, _z: &SVector<D, 4>) -> D {
+        D::lift(p.omega)
     }
     fn radius<D: Scalar>(&self, z: &SVector<D, 4>) -> D {
         (z[0] * z[0] + z[1] * z[1]).sqrt()
     }
-    fn slip_velocity_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 4>) -> D {
-        stationary_slip_velocity(p, [z[0], z[1], z[2], z[3]], p.omega)
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 4>) -> D {
+        stationary_slip_velocity(p, [z[0], z[1], z[2], z[3]], D::lift(p.omega))
     }
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 4>,
         zd: &SVector<D, 4>,
     ) -> [D; 2] {
@@ -467,9 +478,9 @@ impl Form<6> for FullStationary {
     };
     form_common!();
 
-    fn derivative_in<D: Scalar>(
+    fn derivative_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 6>,
         cl: &Closure<D>,
     ) -> SVector<D, 6> {
@@ -478,18 +489,18 @@ impl Form<6> for FullStationary {
         let phi_dd = forces::torsion(p, z[4], cl.t_f, torque, D::zero());
         SVector::from([lat[0], lat[1], lat[2], lat[3], z[5], phi_dd])
     }
-    fn rotor_speed_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 6>) -> D {
+    fn rotor_speed_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 6>) -> D {
         z[5] + p.omega
     }
     fn radius<D: Scalar>(&self, z: &SVector<D, 6>) -> D {
         (z[0] * z[0] + z[1] * z[1]).sqrt()
     }
-    fn slip_velocity_in<D: Scalar>(&self, p: &Coefs<D>, z: &SVector<D, 6>) -> D {
+    fn slip_velocity_in<P: Coef, D: Mixed<P>>(&self, p: &Coefs<P>, z: &SVector<D, 6>) -> D {
         stationary_slip_velocity(p, [z[0], z[1], z[2], z[3]], self.rotor_speed_in(p, z))
     }
-    fn slip_rates_in<D: Scalar>(
+    fn slip_rates_in<P: Coef, D: Mixed<P>>(
         &self,
-        p: &Coefs<D>,
+        p: &Coefs<P>,
         z: &SVector<D, 6>,
         zd: &SVector<D, 6>,
     ) -> [D; 2] {
