@@ -1,7 +1,7 @@
 //! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (all its
 //! branches; Figs. 10–12 are views of it), and branch P6 alone from the Hopf point on E2
-//! until it reaches the wall, with the exact ω column (default) and with the former
-//! central-difference column.
+//! until it reaches the wall, with the default (central-difference) ω column and with the
+//! exact one (`branch_p6_exact`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -21,15 +21,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| figure6(black_box(&p), &EquilibriumSettings::default()).unwrap())
     });
     let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
-    // The former path, in the same binary: the ω column by central differences.
-    let mut fd = PeriodicSettings::default();
-    fd.integration.omega_column = OmegaColumn::CentralDifferences;
+    // The exact column beside the default (central differences), in the same binary.
+    let mut exact = PeriodicSettings::default();
+    exact.integration.omega_column = OmegaColumn::Sensitivity;
+    let fd = PeriodicSettings::default();
     // Points and shots of one P6 run with each column: the cost per continuation point is
     // the time per run over the points.
-    for (name, s) in [
-        ("exact", PeriodicSettings::default()),
-        ("central differences", fd),
-    ] {
+    for (name, s) in [("exact", exact), ("central differences", fd)] {
         let (p6, b6) = branch_p6(&p, &s, &f8, true).unwrap().unwrap();
         eprintln!(
             "P6 ({name} ω column): {} points, {} shots, stop {:?}",
@@ -41,8 +39,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("branch_p6", |b| {
         b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
     });
-    g.bench_function("branch_p6_central_differences", |b| {
-        b.iter(|| branch_p6(black_box(&p), &fd, &f8, true).unwrap())
+    g.bench_function("branch_p6_exact", |b| {
+        b.iter(|| branch_p6(black_box(&p), &exact, &f8, true).unwrap())
     });
     g.bench_function("figure9", |b| {
         b.iter(|| figure9(black_box(&p), &PeriodicSettings::default()).unwrap())

@@ -230,7 +230,7 @@ fn the_omega_column_on_the_hopf_cycle_is_the_closed_form_sensitivity() {
     let make = move |lambda| Filippov::exact(HopfNormalForm { params, lambda });
     let lambda: f64 = 0.3;
     let period = 2.0 * std::f64::consts::PI;
-    let problem = Periodic::new(make, (1, 0.0), opts());
+    let problem = Periodic::new(make, (1, 0.0), with_column(OmegaColumn::Sensitivity));
     let u = DVector::from_vec(vec![lambda.sqrt(), 0.0, period]);
     let j = problem.jacobian(&u, lambda);
     let s = lambda.sqrt() * (1.0 - (-2.0 * lambda * period).exp()) / (2.0 * lambda);

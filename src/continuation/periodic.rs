@@ -7,10 +7,11 @@
 //! orbit with a stick phase include an exact 0, and why a Newton step across events is
 //! exact to first order. The period column f(φ_T(z0)) is exact too.
 //!
-//! The ω column is, by default ([`OmegaColumn::Sensitivity`]), the sensitivity ∂z/∂ω that
+//! The ω column is, with [`OmegaColumn::Sensitivity`], the sensitivity ∂z/∂ω that
 //! the shot carries beside Φ (forward sensitivity equations between events, and the jump
 //! at each event from the event time's dependence on ω): the Jacobian is then exact and a
-//! Newton step costs one shot. [`OmegaColumn::CentralDifferences`] keeps the former path:
+//! Newton step costs one shot. [`OmegaColumn::CentralDifferences`], still the default, is
+//! the former path:
 //! central differences of the flow with a step of 1e-6, two more shots without
 //! variational equations, whose error (integration noise ≈ rtol/1e-6 ≈ 1e-5 relative)
 //! slows the corrector from quadratic to fast linear convergence; those two shots run in

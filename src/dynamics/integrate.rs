@@ -46,10 +46,12 @@ pub struct Options {
 pub enum OmegaColumn {
     /// The sensitivity ∂z/∂ω carried through the shot itself: exact, one shot per
     /// Newton step.
-    #[default]
     Sensitivity,
     /// Central differences of two more shots without variational equations (step
-    /// 1e-6·max(|ω|, 1)): the former path, kept to check the exact one against.
+    /// 1e-6·max(|ω|, 1)), run in parallel. Still the default: on the 2-core machine the
+    /// exact column made P6 and Fig. 9 slower (the two shots it saves carry no variational
+    /// equations), and with it one P6 check of tests/diagrams.rs fails (see CHANGELOG.md).
+    #[default]
     CentralDifferences,
 }
 
@@ -67,7 +69,7 @@ impl Default for Options {
             h_max: 0.25,
             variational: true,
             max_steps: 50_000_000,
-            omega_column: OmegaColumn::Sensitivity,
+            omega_column: OmegaColumn::CentralDifferences,
         }
     }
 }
