@@ -2,7 +2,15 @@
 //! branches; Figs. 10–12 are views of it), and branch P6 alone from the Hopf point on E2
 //! until it reaches the wall, with the default (central-difference) ω column and with the
 //! exact one (`branch_p6_exact`).
+//!
+//! P6 is also measured in the process's CPU time (group `diagrams_cpu`, see
+//! common/cpu_time.rs): the central-difference column's extra shots run on the second
+//! core, so its wall time hides what it costs.
 
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+use cpu_time::ProcessCpu;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
@@ -48,9 +56,32 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// P6 with each ω column, in CPU time.
+fn cpu(c: &mut Criterion<ProcessCpu>) {
+    let p = Params::leine2002();
+    let f8 = figure8(&p, &EquilibriumSettings::default()).unwrap();
+    let mut exact = PeriodicSettings::default();
+    exact.integration.omega_column = OmegaColumn::Sensitivity;
+    let mut g = c.benchmark_group("diagrams_cpu");
+    g.sample_size(10);
+    g.bench_function("branch_p6", |b| {
+        b.iter(|| branch_p6(black_box(&p), &PeriodicSettings::default(), &f8, true).unwrap())
+    });
+    g.bench_function("branch_p6_exact", |b| {
+        b.iter(|| branch_p6(black_box(&p), &exact, &f8, true).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = cpu_time;
+    config = Criterion::default().with_measurement(ProcessCpu).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = cpu
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
     targets = bench
 }
-criterion_main!(benches);
+criterion_main!(benches, cpu_time);

@@ -13,7 +13,7 @@
 use super::filippov::Filippov;
 use super::locate::{bracket_root, refine};
 use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
-use super::rk::{Dp5, Tangent};
+use super::rk::{DenseStages, Dp5, Tangent};
 use super::saltation::{SaltationError, saltation_matrix, sensitivity_jump};
 use super::sensitivity::{
     Columns, MAX_PARAMS, ParamSet, Sensitivity, surface_parameter_derivative,
@@ -143,10 +143,10 @@ pub struct StepView<'a, const N: usize> {
     pub z0: &'a SVector<f64, N>,
     pub z1: &'a SVector<f64, N>,
     pub mode: Mode,
-    /// ∂z/∂p at t0 and at t1 (before the jump of an event that ends the step), for the
-    /// stepper's parameters.
-    sens: (&'a Columns<N>, &'a Columns<N>),
-    stepper: &'a Dp5<N>,
+    /// ∂z/∂p at t0 and at t1 (before the jump of an event that ends the step), one column
+    /// per parameter of [`StepView::params`].
+    sens: (&'a [SVector<f64, N>], &'a [SVector<f64, N>]),
+    stages: DenseStages<'a, N>,
 }
 
 impl<const N: usize> StepView<'_, N> {
@@ -156,23 +156,23 @@ impl<const N: usize> StepView<'_, N> {
         if h == 0.0 {
             return *self.z1;
         }
-        self.stepper.dense(self.z0, self.z1, h, (t - self.t0) / h)
+        self.stages.state((self.z0, self.z1), h, (t - self.t0) / h)
     }
 
     /// The parameters whose sensitivities the run carries.
     pub fn params(&self) -> &ParamSet {
-        &self.stepper.params
+        self.stages.params()
     }
 
     /// ∂z/∂p at t ∈ [t0, t1] from the dense output, one column per parameter of
     /// [`StepView::params`].
     pub fn sensitivity_at(&self, t: f64) -> Columns<N> {
         let h = self.t1 - self.t0;
-        if h == 0.0 {
-            return *self.sens.1;
-        }
         let (s0, s1) = self.sens;
-        self.stepper.dense_sensitivity(s0, s1, h, (t - self.t0) / h)
+        if h == 0.0 {
+            return padded(s1);
+        }
+        self.stages.sensitivity(s0, s1, h, (t - self.t0) / h)
     }
 }
 
@@ -273,6 +273,13 @@ impl Watch {
     }
 }
 
+/// Columns of ∂z/∂p padded with zeros to [`MAX_PARAMS`].
+fn padded<const N: usize>(columns: &[SVector<f64, N>]) -> Columns<N> {
+    let mut out = [SVector::zeros(); MAX_PARAMS];
+    out[..columns.len()].copy_from_slice(columns);
+    out
+}
+
 /// Integrate from (t0, z0) to t_end. Returns the end point with Φ(t_end, t0).
 pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
     sys: &Filippov<F, N>,
@@ -282,16 +289,37 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
     opts: &Options,
     obs: &mut O,
 ) -> Result<Outcome<N>, IntegrationError> {
-    integrate_with_sensitivity(sys, t0, z0, t_end, opts, &ParamSet::EMPTY, obs)
+    drive::<F, O, N, 0>(sys, (t0, z0, t_end), opts, &ParamSet::EMPTY, obs)
 }
 
 /// [`integrate`], also carrying ∂z/∂p for each parameter of `params` (from ∂z(t0)/∂p = 0;
 /// the tangent, Φ included, is then carried whatever `opts.variational` says).
+///
+/// The tangent's storage is sized at compile time: no column for none, one for one (the
+/// ω column of shooting), [`MAX_PARAMS`] otherwise, so that a plain Φ run and the one-column
+/// shot carry and copy no unused columns.
 pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
     sys: &Filippov<F, N>,
     t0: f64,
     z0: SVector<f64, N>,
     t_end: f64,
+    opts: &Options,
+    params: &ParamSet,
+    obs: &mut O,
+) -> Result<Outcome<N>, IntegrationError> {
+    let span = (t0, z0, t_end);
+    match params.len() {
+        0 => drive::<F, O, N, 0>(sys, span, opts, params, obs),
+        1 => drive::<F, O, N, 1>(sys, span, opts, params, obs),
+        _ => drive::<F, O, N, MAX_PARAMS>(sys, span, opts, params, obs),
+    }
+}
+
+/// The driver loop from (t0, z0) to t_end, with room for `K` ≥ `params.len()`
+/// sensitivity columns.
+fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
+    sys: &Filippov<F, N>,
+    (t0, z0, t_end): (f64, SVector<f64, N>, f64),
     opts: &Options,
     params: &ParamSet,
     obs: &mut O,
@@ -304,6 +332,7 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
         )));
     }
     let var = opts.variational || !params.is_empty();
+    let m = params.len();
     let mut run = Run {
         sys,
         obs,
@@ -317,9 +346,9 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
     sys.form
         .check_domain(&z)
         .map_err(|reason| IntegrationError::Domain { t: t0, reason })?;
-    let mut tan = Tangent::<N>::start();
+    let mut tan = Tangent::<N, K>::start();
     mode = run.switch_modes(mode, None, t0, &mut z, &mut tan)?;
-    let mut rk = Dp5::<N>::with_params(*params);
+    let mut rk = Dp5::<N, K>::with_params(*params);
     let mut watch = Watch::new(sys, mode, &z);
     let mut t = t0;
     let mut h = initial_step(sys, mode, &z, t_end - t0, opts);
@@ -409,8 +438,8 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
                     z0: &z,
                     z1: &ze,
                     mode,
-                    sens: (&tan.sens, &tane.sens),
-                    stepper: &rk,
+                    sens: (&tan.sens[..m], &tane.sens[..m]),
+                    stages: rk.stages(),
                 });
                 t = te;
                 z = ze;
@@ -433,8 +462,8 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
             z0: &z,
             z1: &z1,
             mode,
-            sens: (&tan.sens, &tan1.sens),
-            stepper: &rk,
+            sens: (&tan.sens[..m], &tan1.sens[..m]),
+            stages: rk.stages(),
         });
         t = if last { t_end } else { t + h };
         z = z1;
@@ -457,7 +486,7 @@ pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
         phi: tan.phi,
         sensitivity: Sensitivity {
             params: *params,
-            columns: tan.sens,
+            columns: padded(&tan.sens[..m]),
         },
         mode,
         stats,
@@ -488,11 +517,11 @@ fn initial_step<F: Form<N>, const N: usize>(
 /// The earliest surface crossed within the step, as (index, θ of the bracketing interval's
 /// root on the dense output). Interior points θ = 1/3, 2/3 catch a surface that is
 /// crossed and re-crossed within one step; [`hidden_dip`] one touched between them.
-fn first_crossing<F: Form<N>, const N: usize>(
+fn first_crossing<F: Form<N>, const N: usize, const K: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
     watch: &Watch,
-    rk: &Dp5<N>,
+    rk: &Dp5<N, K>,
     (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
     h: f64,
 ) -> Option<(usize, f64)> {
@@ -622,13 +651,13 @@ impl<F: Form<N>, O: Observer<N>, const N: usize> Run<'_, F, O, N> {
     /// instant: a surface of the new mode that the trajectory is on and leaving (see
     /// [`leaving`]). The tangent jumps at each: Φ by the saltation matrix, ∂z/∂p by it and
     /// by the surface's own dependence on p ([`sensitivity_jump`]).
-    fn switch_modes(
+    fn switch_modes<const K: usize>(
         &mut self,
         mut mode: Mode,
         first: Option<Reached>,
         t: f64,
         z: &mut SVector<f64, N>,
-        tan: &mut Tangent<N>,
+        tan: &mut Tangent<N, K>,
     ) -> Result<Mode, IntegrationError> {
         const MAX_AT_ONCE: usize = 8;
         let sys = self.sys;
@@ -645,7 +674,7 @@ impl<F: Form<N>, O: Observer<N>, const N: usize> Run<'_, F, O, N> {
             };
             let f_minus = sys.field(mode, z);
             let normal = sys.surface_gradient(mode, surface, z);
-            let mut dh_dp = [0.0; MAX_PARAMS];
+            let mut dh_dp = [0.0; K];
             for (d, &p) in dh_dp.iter_mut().zip(self.params.as_slice()) {
                 *d = surface_parameter_derivative(sys, mode, surface, z, p);
             }
@@ -656,7 +685,7 @@ impl<F: Form<N>, O: Observer<N>, const N: usize> Run<'_, F, O, N> {
             let s = saltation_matrix(&f_minus, &f_plus, &normal).map_err(salt)?;
             if self.var {
                 tan.phi = s * tan.phi;
-                for (c, &d) in tan.sens[..self.params.len()].iter_mut().zip(&dh_dp) {
+                for (c, &d) in tan.sens.iter_mut().zip(&dh_dp).take(self.params.len()) {
                     *c = s * *c + sensitivity_jump(&f_minus, &f_plus, &normal, d).map_err(salt)?;
                 }
             }

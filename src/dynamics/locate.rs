@@ -51,16 +51,16 @@ pub fn bracket_root(
 /// h(z(θh)) = 0. Returns (θ, z, tangent) at the event; the stepper's stages then describe
 /// the shortened step.
 #[allow(clippy::too_many_arguments)]
-pub fn refine<F: Form<N>, const N: usize>(
+pub fn refine<F: Form<N>, const N: usize, const K: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
     surface: Surface,
-    rk: &mut Dp5<N>,
+    rk: &mut Dp5<N, K>,
     (z0, _z1): (&SVector<f64, N>, &SVector<f64, N>),
-    tan0: Option<&Tangent<N>>,
+    tan0: Option<&Tangent<N, K>>,
     h: f64,
     theta: f64,
-) -> (f64, SVector<f64, N>, Tangent<N>) {
+) -> (f64, SVector<f64, N>, Tangent<N, K>) {
     let mut theta = theta;
     let (mut z, mut tan) = rk.step(sys, mode, z0, tan0, theta * h);
     for _ in 0..6 {

@@ -76,54 +76,58 @@ pub fn field_and_jacobian<F: Form<N>, const N: usize>(
 }
 
 /// What is carried beside the state: the fundamental matrix Φ and the parameter
-/// sensitivities ∂z/∂p (the first `ParamSet::len` columns).
+/// sensitivities ∂z/∂p, `K` columns of which the first `ParamSet::len` are used.
+///
+/// `K` is the storage, fixed at compile time so that a plain Φ run (`K = 0`) carries and
+/// copies nothing for sensitivities: the driver picks the smallest `K` that holds the
+/// parameters asked for (see `integrate::integrate_with_sensitivity`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tangent<const N: usize> {
+pub struct Tangent<const N: usize, const K: usize = 0> {
     pub phi: SMatrix<f64, N, N>,
-    pub sens: Columns<N>,
+    pub sens: [SVector<f64, N>; K],
 }
 
-impl<const N: usize> Tangent<N> {
+impl<const N: usize, const K: usize> Tangent<N, K> {
     /// Φ = I and ∂z/∂p = 0: the tangent at the start of a run.
     pub fn start() -> Self {
         Tangent {
             phi: SMatrix::identity(),
-            sens: [SVector::zeros(); MAX_PARAMS],
+            sens: [SVector::zeros(); K],
         }
     }
 
     fn zeros() -> Self {
         Tangent {
             phi: SMatrix::zeros(),
-            sens: [SVector::zeros(); MAX_PARAMS],
+            sens: [SVector::zeros(); K],
         }
     }
 
     /// self += k · a, over Φ and the first `m` sensitivity columns.
     #[inline(always)]
-    fn add_scaled(&mut self, k: &Tangent<N>, a: f64, m: usize) {
+    fn add_scaled(&mut self, k: &Tangent<N, K>, a: f64, m: usize) {
         self.phi += k.phi * a;
-        for (s, ks) in self.sens[..m].iter_mut().zip(&k.sens[..m]) {
+        for (s, ks) in self.sens.iter_mut().zip(&k.sens).take(m) {
             *s += ks * a;
         }
     }
 }
 
 /// One Dormand–Prince step's stages, for the state (`kz`) and its tangent (`kt`: Φ̇ = J Φ
-/// and ṡ = J s + ∂f/∂p).
+/// and ṡ = J s + ∂f/∂p), with room for `K` sensitivity columns.
 #[derive(Clone, Debug)]
-pub struct Dp5<const N: usize> {
+pub struct Dp5<const N: usize, const K: usize = 0> {
     kz: [SVector<f64, N>; 7],
-    kt: [Tangent<N>; 7],
-    /// The parameters whose sensitivities the tangent carries.
-    pub params: ParamSet,
+    kt: [Tangent<N, K>; 7],
+    /// The parameters whose sensitivities the tangent carries (at most `K`).
+    params: ParamSet,
     /// Whether `kz[0]`/`kt[0]` hold the field at the current point (first same as last).
     pub fsal: bool,
     /// Number of evaluations of the vector field (with or without Jacobian).
     pub evals: u64,
 }
 
-impl<const N: usize> Default for Dp5<N> {
+impl<const N: usize, const K: usize> Default for Dp5<N, K> {
     fn default() -> Self {
         Dp5 {
             kz: [SVector::zeros(); 7],
@@ -135,34 +139,54 @@ impl<const N: usize> Default for Dp5<N> {
     }
 }
 
-impl<const N: usize> Dp5<N> {
+impl<const N: usize, const K: usize> Dp5<N, K> {
     /// A stepper whose tangent carries the sensitivities to `params`.
+    ///
+    /// # Panics
+    /// If `params` has more than `K` parameters (a programming error of the driver).
     pub fn with_params(params: ParamSet) -> Self {
+        assert!(
+            params.len() <= K,
+            "{} parameters for {K} columns",
+            params.len()
+        );
         Dp5 {
             params,
             ..Dp5::default()
         }
     }
 
+    /// The parameters whose sensitivities the tangent carries.
+    pub fn params(&self) -> &ParamSet {
+        &self.params
+    }
+
+    /// The number of sensitivity columns in use (≤ K; a constant 0 when K = 0).
+    #[inline(always)]
+    fn columns(&self) -> usize {
+        self.params.len().min(K)
+    }
+
+    #[inline(always)]
     fn eval<F: Form<N>>(
         &mut self,
         sys: &Filippov<F, N>,
         mode: Mode,
         i: usize,
         z: &SVector<f64, N>,
-        tan: Option<&Tangent<N>>,
+        tan: Option<&Tangent<N, K>>,
     ) {
         self.evals += 1;
         match tan {
             Some(tan) => {
                 let (f, j) = field_and_jacobian(sys, mode, z);
                 self.kz[i] = f;
+                let m = self.columns();
                 let k = &mut self.kt[i];
                 k.phi = j * tan.phi;
-                let m = self.params.len();
                 if m > 0 {
-                    field_parameter_derivatives(sys, mode, z, &self.params, &mut k.sens);
-                    for (ks, s) in k.sens[..m].iter_mut().zip(&tan.sens[..m]) {
+                    field_parameter_derivatives(sys, mode, z, &self.params, &mut k.sens[..m]);
+                    for (ks, s) in k.sens.iter_mut().zip(&tan.sens).take(m) {
                         *ks += j * s;
                     }
                 }
@@ -177,7 +201,7 @@ impl<const N: usize> Dp5<N> {
         sys: &Filippov<F, N>,
         mode: Mode,
         z: &SVector<f64, N>,
-        tan: Option<&Tangent<N>>,
+        tan: Option<&Tangent<N, K>>,
     ) {
         if !self.fsal {
             self.eval(sys, mode, 0, z, tan);
@@ -203,11 +227,11 @@ impl<const N: usize> Dp5<N> {
         sys: &Filippov<F, N>,
         mode: Mode,
         z: &SVector<f64, N>,
-        tan: Option<&Tangent<N>>,
+        tan: Option<&Tangent<N, K>>,
         h: f64,
-    ) -> (SVector<f64, N>, Tangent<N>) {
+    ) -> (SVector<f64, N>, Tangent<N, K>) {
         debug_assert!(self.fsal, "prepare() before step()");
-        let m = self.params.len();
+        let m = self.columns();
         let mut zi = *z;
         let mut ti = Tangent::zeros();
         for (i, row) in A.iter().enumerate().skip(1) {
@@ -217,17 +241,19 @@ impl<const N: usize> Dp5<N> {
                     zi += k * (h * a);
                 }
             }
-            let stage = tan.map(|tan| {
-                ti.phi = tan.phi;
-                ti.sens[..m].copy_from_slice(&tan.sens[..m]);
-                for (k, &a) in self.kt.iter().zip(&row[..i]) {
-                    if a != 0.0 {
-                        ti.add_scaled(k, h * a, m);
+            match tan {
+                Some(tan) => {
+                    ti.phi = tan.phi;
+                    ti.sens = tan.sens;
+                    for (k, &a) in self.kt.iter().zip(&row[..i]) {
+                        if a != 0.0 {
+                            ti.add_scaled(k, h * a, m);
+                        }
                     }
+                    self.eval(sys, mode, i, &zi, Some(&ti));
                 }
-                ti
-            });
-            self.eval(sys, mode, i, &zi, stage.as_ref());
+                None => self.eval(sys, mode, i, &zi, None),
+            }
         }
         (zi, ti)
     }
@@ -245,7 +271,7 @@ impl<const N: usize> Dp5<N> {
         &self,
         h: f64,
         (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
-        tan: Option<(&Tangent<N>, &Tangent<N>)>,
+        tan: Option<(&Tangent<N, K>, &Tangent<N, K>)>,
         rtol: f64,
         atol: f64,
     ) -> f64 {
@@ -263,8 +289,8 @@ impl<const N: usize> Dp5<N> {
         add(ez.as_slice(), z0.as_slice(), z1.as_slice());
         let mut count = N;
         if let Some((t0, t1)) = tan {
-            let m = self.params.len();
-            let mut et = Tangent::zeros();
+            let m = self.columns();
+            let mut et = Tangent::<N, K>::zeros();
             for (e, k) in E.iter().zip(&self.kt) {
                 et.add_scaled(k, h * e, m);
             }
@@ -292,19 +318,56 @@ impl<const N: usize> Dp5<N> {
         dense_of(&self.kz, z0, z1, h, theta)
     }
 
-    /// Dense output of the sensitivity columns at θ ∈ [0, 1] of the last step (the same
-    /// interpolant as the state's, on their own stages; the columns past the stepper's
-    /// parameters are zero).
-    pub fn dense_sensitivity(
+    /// The stages of the last step, for dense output: the state's, and those of the
+    /// sensitivity columns in use (see [`DenseStages`]).
+    pub fn stages(&self) -> DenseStages<'_, N> {
+        DenseStages {
+            kz: &self.kz,
+            sens: std::array::from_fn(|i| &self.kt[i].sens[..self.columns()]),
+            params: &self.params,
+        }
+    }
+}
+
+/// The seven stages of the last step, borrowed from a [`Dp5`] of any column count: what
+/// an observer needs for the dense output of the state and of the sensitivities.
+#[derive(Clone, Copy, Debug)]
+pub struct DenseStages<'a, const N: usize> {
+    kz: &'a [SVector<f64, N>; 7],
+    /// Stage i's sensitivity columns (`params.len()` of them).
+    sens: [&'a [SVector<f64, N>]; 7],
+    params: &'a ParamSet,
+}
+
+impl<const N: usize> DenseStages<'_, N> {
+    /// The parameters whose sensitivities the stages carry.
+    pub fn params(&self) -> &ParamSet {
+        self.params
+    }
+
+    /// Dense output of the state at θ ∈ [0, 1] of the step (z0 → z1, size h).
+    pub fn state(
         &self,
-        s0: &Columns<N>,
-        s1: &Columns<N>,
+        (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
+        h: f64,
+        theta: f64,
+    ) -> SVector<f64, N> {
+        dense_of(self.kz, z0, z1, h, theta)
+    }
+
+    /// Dense output of the sensitivity columns at θ ∈ [0, 1] of the step (the same
+    /// interpolant as the state's, on their own stages; the columns past the parameters
+    /// are zero).
+    pub fn sensitivity(
+        &self,
+        s0: &[SVector<f64, N>],
+        s1: &[SVector<f64, N>],
         h: f64,
         theta: f64,
     ) -> Columns<N> {
         let mut out = [SVector::zeros(); MAX_PARAMS];
         for (c, o) in out.iter_mut().enumerate().take(self.params.len()) {
-            let k: [SVector<f64, N>; 7] = std::array::from_fn(|i| self.kt[i].sens[c]);
+            let k: [SVector<f64, N>; 7] = std::array::from_fn(|i| self.sens[i][c]);
             *o = dense_of(&k, &s0[c], &s1[c], h, theta);
         }
         out

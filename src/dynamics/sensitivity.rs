@@ -8,7 +8,9 @@
 //! saltation matrix and by the part that comes from the event time's dependence on p
 //! (see [`super::saltation::sensitivity_jump`]).
 //!
-//! The columns live in fixed arrays of [`MAX_PARAMS`], so carrying them allocates nothing.
+//! The columns live in fixed arrays, so carrying them allocates nothing. Inside the
+//! integrator the arrays are as long as the parameters asked for (a const generic, zero for
+//! a plain Φ run, see [`super::rk::Tangent`]); the results are padded to [`MAX_PARAMS`].
 
 use super::filippov::Filippov;
 use super::mode::{Mode, Surface};
@@ -110,14 +112,14 @@ fn seeded<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, param: Param) -> Coe
     Coefs::seeded(sys.form.params(), sys.form.omega(), param)
 }
 
-/// ∂f/∂p of the field of `mode` at z, for each parameter of `set` (columns past its
-/// length are left as they are).
+/// ∂f/∂p of the field of `mode` at z, for each parameter of `set`, into the first
+/// `set.len()` entries of `out` (the rest are left as they are).
 pub fn field_parameter_derivatives<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
     z: &SVector<f64, N>,
     set: &ParamSet,
-    out: &mut Columns<N>,
+    out: &mut [SVector<f64, N>],
 ) {
     let zd = z.map(Dual64::from);
     for (i, &p) in set.as_slice().iter().enumerate() {

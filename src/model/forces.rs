@@ -62,7 +62,8 @@ pub fn normal_force<P: Coef, D: Mixed<P>>(p: &Coefs<P>, r: D) -> D {
 
 /// Slipping wall friction F_bT = −μ_b sign(v_rel) F_bN (6.2), on the slip side `side`.
 pub fn wall_slip_friction<P: Coef, D: Mixed<P>>(p: &Coefs<P>, f_bn: D, side: Sign) -> D {
-    f_bn * p.mu_b * -side.value()
+    // P · f64 first: with P = f64 one scalar product, not two products of duals.
+    f_bn * (p.mu_b * -side.value())
 }
 
 /// Bit friction while slipping on side `side` (6.5): T_f = −s T_0 / (1 + δ s w).
@@ -71,7 +72,7 @@ pub fn wall_slip_friction<P: Coef, D: Mixed<P>>(p: &Coefs<P>, f_bn: D, side: Sig
 /// sign(w) it is smooth across w = 0, as a mode's vector field must be.
 pub fn bit_slip_friction<P: Coef, D: Mixed<P>>(p: &Coefs<P>, w: D, side: Sign) -> D {
     let s = side.value();
-    (w * p.delta * s + 1.0).recip() * (p.t0 * -s)
+    (w * (p.delta * s) + 1.0).recip() * (p.t0 * -s)
 }
 
 /// Rotor–wall contact torque T_b = F_bT R (6.6).
