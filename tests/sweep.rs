@@ -3,6 +3,7 @@
 //! event signatures), the closed-form bit torque of a slipping equilibrium, and the
 //! bifurcation points of the diagram, which the sweep's jumps must meet within a step.
 
+use std::path::Path;
 use std::sync::OnceLock;
 use std::sync::atomic::AtomicBool;
 use stickwhirl::continuation::Control;
@@ -149,7 +150,7 @@ fn the_up_jump_leaves_p1_within_a_step_of_its_neimark_sacker_point() {
     let ns = fig9()
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| fig9().on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .expect("P1 has a Neimark-Sacker point");
     let step = 0.05;
     // The grid (from its lower end up) puts the point half a step from its neighbours.
@@ -302,45 +303,61 @@ fn a_failing_integration_stops_the_sweep_with_its_reason() {
     }
 }
 
-/// Every step of the default sweep whose motion is periodic (or steady) lies on a branch
-/// of Fig. 9 (issue 10): the diagram misses no motion that the sweep finds. A step whose
-/// window is still a slow transient (a cycle converging at a multiplier near 1 after the
-/// 150 s transient, or the passage past a fold) is aperiodic and claims no branch.
-#[test]
-fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
-    let s = SweepSettings {
-        to: 3.0,
-        ..SweepSettings::default()
-    };
-    let never = AtomicBool::new(false);
-    let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
-    out.match_to(&[fig9()], Params::leine2002().clearance());
-    // Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
-    // imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
-    // period, with a lateral transient left (max r above the tolerance). Excused, by name,
-    // only within one sweep step of the point and with P1's period to 1e-4.
-    let ns = fig9()
+/// The default sweep (up to ω = 3, both ways), matched to Fig. 9.
+fn default_sweep() -> &'static Sweep {
+    static SWEEP: OnceLock<Sweep> = OnceLock::new();
+    SWEEP.get_or_init(|| {
+        let s = SweepSettings {
+            to: 3.0,
+            ..SweepSettings::default()
+        };
+        let never = AtomicBool::new(false);
+        let mut out = sweep(&Params::leine2002(), &s, &never, &|_| {}).expect("the sweep runs");
+        out.match_to(&[fig9()], Params::leine2002().clearance());
+        out
+    })
+}
+
+/// The steps of a sweep matched to `f9` whose motion repeats in their window (periodic
+/// on the section, or steady) and lies on no branch of it — what a complete diagram has
+/// none of (issue 10). A window that neither repeats nor stays steady is a transient or
+/// a torus and claims no branch: the first step down from rest at ω = 3 still spiralling
+/// onto E4 after 150 s, a step creeping onto a weakly attracting orbit, or (with the
+/// stable-e3 set) the slow growth of the torsional oscillation away from the unstable E1
+/// at ω = 1.95–2.0, which rule 4 of `classify` names `equilibrium`.
+///
+/// Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
+/// imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
+/// period, with a lateral transient left (max r above the tolerance). It is excused, by
+/// name, only within one sweep step of the point and with P1's period to 1e-4.
+fn steps_on_no_branch(out: &Sweep, f9: &Figure) -> Vec<String> {
+    let ns = f9
         .bifurcations
         .iter()
-        .find(|b| b.branch == "P1" && b.kind == BifurcationType::NeimarkSacker)
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
         .expect("P1's Neimark-Sacker point")
         .omega;
-    let p1_period = point("P1a", ns).period.unwrap();
+    let p1_period = f9
+        .family("P1")
+        .flat_map(|b| &b.points)
+        .min_by(|a, b| (a.omega - ns).abs().total_cmp(&(b.omega - ns).abs()))
+        .and_then(|p| p.period)
+        .expect("P1's period at its Neimark-Sacker point");
     let beside_ns = |p: &stickwhirl::sweep::StepResult| {
-        (p.omega - ns).abs() < s.step
+        (p.omega - ns).abs() < out.settings.step
             && p.measures
                 .period
                 .is_some_and(|t| (t - p1_period).abs() < 1e-4 * p1_period)
     };
-    let misses: Vec<String> = out
-        .steps
+    let repeats = |p: &stickwhirl::sweep::StepResult| {
+        matches!(
+            p.measures.recurrence,
+            Recurrence::Periodic(_) | Recurrence::Steady
+        )
+    };
+    out.steps
         .iter()
-        .filter(|p| p.class != MotionClass::QuasiPeriodicOrChaotic && p.branch.is_none())
-        .filter(|p| !beside_ns(p))
-        // A window with no return to the section and r not constant is a transient (the
-        // first step down from rest at ω = 3 still spirals onto E4 after 150 s): neither
-        // periodic nor steady, so it claims no branch.
-        .filter(|p| p.measures.recurrence != Recurrence::Undetermined)
+        .filter(|p| repeats(p) && p.branch.is_none() && !beside_ns(p))
         .map(|p| {
             format!(
                 "{:?} {:.3} {:?} (period {:?}, max r {:.4}, mean r {:.4}, {:?})",
@@ -353,11 +370,151 @@ fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
                 p.measures.recurrence
             )
         })
-        .collect();
+        .collect()
+}
+
+/// Every step of the default sweep whose motion repeats lies on a branch of Fig. 9
+/// (issue 10): the diagram misses no motion that the sweep finds.
+#[test]
+fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
+    let out = default_sweep();
+    let misses = steps_on_no_branch(out, fig9());
     let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
+    assert!(named > 100, "{named} steps on a branch");
     assert!(
         misses.is_empty(),
         "{named} steps on a branch; on none:\n{}",
         misses.join("\n")
+    );
+}
+
+/// The same at other parameter sets, with no recipe of their own (issue 10): the shipped
+/// `stable-e3` (c = 3, where e3 starts stable and P1's Neimark–Sacker point lies at
+/// ω = 1.92) and the paper's values with T0 = 0.3, δ = 0.5. Each gets its Fig. 9 and a
+/// default sweep up to ω = 3, matched to it.
+#[test]
+fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let stable_e3 = stickwhirl::session::load(&root.join("sessions/stable-e3.yaml"))
+        .expect("the shipped stable-e3 session")
+        .params;
+    let t0_delta = Params::leine2002()
+        .with("T0", 0.3)
+        .and_then(|p| p.with("delta", 0.5))
+        .expect("valid parameters");
+    for (name, p) in [
+        ("stable-e3", stable_e3),
+        ("T0 = 0.3, delta = 0.5", t0_delta),
+    ] {
+        let f9 = compute_figure(9, &p, 3.0, &Control::new()).expect("Fig. 9");
+        let s = SweepSettings {
+            to: 3.0,
+            ..SweepSettings::default()
+        };
+        let never = AtomicBool::new(false);
+        let mut out = sweep(&p, &s, &never, &|_| {}).expect("the sweep runs");
+        out.match_to(&[&f9], p.clearance());
+        let misses = steps_on_no_branch(&out, &f9);
+        let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
+        eprintln!("{name}: {named} of {} steps on a branch", out.steps.len());
+        assert!(
+            misses.is_empty(),
+            "{name}: {named} steps on a branch; on none:\n{}",
+            misses.join("\n")
+        );
+    }
+}
+
+/// Every jump of the default sweep is matched, by the branch that its motion leaves, to a
+/// located bifurcation of Fig. 9 within one sweep step (issue 10); the jumps that cannot
+/// be are named with their reason, which is checked:
+/// - **beside P1's Neimark–Sacker point**: the last stick-slip step is P1 by its period
+///   with a lateral transient left (see the test above), so it lies on no branch;
+/// - **after a slow passage**: the motion left is aperiodic in the window, a run of steps
+///   on no branch (after P2's discontinuous flip the sweep up creeps onto the stable
+///   oscillatory whirl and, past its fold, drifts through the fold's ghost); the run
+///   must span a located fold that ends a stable segment.
+#[test]
+fn every_jump_of_the_default_sweep_is_matched_to_a_located_bifurcation() {
+    let out = default_sweep();
+    let f9 = fig9();
+    let h = out.settings.step;
+    let located = |label: &str| {
+        f9.bifurcations
+            .iter()
+            .any(|b| b.label == label && b.converged)
+    };
+    let ns = f9
+        .bifurcations
+        .iter()
+        .find(|b| f9.on_family(b, "P1") && b.kind == BifurcationType::NeimarkSacker)
+        .expect("P1's Neimark-Sacker point");
+    let p1_period = point("P1a", ns.omega).period.unwrap();
+    let steps_of = |d: Direction| out.steps.iter().filter(move |s| s.direction == d);
+    let stable_inside = |label: &str| {
+        f9.branches.iter().any(|b| {
+            let n = b.points.len();
+            b.label == label && n > 2 && b.points[1..n - 1].iter().all(|q| q.stable)
+        })
+    };
+    let mut unmatched = Vec::new();
+    for j in &out.jumps {
+        let left = steps_of(j.direction)
+            .find(|s| s.omega == j.omega_before)
+            .expect("the step before the jump");
+        let text = format!(
+            "{:?} {:.3} → {:.3} {:?} → {:?} from {:?}: {:?}",
+            j.direction,
+            j.omega_before,
+            j.omega,
+            j.from_class,
+            j.to_class,
+            left.branch.as_ref().map(|b| &b.label),
+            j.bifurcation.as_ref().map(|b| (&b.label, b.omega))
+        );
+        eprintln!("{text}");
+        if j.bifurcation
+            .as_ref()
+            .is_some_and(|b| located(&b.label) && b.distance <= h + 1e-12)
+        {
+            continue;
+        }
+        let beside_ns = left.class == MotionClass::StickSlip
+            && (left.omega - ns.omega).abs() < h
+            && left
+                .measures
+                .period
+                .is_some_and(|t| (t - p1_period).abs() < 1e-4 * p1_period);
+        // The run of steps on no branch that ends at the jump, and a located fold that
+        // ends a stable segment within it.
+        let run: Vec<f64> = steps_of(j.direction)
+            .take_while(|s| s.omega != j.omega)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .take_while(|s| s.branch.is_none())
+            .map(|s| s.omega)
+            .collect();
+        let (lo, hi) = run
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &w| {
+                (a.min(w), b.max(w))
+            });
+        let slow_passage = left.measures.recurrence == Recurrence::Aperiodic
+            && f9.bifurcations.iter().any(|b| {
+                b.kind == BifurcationType::Fold
+                    && b.converged
+                    && lo <= b.omega
+                    && b.omega <= hi
+                    && f9.segments_of(b).any(|s| stable_inside(&s.label))
+            });
+        if !(beside_ns || slow_passage) {
+            unmatched.push(text);
+        }
+    }
+    assert!(
+        unmatched.is_empty(),
+        "unmatched jumps:\n{}",
+        unmatched.join("\n")
     );
 }

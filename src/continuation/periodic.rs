@@ -21,7 +21,7 @@
 //! and signature all ask for the same shot.
 
 use super::problem::{Problem, Spectrum, SpectrumKind};
-use super::spectrum::{SpectrumError, eigenvalues, outside_unit_circle};
+use super::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
 use crate::dynamics::{
     Event, Filippov, Friction, IntegrationError, Observer, OmegaColumn, Options, ParamSet,
     StepView, Wall, integrate_with_sensitivity,
@@ -226,6 +226,13 @@ fn omega_column<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>
 }
 
 impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F, N, M> {
+    /// The index of the region value that reaches zero where the orbit becomes tangent
+    /// to an upward section (`None` without `upward_section`).
+    pub fn tangency_region(&self) -> Option<usize> {
+        self.upward_section
+            .then_some(1 + usize::from(self.stop_at_grazing))
+    }
+
     pub fn new(make: M, section: (usize, f64), opts: Options) -> Self {
         Periodic {
             make,
@@ -359,9 +366,10 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
             .shot(u, omega, false)
             .map_err(|_| SpectrumError::NonFinite)?;
         let values = eigenvalues(&DMatrix::from_column_slice(N, N, s.phi.as_slice()))?;
-        // The trivial multiplier sits at 1 to the integration accuracy (~1e-9): 1e-6 keeps
-        // it from counting as unstable.
-        let unstable = outside_unit_circle(&values, 1e-6);
+        // The trivial multiplier is left out, and beside a fold the pair near 1 is counted
+        // by its sum (see `unstable_multipliers`). The others are accurate to the
+        // integration's ~1e-9 times their condition: 1e-6 is a margin above that.
+        let unstable = unstable_multipliers(&values, 1e-6);
         Ok(Spectrum {
             kind: SpectrumKind::Multipliers,
             values,
@@ -393,6 +401,9 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     }
 
     fn region_name(&self, i: usize) -> &'static str {
+        if Some(i) == self.tangency_region() {
+            return "section_tangency";
+        }
         match (i, self.stop_at_grazing) {
             (0, _) => "collapsed_onto_equilibrium",
             (1, true) => "grazing",

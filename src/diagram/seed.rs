@@ -253,9 +253,9 @@ pub fn converge(
 }
 
 /// The branch through a converged seed, continued both ways in ω within the settings'
-/// window, named by event structure (`class`, primed after the pieces the figure has),
-/// with its bifurcations located and its period-doubled branches: added to `fig`. The
-/// bifurcations are labelled after the piece that holds the seed.
+/// window, its segments named by event structure (`class`, lettered after the segments
+/// the figure has), with its bifurcations located, its junctions with the figure's
+/// branches and its period-doubled branches: added to `fig` (see [`super::segments`]).
 pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
     seeded: &Seeded<M>,
     cont: &Settings,
@@ -280,184 +280,146 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         )
     };
     let (up, down) = rayon::join(|| half(t.clone()), || half(-t.clone()));
-    let joined = join_both_ways(&down, &up);
-    let junctions: Vec<super::Bifurcation> = [&down, &up]
+    // Each half that stopped at a corner may meet a branch of the figure there.
+    let junctions: Vec<Option<super::Bifurcation>> = [&down, &up]
         .into_iter()
-        .filter(|b| {
-            matches!(
+        .map(|b| {
+            let stopped = matches!(
                 b.stop,
                 crate::continuation::StopReason::CorrectorFailed { .. }
-            )
+            );
+            stopped
+                .then(|| super::junction::junction(problem, b.points.last()?, fig))
+                .flatten()
         })
-        .filter_map(|b| junction(problem, b.points.last()?, fig))
         .collect();
-    let seen = pieces_by_class(fig, class);
-    let pieces = super::fig9::chain_after(problem, &joined, class, seen);
-    let label = pieces
-        .iter()
-        .find(|b| b.points.iter().any(|q| q.omega == omega0))
-        .map_or_else(|| "seeded".to_string(), |b| b.label.clone());
     let y = |q: &Point| {
         problem
             .measures(&q.u, q.lambda)
             .map(|m| m.r_max)
             .unwrap_or(f64::NAN)
     };
-    for b in [&down, &up] {
-        super::fig7::periodic_bifurcations(problem, b, &label, y, &mut fig.bifurcations);
-    }
-    for mut j in junctions {
+    let runs = super::segments::Runs::BothWays {
+        down: &down,
+        up: &up,
+    };
+    let family = |p: &super::PointData| class(p).to_string();
+    let labels = super::segments::add_periodic(problem, runs, family, POLAR, y, fig);
+    // The down half's end is the first segment along the branch, the up half's the last.
+    let ends = [labels.first(), labels.last()];
+    for (j, end) in junctions.into_iter().zip(ends) {
+        let (Some(mut j), Some(end)) = (j, end) else {
+            continue;
+        };
         let n = fig
             .bifurcations
             .iter()
-            .filter(|x| x.branch.starts_with(&label))
+            .filter(|x| {
+                x.label
+                    .rsplit_once('.')
+                    .is_some_and(|(base, _)| base == j.branch)
+            })
             .count();
-        j.label = format!("{label}.{}", n + 1);
-        j.branch = format!("{} → {label}", j.branch);
+        j.label = format!("{}.{}", j.branch, n + 1);
+        j.branch = format!("{} → {end}", j.branch);
         fig.bifurcations.push(j);
     }
-    fig.branches.extend(pieces);
     for b in [&down, &up] {
         super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig);
     }
-}
-
-/// How near (in state, period and ω; max norm) the end of a seeded half must come to a
-/// point of another branch for the two to meet there: the corrector's last converged
-/// point lies within a step of ds_min (1e-7) of the corner it cannot pass, and so does
-/// the other branch's; 1e-6 is ten times that, far below the distance of distinct
-/// orbits.
-pub const JUNCTION: f64 = 1e-6;
-
-/// Where a seeded half that stopped (its corrector failed at a corner) meets the end of a
-/// branch of `fig`: at a point where the event structure changes and both sides lie on
-/// the same side in ω — a corner that neither continuation can pass, as where the chain
-/// from P1 gains a stick phase at ω = 1.99386 — the two branches are one, joined there.
-/// The junction is a discontinuous point: its spectra before (the figure's branch) and
-/// after (the seeded one), the jump path between their monodromy matrices and its type.
-/// `branch` holds the figure's branch label; the caller names the point.
-fn junction<M: Fn(f64) -> Filippov<FullPolar, 5> + Sync>(
-    problem: &Periodic<FullPolar, 5, M>,
-    end: &Point,
-    fig: &super::Figure,
-) -> Option<super::Bifurcation> {
-    let names = ["r", "rdot", "Omega", "phi", "phidot", "T"];
-    let (label, other) = fig
-        .branches
-        .iter()
-        .filter(|b| b.kind == super::SolutionKind::Periodic)
-        .flat_map(|b| b.points.iter().map(move |q| (b.label.as_str(), q)))
-        .find(|(_, q)| {
-            (q.omega - end.lambda).abs() < JUNCTION
-                && names.iter().enumerate().all(|(i, n)| {
-                    q.state
-                        .0
-                        .iter()
-                        .find(|(k, _)| k == n)
-                        .is_some_and(|(_, v)| (v - end.u[i]).abs() < JUNCTION)
-                })
-        })?;
-    let u = DVector::from_iterator(
-        6,
-        names.iter().map(|n| {
-            other
-                .state
-                .0
-                .iter()
-                .find(|(k, _)| k == n)
-                .map_or(f64::NAN, |(_, v)| *v)
-        }),
-    );
-    let m0 = problem.stability_matrix(&u, other.omega)?;
-    let m1 = problem.stability_matrix(&end.u, end.lambda)?;
-    let path = super::jump::jump_path(
-        &m0,
-        &m1,
-        crate::continuation::SpectrumKind::Multipliers,
-        100,
-    )
-    .ok()?;
-    let kind = path.classify();
-    let gap = (&u - &end.u).amax().max((other.omega - end.lambda).abs());
-    let (omega, miss) = corner(problem, &u, other.omega, end)?;
-    Some(super::Bifurcation {
-        label: String::new(),
-        kind,
-        discontinuous: kind.is_discontinuous(),
-        omega,
-        y: other.r_max.unwrap_or(f64::NAN),
-        branch: label.to_string(),
-        // Located to the tolerance of the other points (1e-8 in ω) when the two pieces'
-        // tangent lines meet that closely.
-        converged: miss <= 1e-8,
-        before: other.multipliers.clone(),
-        after: Some(super::pairs(&end.spectrum.values)),
-        jump_path: Some(path),
-        events_before: Some(other.events.clone()),
-        events_after: Some(super::event_names(&end.signature)),
-        details: super::NamedValues(vec![
-            ("junction".into(), 1.0),
-            ("junction_gap".into(), gap),
-            ("corner_miss".into(), miss),
-        ]),
-    })
-}
-
-/// The corner where two pieces of branch meet, from their last points (u_a, ω_a) and `b`:
-/// the point where their tangent lines come closest (each piece is straight to second
-/// order within the few 1e-7 from its last point to the corner), and how far apart the
-/// two lines stay there (the location's error). `None` where the lines are parallel or
-/// meet farther than [`JUNCTION`] from the points.
-fn corner<P: Problem>(
-    problem: &P,
-    u_a: &DVector<f64>,
-    omega_a: f64,
-    b: &Point,
-) -> Option<(f64, f64)> {
-    let join = |u: &DVector<f64>, l: f64| {
-        DVector::from_iterator(u.len() + 1, u.iter().copied().chain([l]))
-    };
-    let (xa, xb) = (join(u_a, omega_a), join(&b.u, b.lambda));
-    let ta = crate::continuation::palc::tangent(problem, &xa, &b.tangent)?;
-    let tb = &b.tangent;
-    // Closest points xa + α ta and xb + β tb (ta, tb unit vectors).
-    let (c, d) = (ta.dot(tb), &xa - &xb);
-    let det = 1.0 - c * c;
-    if det < 1e-12 {
-        return None;
-    }
-    let alpha = (c * d.dot(tb) - d.dot(&ta)) / det;
-    let beta = (d.dot(tb) - c * d.dot(&ta)) / det;
-    if alpha.abs() > JUNCTION || beta.abs() > JUNCTION {
-        return None;
-    }
-    let (pa, pb) = (&xa + &ta * alpha, &xb + tb * beta);
-    let n = pa.len() - 1;
-    Some((0.5 * (pa[n] + pb[n]), (&pa - &pb).amax()))
-}
-
-/// The classes of the figure's periodic pieces, one entry a piece (the parts of a piece
-/// split by stability share its class and follow one another).
-fn pieces_by_class(
-    fig: &super::Figure,
-    class: impl Fn(&super::PointData) -> &'static str,
-) -> Vec<&'static str> {
-    let mut out: Vec<&'static str> = Vec::new();
-    let mut last: Option<&'static str> = None;
-    for b in fig
-        .branches
-        .iter()
-        .filter(|b| b.kind == super::SolutionKind::Periodic)
-    {
-        let Some(p) = b.points.last() else { continue };
-        let c = class(p);
-        if last != Some(c) {
-            out.push(c);
+    let halves = [(&down, labels.first()), (&up, labels.last())];
+    for (half, end) in halves {
+        if let Some(end) = end {
+            add_past_tangency(problem, half, end, cont, class, fig);
         }
-        last = Some(c);
     }
-    out
 }
+
+/// The section the seeded branches switch to where their orbit becomes tangent to
+/// φ̇ = 0.03: φ̇ = 0, crossed upwards. There the orbit's φ̇ peaks at 0.03 (on the
+/// oscillatory whirl near ω = 0.45 it spans −0.019 to 0.031), so 0 lies mid-range and the
+/// orbit crosses it transversally.
+pub const SWITCHED_SECTION: f64 = 0.0;
+
+/// A half of a seeded branch that ended at a section tangency, continued on in its
+/// direction in ω on the section φ̇ = [`SWITCHED_SECTION`] and added to `fig` with its
+/// doubled branches; the located tangency then joins the half's end segment `end` to the
+/// first new one. (The tangency is the section's, not the orbits': their period, size and
+/// multipliers go on smoothly through it.)
+fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
+    problem: &Periodic<FullPolar, 5, M>,
+    half: &crate::continuation::Branch,
+    end: &str,
+    cont: &Settings,
+    class: impl Fn(&super::PointData) -> &'static str + Copy,
+    fig: &mut super::Figure,
+) {
+    let crate::continuation::StopReason::Boundary { index, .. } = half.stop else {
+        return;
+    };
+    let Some(last) = half.points.last() else {
+        return;
+    };
+    if Some(index) != problem.tangency_region() {
+        return;
+    }
+    let mut switched = Periodic::new(problem.make, (PHIDOT_POLAR, SWITCHED_SECTION), problem.opts);
+    switched.upward_section = true;
+    let z0 = SVector::<f64, 5>::from_iterator(last.u.iter().take(5).copied());
+    let Some(start) = super::junction::onto_section(&switched, z0, last.u[5], last.lambda, cont)
+    else {
+        return;
+    };
+    // On in the direction the half was going: the tangent at its last point may already
+    // turn with the section point, while the orbits go on in ω.
+    let Some(before) = half.points.iter().rev().nth(1) else {
+        return;
+    };
+    let n = start.u.len();
+    let mut t = DVector::zeros(n + 1);
+    t[n] = (last.lambda - before.lambda).signum();
+    let b = crate::continuation::continue_branch(
+        &switched,
+        &start.u,
+        start.lambda,
+        &t,
+        cont,
+        &mut crate::continuation::Quiet,
+    );
+    let y = |q: &Point| {
+        switched
+            .measures(&q.u, q.lambda)
+            .map(|m| m.r_max)
+            .unwrap_or(f64::NAN)
+    };
+    let located = fig.bifurcations.len();
+    let family = |p: &super::PointData| class(p).to_string();
+    let more = super::segments::add_periodic(
+        &switched,
+        super::segments::Runs::One(&b),
+        family,
+        POLAR,
+        y,
+        fig,
+    );
+    let tangency = half
+        .detections
+        .iter()
+        .find(|d| d.change == crate::continuation::Change::Boundary(index))
+        .map(|d| d.point.lambda);
+    if let (Some(omega), Some(next)) = (tangency, more.first()) {
+        for x in fig.bifurcations[..located]
+            .iter_mut()
+            .filter(|x| x.omega == omega && x.branch == end)
+        {
+            x.branch = format!("{end} → {next}");
+        }
+    }
+    super::fig9::add_period_doubled(switched.make, &switched, &b, class, cont, fig);
+}
+
+/// The mode of the seeded branches.
+const POLAR: &str = "periodic, polar coordinates";
 
 /// The periodic branch of `fig` that an orbit at `omega` with this period and max r lies
 /// on, and how far from it: the largest of the relative differences in period and in
@@ -614,39 +576,6 @@ pub fn add_jump_branches(
     }
 }
 
-/// One branch from the two halves continued from a common start: `down` reversed, then
-/// `up` (the start once), with the detections' indices moved along.
-fn join_both_ways(
-    down: &crate::continuation::Branch,
-    up: &crate::continuation::Branch,
-) -> crate::continuation::Branch {
-    let nd = down.points.len();
-    let mut points: Vec<Point> = down.points.iter().skip(1).rev().cloned().collect();
-    points.extend(up.points.iter().cloned());
-    let mut detections: Vec<_> = down
-        .detections
-        .iter()
-        .rev()
-        .map(|d| crate::continuation::Detection {
-            after_index: nd.saturating_sub(2 + d.after_index),
-            ..d.clone()
-        })
-        .collect();
-    detections.extend(
-        up.detections
-            .iter()
-            .map(|d| crate::continuation::Detection {
-                after_index: d.after_index + nd.saturating_sub(1),
-                ..d.clone()
-            }),
-    );
-    crate::continuation::Branch {
-        points,
-        detections,
-        stop: up.stop.clone(),
-    }
-}
-
 /// Why a seed was not added to a figure.
 #[derive(Debug, thiserror::Error)]
 pub enum ContinueError {
@@ -685,5 +614,6 @@ pub fn continue_into(
     let mut cont = s.continuation;
     (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
     add_seeded(&seeded, &cont, super::fig9::stick_slip_whirl_piece, fig);
+    super::segments::name_segments(fig);
     Ok(seeded.seed)
 }
