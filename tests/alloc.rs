@@ -73,21 +73,28 @@ fn integration_with_events_fundamental_matrix_and_sensitivities_does_not_allocat
     assert!(stats.events > 0, "{stats:?}");
     assert_eq!(n, 0, "{n} allocations in {stats:?}");
 
-    // With parameter sensitivities carried too (their columns live in fixed arrays).
-    let set = ParamSet::parse("omega,mu_b,T0").unwrap();
-    let (n, stats) = allocations_during(|| {
-        integrate_with_sensitivity(
-            &full,
-            0.0,
-            z0,
-            20.0,
-            &Options::default(),
-            &set,
-            &mut NoObserver,
-        )
-        .unwrap()
-        .stats
-    });
-    assert!(stats.events > 0, "{stats:?}");
-    assert_eq!(n, 0, "{n} allocations with sensitivities in {stats:?}");
+    // With parameter sensitivities carried too (their columns live in fixed arrays): one
+    // column (the stepper sized for it, as for the ω column of shooting) and three (the
+    // stepper with room for eight).
+    for list in ["omega", "omega,mu_b,T0"] {
+        let set = ParamSet::parse(list).unwrap();
+        let (n, stats) = allocations_during(|| {
+            integrate_with_sensitivity(
+                &full,
+                0.0,
+                z0,
+                20.0,
+                &Options::default(),
+                &set,
+                &mut NoObserver,
+            )
+            .unwrap()
+            .stats
+        });
+        assert!(stats.events > 0, "{stats:?}");
+        assert_eq!(
+            n, 0,
+            "{n} allocations with sensitivities {list} in {stats:?}"
+        );
+    }
 }

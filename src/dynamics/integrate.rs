@@ -48,9 +48,10 @@ pub enum OmegaColumn {
     /// Newton step.
     Sensitivity,
     /// Central differences of two more shots without variational equations (step
-    /// 1e-6·max(|ω|, 1)), run in parallel. Still the default: on the 2-core machine the
-    /// exact column made P6 and Fig. 9 slower (the two shots it saves carry no variational
-    /// equations), and with it one P6 check of tests/diagrams.rs fails (see CHANGELOG.md).
+    /// 1e-6·max(|ω|, 1)), run in parallel. Still the default: the exact column saves only
+    /// 13–16 % of P6's instructions (the two shots it saves carry no variational
+    /// equations), and with it P2's rolling onset is located by bisection instead of
+    /// extrapolation, which one check of tests/diagrams.rs records (see CHANGELOG.md).
     #[default]
     CentralDifferences,
 }
