@@ -1,7 +1,16 @@
 //! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (all its
 //! branches; Figs. 10–12 are views of it), and branch P6 alone from the Hopf point on E2
-//! until it reaches the wall.
+//! until it reaches the wall, with the default (central-difference) ω column and with the
+//! exact one (`branch_p6_exact`).
+//!
+//! P6 is also measured in the process's CPU time (group `diagrams_cpu`, see
+//! common/cpu_time.rs): the central-difference column's extra shots run on the second
+//! core, so its wall time hides what it costs.
 
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+use cpu_time::ProcessCpu;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use stickwhirl::diagram::Watch;
@@ -10,6 +19,7 @@ use stickwhirl::diagram::fig6::figure6;
 use stickwhirl::diagram::fig8::figure8;
 use stickwhirl::diagram::fig9::{branch_p6, figure9};
 use stickwhirl::diagram::periodic_branches::PeriodicSettings;
+use stickwhirl::dynamics::OmegaColumn;
 use stickwhirl::model::Params;
 
 fn bench(c: &mut Criterion) {
@@ -27,6 +37,23 @@ fn bench(c: &mut Criterion) {
         })
     });
     let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
+    // The exact column beside the default (central differences), in the same binary.
+    let mut exact = PeriodicSettings::default();
+    exact.integration.omega_column = OmegaColumn::Sensitivity;
+    let fd = PeriodicSettings::default();
+    // Points and shots of one P6 run with each column: the cost per continuation point is
+    // the time per run over the points.
+    for (name, s) in [("exact", exact), ("central differences", fd)] {
+        let (p6, b6) = branch_p6(&p, &s, &f8, true, &Watch::default())
+            .unwrap()
+            .unwrap();
+        eprintln!(
+            "P6 ({name} ω column): {} points, {} shots, stop {:?}",
+            b6.points.len(),
+            p6.shots(),
+            b6.stop
+        );
+    }
     g.bench_function("branch_p6", |b| {
         b.iter(|| {
             branch_p6(
@@ -38,6 +65,9 @@ fn bench(c: &mut Criterion) {
             )
             .unwrap()
         })
+    });
+    g.bench_function("branch_p6_exact", |b| {
+        b.iter(|| branch_p6(black_box(&p), &exact, &f8, true, &Watch::default()).unwrap())
     });
     g.bench_function("figure9", |b| {
         b.iter(|| {
@@ -52,9 +82,41 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// P6 with each ω column, in CPU time.
+fn cpu(c: &mut Criterion<ProcessCpu>) {
+    let p = Params::leine2002();
+    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
+    let mut exact = PeriodicSettings::default();
+    exact.integration.omega_column = OmegaColumn::Sensitivity;
+    let mut g = c.benchmark_group("diagrams_cpu");
+    g.sample_size(10);
+    g.bench_function("branch_p6", |b| {
+        b.iter(|| {
+            branch_p6(
+                black_box(&p),
+                &PeriodicSettings::default(),
+                &f8,
+                true,
+                &Watch::default(),
+            )
+            .unwrap()
+        })
+    });
+    g.bench_function("branch_p6_exact", |b| {
+        b.iter(|| branch_p6(black_box(&p), &exact, &f8, true, &Watch::default()).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = cpu_time;
+    config = Criterion::default().with_measurement(ProcessCpu).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = cpu
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
     targets = bench
 }
-criterion_main!(benches);
+criterion_main!(benches, cpu_time);

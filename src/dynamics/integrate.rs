@@ -1,7 +1,7 @@
 //! The event-driven driver: adaptive Dormand–Prince steps within a mode, location of the
 //! switching surfaces on the dense output refined on the Runge–Kutta solution itself,
 //! transitions between modes with their saltation matrices, and the fundamental matrix
-//! Φ(t, t0) carried across all of it.
+//! Φ(t, t0) carried across all of it, with the parameter sensitivities ∂z/∂p on request.
 //!
 //! The loop reads top to bottom: take a step; reject it if its error is too large; look for
 //! the first surface of the mode that the step crossed; if one was crossed, shorten the
@@ -13,11 +13,13 @@
 use super::filippov::Filippov;
 use super::locate::{bracket_root, refine};
 use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
-use super::rk::Dp5;
-use super::saltation::{SaltationError, saltation_matrix};
+use super::rk::{DenseStages, Dp5, Tangent};
+use super::saltation::{SaltationError, saltation_matrix, sensitivity_jump};
+use super::sensitivity::{
+    Columns, MAX_PARAMS, ParamSet, Sensitivity, surface_parameter_derivative,
+};
 use crate::model::Form;
 use nalgebra::{SMatrix, SVector};
-use num_dual::{DualSVec64, jacobian};
 
 /// Integration settings.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -32,6 +34,32 @@ pub struct Options {
     pub variational: bool,
     /// Stop with an error after this many accepted steps.
     pub max_steps: u64,
+    /// How shooting (`continuation::periodic`) gets the ω column of its Jacobian; the
+    /// integrator itself does not read it. Left out of YAML while it is the default.
+    #[serde(default, skip_serializing_if = "OmegaColumn::is_default")]
+    pub omega_column: OmegaColumn,
+}
+
+/// Where the ω column ∂φ_T(z0)/∂ω of a shooting Jacobian comes from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OmegaColumn {
+    /// The sensitivity ∂z/∂ω carried through the shot itself: exact, one shot per
+    /// Newton step.
+    Sensitivity,
+    /// Central differences of two more shots without variational equations (step
+    /// 1e-6·max(|ω|, 1)), run in parallel. Still the default: the exact column saves only
+    /// 13–16 % of P6's instructions (the two shots it saves carry no variational
+    /// equations), and with it P2's rolling onset is located by bisection instead of
+    /// extrapolation, which one check of tests/diagrams.rs records (see CHANGELOG.md).
+    #[default]
+    CentralDifferences,
+}
+
+impl OmegaColumn {
+    fn is_default(&self) -> bool {
+        *self == OmegaColumn::default()
+    }
 }
 
 impl Default for Options {
@@ -42,6 +70,7 @@ impl Default for Options {
             h_max: 0.25,
             variational: true,
             max_steps: 50_000_000,
+            omega_column: OmegaColumn::CentralDifferences,
         }
     }
 }
@@ -115,7 +144,10 @@ pub struct StepView<'a, const N: usize> {
     pub z0: &'a SVector<f64, N>,
     pub z1: &'a SVector<f64, N>,
     pub mode: Mode,
-    stepper: &'a Dp5<N>,
+    /// ∂z/∂p at t0 and at t1 (before the jump of an event that ends the step), one column
+    /// per parameter of [`StepView::params`].
+    sens: (&'a [SVector<f64, N>], &'a [SVector<f64, N>]),
+    stages: DenseStages<'a, N>,
 }
 
 impl<const N: usize> StepView<'_, N> {
@@ -125,7 +157,23 @@ impl<const N: usize> StepView<'_, N> {
         if h == 0.0 {
             return *self.z1;
         }
-        self.stepper.dense(self.z0, self.z1, h, (t - self.t0) / h)
+        self.stages.state((self.z0, self.z1), h, (t - self.t0) / h)
+    }
+
+    /// The parameters whose sensitivities the run carries.
+    pub fn params(&self) -> &ParamSet {
+        self.stages.params()
+    }
+
+    /// ∂z/∂p at t ∈ [t0, t1] from the dense output, one column per parameter of
+    /// [`StepView::params`].
+    pub fn sensitivity_at(&self, t: f64) -> Columns<N> {
+        let h = self.t1 - self.t0;
+        let (s0, s1) = self.sens;
+        if h == 0.0 {
+            return padded(s1);
+        }
+        self.stages.sensitivity(s0, s1, h, (t - self.t0) / h)
     }
 }
 
@@ -160,6 +208,8 @@ pub struct Outcome<const N: usize> {
     pub z: SVector<f64, N>,
     /// Φ(t, t0), saltation matrices included (identity when not carried).
     pub phi: SMatrix<f64, N, N>,
+    /// ∂z(t)/∂p for the parameters asked for (none by default).
+    pub sensitivity: Sensitivity<N>,
     pub mode: Mode,
     pub stats: Stats,
 }
@@ -199,7 +249,7 @@ impl Watch {
             w.start[i] = sys.surface_value(mode, s, z);
             w.armed[i] = w.start[i] > 0.0;
             if !w.armed[i] {
-                let rate = surface_gradient(sys, mode, s, z).dot(&sys.field(mode, z));
+                let rate = sys.surface_gradient(mode, s, z).dot(&sys.field(mode, z));
                 if rate > 0.0 {
                     w.rate[i] = rate;
                 }
@@ -224,6 +274,13 @@ impl Watch {
     }
 }
 
+/// Columns of ∂z/∂p padded with zeros to [`MAX_PARAMS`].
+fn padded<const N: usize>(columns: &[SVector<f64, N>]) -> Columns<N> {
+    let mut out = [SVector::zeros(); MAX_PARAMS];
+    out[..columns.len()].copy_from_slice(columns);
+    out
+}
+
 /// Integrate from (t0, z0) to t_end. Returns the end point with Φ(t_end, t0).
 pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
     sys: &Filippov<F, N>,
@@ -233,6 +290,41 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
     opts: &Options,
     obs: &mut O,
 ) -> Result<Outcome<N>, IntegrationError> {
+    drive::<F, O, N, 0>(sys, (t0, z0, t_end), opts, &ParamSet::EMPTY, obs)
+}
+
+/// [`integrate`], also carrying ∂z/∂p for each parameter of `params` (from ∂z(t0)/∂p = 0;
+/// the tangent, Φ included, is then carried whatever `opts.variational` says).
+///
+/// The tangent's storage is sized at compile time: no column for none, one for one (the
+/// ω column of shooting), [`MAX_PARAMS`] otherwise, so that a plain Φ run and the one-column
+/// shot carry and copy no unused columns.
+pub fn integrate_with_sensitivity<F: Form<N>, O: Observer<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    t0: f64,
+    z0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    params: &ParamSet,
+    obs: &mut O,
+) -> Result<Outcome<N>, IntegrationError> {
+    let span = (t0, z0, t_end);
+    match params.len() {
+        0 => drive::<F, O, N, 0>(sys, span, opts, params, obs),
+        1 => drive::<F, O, N, 1>(sys, span, opts, params, obs),
+        _ => drive::<F, O, N, MAX_PARAMS>(sys, span, opts, params, obs),
+    }
+}
+
+/// The driver loop from (t0, z0) to t_end, with room for `K` ≥ `params.len()`
+/// sensitivity columns.
+fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
+    sys: &Filippov<F, N>,
+    (t0, z0, t_end): (f64, SVector<f64, N>, f64),
+    opts: &Options,
+    params: &ParamSet,
+    obs: &mut O,
+) -> Result<Outcome<N>, IntegrationError> {
     opts.validate()?;
     if !z0.iter().all(|v| v.is_finite()) || !t0.is_finite() || !t_end.is_finite() {
         return Err(IntegrationError::BadInitial(format!(
@@ -240,61 +332,57 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             z0.as_slice()
         )));
     }
+    let var = opts.variational || !params.is_empty();
+    let m = params.len();
+    let mut run = Run {
+        sys,
+        obs,
+        stats: Stats::default(),
+        var,
+        params: *params,
+    };
     let mut z = z0;
     let mut mode = sys.initial_mode(&z);
     sys.project_initial(mode, &mut z);
     sys.form
         .check_domain(&z)
         .map_err(|reason| IntegrationError::Domain { t: t0, reason })?;
-    let mut phi = SMatrix::<f64, N, N>::identity();
-    let mut stats = Stats::default();
-    mode = switch_modes(
-        sys,
-        mode,
-        None,
-        false,
-        t0,
-        &mut z,
-        &mut phi,
-        &mut stats,
-        obs,
-        opts.variational,
-    )?;
-    let mut rk = Dp5::<N>::default();
+    let mut tan = Tangent::<N, K>::start();
+    mode = run.switch_modes(mode, None, t0, &mut z, &mut tan)?;
+    let mut rk = Dp5::<N, K>::with_params(*params);
     let mut watch = Watch::new(sys, mode, &z);
     let mut t = t0;
     let mut h = initial_step(sys, mode, &z, t_end - t0, opts);
     let mut last_rejected = false;
     // Returns to a surface at once (see below) since time last advanced.
     let mut returns = 0;
-    let var = opts.variational;
 
     while t < t_end {
-        if obs.cancelled() {
+        if run.obs.cancelled() {
             return Err(IntegrationError::Cancelled { t });
         }
-        if stats.steps >= opts.max_steps {
+        if run.stats.steps >= opts.max_steps {
             return Err(IntegrationError::MaxSteps {
                 t,
-                steps: stats.steps,
+                steps: run.stats.steps,
             });
         }
         let last = t + h >= t_end - 1e-14 * t_end.abs().max(1.0);
         if last {
             h = t_end - t;
         }
-        rk.prepare(sys, mode, &z, var.then_some(&phi));
-        let (z1, phi1) = rk.step(sys, mode, &z, var.then_some(&phi), h);
+        rk.prepare(sys, mode, &z, var.then_some(&tan));
+        let (z1, tan1) = rk.step(sys, mode, &z, var.then_some(&tan), h);
         let err = rk.error_norm(
             h,
             (&z, &z1),
-            var.then_some((&phi, &phi1)),
+            var.then_some((&tan, &tan1)),
             opts.rtol,
             opts.atol,
         );
 
         if err.is_nan() || err > 1.0 {
-            stats.rejected += 1;
+            run.stats.rejected += 1;
             let shrink = if err.is_finite() {
                 (0.9 * err.powf(-0.2)).max(0.2)
             } else {
@@ -321,13 +409,13 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
 
         if let Some((i, theta)) = first_crossing(sys, mode, &watch, &rk, (&z, &z1), h) {
             let surface = watch.surfaces[i].expect("watched surface");
-            let (theta, ze, phie) = refine(
+            let (theta, ze, tane) = refine(
                 sys,
                 mode,
                 surface,
                 &mut rk,
                 (&z, &z1),
-                var.then_some(&phi),
+                var.then_some(&tan),
                 h,
                 theta,
             );
@@ -344,31 +432,22 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             } else {
                 returns = 0;
                 let te = t + theta * h;
-                stats.steps += 1;
-                obs.on_step(&StepView {
+                run.stats.steps += 1;
+                run.obs.on_step(&StepView {
                     t0: t,
                     t1: te,
                     z0: &z,
                     z1: &ze,
                     mode,
-                    stepper: &rk,
+                    sens: (&tan.sens[..m], &tane.sens[..m]),
+                    stages: rk.stages(),
                 });
                 t = te;
                 z = ze;
-                phi = phie;
+                tan = tane;
             }
-            mode = switch_modes(
-                sys,
-                mode,
-                Some(surface),
-                back,
-                t,
-                &mut z,
-                &mut phi,
-                &mut stats,
-                obs,
-                var,
-            )?;
+            let reached = Reached { surface, back };
+            mode = run.switch_modes(mode, Some(reached), t, &mut z, &mut tan)?;
             watch = Watch::new(sys, mode, &z);
             rk.fsal = false;
             sys.form
@@ -377,18 +456,19 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
             continue;
         }
 
-        stats.steps += 1;
-        obs.on_step(&StepView {
+        run.stats.steps += 1;
+        run.obs.on_step(&StepView {
             t0: t,
             t1: t + h,
             z0: &z,
             z1: &z1,
             mode,
-            stepper: &rk,
+            sens: (&tan.sens[..m], &tan1.sens[..m]),
+            stages: rk.stages(),
         });
         t = if last { t_end } else { t + h };
         z = z1;
-        phi = phi1;
+        tan = tan1;
         rk.accept();
         watch.advance(sys, mode, &z);
         sys.form
@@ -399,11 +479,16 @@ pub fn integrate<F: Form<N>, O: Observer<N>, const N: usize>(
         last_rejected = false;
         returns = 0;
     }
+    let mut stats = run.stats;
     stats.rhs_evals += rk.evals;
     Ok(Outcome {
         t,
         z,
-        phi,
+        phi: tan.phi,
+        sensitivity: Sensitivity {
+            params: *params,
+            columns: padded(&tan.sens[..m]),
+        },
         mode,
         stats,
     })
@@ -433,11 +518,11 @@ fn initial_step<F: Form<N>, const N: usize>(
 /// The earliest surface crossed within the step, as (index, θ of the bracketing interval's
 /// root on the dense output). Interior points θ = 1/3, 2/3 catch a surface that is
 /// crossed and re-crossed within one step; [`hidden_dip`] one touched between them.
-fn first_crossing<F: Form<N>, const N: usize>(
+fn first_crossing<F: Form<N>, const N: usize, const K: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
     watch: &Watch,
-    rk: &Dp5<N>,
+    rk: &Dp5<N, K>,
     (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
     h: f64,
 ) -> Option<(usize, f64)> {
@@ -542,63 +627,89 @@ fn hidden_dip(value: &impl Fn(f64) -> f64, samples: &[(f64, f64); 4]) -> Option<
     (vm <= 0.0).then(|| bracket_root(value, lo, (tm, vm)))
 }
 
-/// Apply the transition at a located surface (or, with `first` = None, only the ones the
-/// mode already calls for), and any further transitions that follow at the same instant:
-/// a surface of the new mode that the trajectory is on and leaving (see [`leaving`]).
-#[allow(clippy::too_many_arguments)]
-fn switch_modes<F: Form<N>, O: Observer<N>, const N: usize>(
-    sys: &Filippov<F, N>,
-    mut mode: Mode,
-    first: Option<Surface>,
-    mut back: bool,
-    t: f64,
-    z: &mut SVector<f64, N>,
-    phi: &mut SMatrix<f64, N, N>,
-    stats: &mut Stats,
-    obs: &mut O,
+/// A surface reached by the trajectory; `back` if it is returned to at once (see
+/// `Filippov::transition_back`).
+#[derive(Clone, Copy, Debug)]
+struct Reached {
+    surface: Surface,
+    back: bool,
+}
+
+/// What a run holds besides its state: the system, the observer, the counters, and what
+/// the tangent carries.
+struct Run<'a, F, O, const N: usize> {
+    sys: &'a Filippov<F, N>,
+    obs: &'a mut O,
+    stats: Stats,
+    /// Whether the tangent (Φ and the sensitivities) is carried.
     var: bool,
-) -> Result<Mode, IntegrationError> {
-    const MAX_AT_ONCE: usize = 8;
-    let mut pending = first.or_else(|| leaving(sys, mode, z));
-    for _ in 0..MAX_AT_ONCE {
-        let Some(surface) = pending else {
-            return Ok(mode);
-        };
-        // `back`: the first surface is returned to at once (see `Filippov::transition_back`).
-        let next = if std::mem::take(&mut back) {
-            sys.transition_back(mode, surface, z)
-        } else {
-            sys.transition(mode, surface, z)
-        };
-        let f_minus = sys.field(mode, z);
-        let normal = surface_gradient(sys, mode, surface, z);
-        sys.project(mode, next, z);
-        let f_plus = sys.field(next, z);
-        stats.rhs_evals += 2;
-        let s = saltation_matrix(&f_minus, &f_plus, &normal)
-            .map_err(|source| IntegrationError::Saltation { t, source })?;
-        if var {
-            *phi = s * *phi;
+    params: ParamSet,
+}
+
+impl<F: Form<N>, O: Observer<N>, const N: usize> Run<'_, F, O, N> {
+    /// Apply the transition at a reached surface (or, with `first` = None, only the ones
+    /// the mode already calls for), and any further transitions that follow at the same
+    /// instant: a surface of the new mode that the trajectory is on and leaving (see
+    /// [`leaving`]). The tangent jumps at each: Φ by the saltation matrix, ∂z/∂p by it and
+    /// by the surface's own dependence on p ([`sensitivity_jump`]).
+    fn switch_modes<const K: usize>(
+        &mut self,
+        mut mode: Mode,
+        first: Option<Reached>,
+        t: f64,
+        z: &mut SVector<f64, N>,
+        tan: &mut Tangent<N, K>,
+    ) -> Result<Mode, IntegrationError> {
+        const MAX_AT_ONCE: usize = 8;
+        let sys = self.sys;
+        let mut back = first.is_some_and(|r| r.back);
+        let mut pending = first.map(|r| r.surface).or_else(|| leaving(sys, mode, z));
+        for _ in 0..MAX_AT_ONCE {
+            let Some(surface) = pending else {
+                return Ok(mode);
+            };
+            let next = if std::mem::take(&mut back) {
+                sys.transition_back(mode, surface, z)
+            } else {
+                sys.transition(mode, surface, z)
+            };
+            let f_minus = sys.field(mode, z);
+            let normal = sys.surface_gradient(mode, surface, z);
+            let mut dh_dp = [0.0; K];
+            for (d, &p) in dh_dp.iter_mut().zip(self.params.as_slice()) {
+                *d = surface_parameter_derivative(sys, mode, surface, z, p);
+            }
+            sys.project(mode, next, z);
+            let f_plus = sys.field(next, z);
+            self.stats.rhs_evals += 2;
+            let salt = |source| IntegrationError::Saltation { t, source };
+            let s = saltation_matrix(&f_minus, &f_plus, &normal).map_err(salt)?;
+            if self.var {
+                tan.phi = s * tan.phi;
+                for (c, &d) in tan.sens.iter_mut().zip(&dh_dp).take(self.params.len()) {
+                    *c = s * *c + sensitivity_jump(&f_minus, &f_plus, &normal, d).map_err(salt)?;
+                }
+            }
+            for kind in event_kinds(&mode, &next) {
+                self.stats.events += 1;
+                self.obs.on_event(&Event {
+                    t,
+                    kind,
+                    boundary: surface.boundary(),
+                    z: *z,
+                    before: mode,
+                    after: next,
+                    saltation: s,
+                });
+            }
+            mode = next;
+            pending = leaving(sys, mode, z);
         }
-        for kind in event_kinds(&mode, &next) {
-            stats.events += 1;
-            obs.on_event(&Event {
-                t,
-                kind,
-                boundary: surface.boundary(),
-                z: *z,
-                before: mode,
-                after: next,
-                saltation: s,
-            });
-        }
-        mode = next;
-        pending = leaving(sys, mode, z);
+        Err(IntegrationError::Zeno {
+            t,
+            count: MAX_AT_ONCE,
+        })
     }
-    Err(IntegrationError::Zeno {
-        t,
-        count: MAX_AT_ONCE,
-    })
 }
 
 /// A surface of `mode` that the state is on or past (h ≤ 0) and moving out through
@@ -617,23 +728,9 @@ fn leaving<F: Form<N>, const N: usize>(
         if sys.surface_value(mode, s, z) > 0.0 {
             return false;
         }
-        let (n, f) = (surface_gradient(sys, mode, s, z), sys.field(mode, z));
+        let (n, f) = (sys.surface_gradient(mode, s, z), sys.field(mode, z));
         n.dot(&f) < -1e-9 * n.norm() * f.norm()
     })
-}
-
-/// ∇h of a surface at z (forward-mode AD).
-pub fn surface_gradient<F: Form<N>, const N: usize>(
-    sys: &Filippov<F, N>,
-    mode: Mode,
-    s: Surface,
-    z: &SVector<f64, N>,
-) -> SVector<f64, N> {
-    let (_, g) = jacobian(
-        |zd: SVector<DualSVec64<N>, N>| SVector::<_, 1>::from([sys.surface_value(mode, s, &zd)]),
-        z,
-    );
-    g.transpose()
 }
 
 #[cfg(test)]
