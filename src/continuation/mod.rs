@@ -6,6 +6,7 @@
 //! ([`equilibrium`]).
 
 pub mod control;
+pub mod engine;
 pub mod equilibrium;
 pub mod extrapolate;
 pub mod hopf;
@@ -13,6 +14,7 @@ pub mod palc;
 pub mod periodic;
 pub mod problem;
 pub mod spectrum;
+pub mod switch;
 
 pub use control::Control;
 pub use palc::{

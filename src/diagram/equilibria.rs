@@ -1,4 +1,5 @@
-//! The equilibrium diagrams (Figs. 6 and 8) share one recipe.
+//! The equilibrium diagrams (Figs. 6 and 8): one set of switching rules
+//! ([`EquilibriumRules`]) for the diagram engine, and one view of its diagram.
 //!
 //! The trivial branch (r = 0) is followed in stationary coordinates, where it is regular;
 //! at c a complex pair crosses the imaginary axis (in stationary coordinates the forward
@@ -9,15 +10,17 @@
 //! and d, where the slip velocity reaches zero and pure rolling begins.
 
 use super::jump::jump_path;
-use super::piecewise::{Piece, follow};
+use super::piecewise::{Junction, into_next_piece, junction};
 use super::{
     Bifurcation, BifurcationType, BranchData, Figure, NamedValues, critical_frequency,
     equilibrium_point, pairs, split_by_stability, with_detections,
 };
+use crate::continuation::engine::{Diagram, Either, Limits, Origin, Rules, Seed, explore};
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::first_lyapunov;
 use crate::continuation::spectrum::eigenvalues;
-use crate::continuation::{Change, Detection, Location, Settings, SpectrumKind, continue_branch};
+use crate::continuation::switch::Start;
+use crate::continuation::{Branch, Change, Detection, Location, Point, Settings, SpectrumKind};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DVector, SVector};
@@ -65,16 +68,18 @@ pub struct Recipe {
     pub prefix: &'static str,
 }
 
-/// Compute an equilibrium diagram: the trivial branch of `trivial` in `trivial_mode`, and the
-/// whirl branch of `polar` in `polar_mode` started at c from `polar_start(u_c, Ω_c)`.
+/// Compute an equilibrium diagram: the engine ([`explore`]) follows the trivial branch of
+/// `trivial` in `trivial_mode` from ω = 0.05, and the [`EquilibriumRules`] switch onto the
+/// whirl branch of `polar` at c (started from `polar_start(u_c, Ω_c, ε)`) and through each
+/// of its boundary points; the figure is a view of the engine's diagram.
 #[allow(clippy::too_many_arguments)]
-pub fn equilibria<FS, FP, MS, MP, const NS: usize, const NP: usize>(
+pub fn equilibria<FS, FP, MS, MP, St, const NS: usize, const NP: usize>(
     recipe: &Recipe,
     trivial: MS,
     trivial_mode: Mode,
     polar: MP,
     polar_mode: Mode,
-    polar_start: impl Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP>,
+    polar_start: St,
     s: &EquilibriumSettings,
     watch: &super::Watch,
 ) -> Result<Figure, DiagramError>
@@ -83,6 +88,7 @@ where
     FP: Form<NP>,
     MS: Fn(f64) -> Filippov<FS, NS> + Copy,
     MP: Fn(f64) -> Filippov<FP, NP> + Copy,
+    St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP>,
 {
     let fail = |message: String| DiagramError::Failed {
         figure: recipe.figure,
@@ -90,105 +96,297 @@ where
     };
     let mut cont = s.continuation;
     cont.lambda_max = s.omega_max;
-    let p = recipe.prefix;
-
-    let e1 = Equilibrium::new(trivial, trivial_mode, &SVector::zeros(), 0.1);
+    let rules = EquilibriumRules {
+        trivial,
+        polar,
+        polar_mode,
+        polar_start,
+        start_radius: s.start_radius,
+    };
     let mut t0 = DVector::zeros(NS + 1);
     t0[NS] = 1.0;
-    let b1 = continue_branch(
-        &e1,
-        &DVector::zeros(NS),
-        0.05,
-        &t0,
+    let seed = Seed {
+        kind: EquilibriumKind::Trivial(trivial_mode),
+        start: Start {
+            u: DVector::zeros(NS),
+            lambda: 0.05,
+            tangent: t0,
+        },
+        both_ways: false,
+        notes: vec![],
+    };
+    let limits = Limits {
+        depth: MAX_PIECES,
+        ..Limits::default()
+    };
+    let diagram = explore(
+        &rules,
+        vec![("the trivial branch at ω = 0.05".into(), seed)],
         &cont,
+        &limits,
         &mut watch.observer(),
     );
-    let c = lateral_hopf(&e1, &b1.detections)
-        .ok_or_else(|| {
-        fail(format!(
-            "no bifurcation c on {p}1: no lateral eigenvalue of the trivial branch crosses the imaginary axis for omega up to {} (with D = 0 the crossing is a degenerate double zero, not detected)",
-            s.omega_max
-        ))
-    })?;
-    let omega_c = c.point.lambda;
-    // The pair on the imaginary axis at c: its frequency is the whirl speed at r → 0.
-    let whirl_speed = critical_frequency(&c.point.spectrum);
-    let trivial_points = with_detections(&b1)
-        .iter()
-        .map(|q| equilibrium_point(q, &FS::NAMES, 0.0, q.lambda))
-        .collect();
-    let mut branches = split_by_stability(
-        &format!("{p}1"),
-        &trivial_mode.describe(),
-        &b1,
-        trivial_points,
-    );
-    let mut bifurcations = vec![Bifurcation {
-        label: "c".into(),
-        kind: BifurcationType::Pitchfork,
-        discontinuous: false,
-        omega: omega_c,
-        y: 0.0,
-        branch: format!("{p}1"),
-        converged: c.location == Location::Converged,
-        before: None,
-        after: None,
-        jump_path: None,
-        events_before: None,
-        events_after: None,
-        details: NamedValues(vec![("whirl_speed".into(), whirl_speed)]),
-    }];
-    for d in b1.detections.iter().filter(|d| !std::ptr::eq(*d, c)) {
-        push_smooth(&mut bifurcations, d, &format!("{p}1"), 0.0);
+    let fig = rules.view(recipe, &diagram, s.omega_max).map_err(fail)?;
+    watch.computed(&fig.branches);
+    Ok(fig)
+}
+
+/// The whirl branch and the pieces it passes into at its boundary points (f, d, g): at
+/// most this many.
+const MAX_PIECES: usize = 4;
+
+/// What an equilibrium branch of Figs. 6 and 8 is posed in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EquilibriumKind {
+    /// The trivial branch r = 0, in stationary coordinates, where it is regular.
+    Trivial(Mode),
+    /// A whirl branch in polar coordinates, in one mode (smooth piece) of the system.
+    Whirl(Mode),
+}
+
+/// The switching rules of an equilibrium diagram:
+/// - **c**: the first detection of the trivial branch where a lateral eigenvalue is on
+///   the imaginary axis (see [`lateral_hopf`]) → the whirl branch, started in polar
+///   coordinates at r = ε with the crossing frequency as whirl speed, growing in r;
+/// - **a boundary point** of a whirl branch (f: the wall is reached; d: the slip velocity
+///   vanishes) → the same branch in the mode the Filippov rule of `dynamics` chooses on
+///   the other side, going into that piece.
+pub struct EquilibriumRules<MS, MP, St> {
+    pub trivial: MS,
+    pub polar: MP,
+    pub polar_mode: Mode,
+    pub polar_start: St,
+    pub start_radius: f64,
+}
+
+type Posed<FS, MS, FP, MP, const NS: usize, const NP: usize> =
+    Either<Equilibrium<FS, NS, MS>, Equilibrium<FP, NP, MP>>;
+
+impl<FS, FP, MS, MP, St, const NS: usize, const NP: usize> Rules for EquilibriumRules<MS, MP, St>
+where
+    FS: Form<NS>,
+    FP: Form<NP>,
+    MS: Fn(f64) -> Filippov<FS, NS> + Copy,
+    MP: Fn(f64) -> Filippov<FP, NP> + Copy,
+    St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP>,
+{
+    type Kind = EquilibriumKind;
+    type Problem = Posed<FS, MS, FP, MP, NS, NP>;
+
+    fn problem(&self, kind: &EquilibriumKind, near: &Start) -> Self::Problem {
+        match *kind {
+            EquilibriumKind::Trivial(mode) => Either::A(Equilibrium::new(
+                self.trivial,
+                mode,
+                &to_s(&near.u),
+                near.lambda,
+            )),
+            EquilibriumKind::Whirl(mode) => Either::B(Equilibrium::new(
+                self.polar,
+                mode,
+                &to_s(&near.u),
+                near.lambda,
+            )),
+        }
     }
 
-    let z0 = polar_start(&c.point.u, whirl_speed, s.start_radius);
-    let mut t0 = DVector::zeros(NP + 1);
-    t0[0] = 1.0;
-    let pieces = follow(polar, polar_mode, z0, omega_c, t0, &cont, 4, watch);
-    let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
-    let junction_labels = ["f", "d", "g", "h"];
-    let lyapunov = |mode: Mode, pt: &crate::continuation::Point, frequency: f64| {
-        let problem = Equilibrium::new(
-            polar,
-            mode,
-            &SVector::<f64, NP>::from_iterator(pt.u.iter().copied()),
-            pt.lambda,
-        );
-        let jac = |x: &DVector<f64>| {
-            let z = SVector::<f64, NP>::from_iterator(x.iter().copied());
-            nalgebra::DMatrix::from_column_slice(
-                NP,
-                NP,
-                problem.field_jacobian(&z, pt.lambda).as_slice(),
-            )
-        };
-        first_lyapunov(&jac, &pt.u, frequency)
-    };
-    for (k, piece) in pieces.iter().enumerate() {
-        add_piece(
-            &mut branches,
-            &mut bifurcations,
-            piece,
-            &FP::NAMES,
-            &lyapunov,
-            &labels[k],
-            junction_labels.get(k).copied(),
-            &labels[k + 1],
-        )
-        .map_err(fail)?;
+    fn switch(
+        &self,
+        kind: &EquilibriumKind,
+        problem: &Self::Problem,
+        branch: &Branch,
+        d: &Detection,
+    ) -> Vec<Seed<EquilibriumKind>> {
+        match (kind, problem) {
+            (EquilibriumKind::Trivial(_), Either::A(trivial)) => {
+                let is_c =
+                    lateral_hopf(trivial, &branch.detections).is_some_and(|c| std::ptr::eq(c, d));
+                is_c.then(|| self.whirl_start(d)).into_iter().collect()
+            }
+            (EquilibriumKind::Whirl(mode), Either::B(_)) => match d.change {
+                Change::Boundary(i) => self.next_piece(*mode, i, &d.point).into_iter().collect(),
+                _ => Vec::new(),
+            },
+            _ => Vec::new(),
+        }
     }
-    watch.computed(&branches);
-    Ok(Figure {
-        figure: recipe.figure,
-        title: recipe.title.into(),
-        x_label: "rotary speed ω [rad/s]".into(),
-        y_label: "radial displacement r [m]".into(),
-        y_axis: super::y_axis(recipe.figure),
-        window: None,
-        branches,
-        bifurcations,
-    })
+}
+
+impl<FS, FP, MS, MP, St, const NS: usize, const NP: usize> EquilibriumRules<MS, MP, St>
+where
+    FS: Form<NS>,
+    FP: Form<NP>,
+    MS: Fn(f64) -> Filippov<FS, NS> + Copy,
+    MP: Fn(f64) -> Filippov<FP, NP> + Copy,
+    St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP>,
+{
+    /// The rule at c: the pair on the imaginary axis there has the whirl speed at r → 0 as
+    /// its frequency.
+    fn whirl_start(&self, c: &Detection) -> Seed<EquilibriumKind> {
+        let whirl_speed = critical_frequency(&c.point.spectrum);
+        let z0 = (self.polar_start)(&c.point.u, whirl_speed, self.start_radius);
+        let mut t0 = DVector::zeros(NP + 1);
+        t0[0] = 1.0;
+        Seed {
+            kind: EquilibriumKind::Whirl(self.polar_mode),
+            start: Start {
+                u: DVector::from_column_slice(z0.as_slice()),
+                lambda: c.point.lambda,
+                tangent: t0,
+            },
+            both_ways: false,
+            notes: vec![("whirl_speed", whirl_speed)],
+        }
+    }
+
+    /// The rule at a boundary point `end` where region value `index` of `mode` reached
+    /// zero: the piece on the other side (see [`super::piecewise::into_next_piece`]).
+    fn next_piece(&self, mode: Mode, index: usize, end: &Point) -> Option<Seed<EquilibriumKind>> {
+        let (next_mode, tangent) = into_next_piece(self.polar, mode, index, end)?;
+        Some(Seed {
+            kind: EquilibriumKind::Whirl(next_mode),
+            start: Start {
+                u: end.u.clone(),
+                lambda: end.lambda,
+                tangent,
+            },
+            both_ways: false,
+            notes: vec![],
+        })
+    }
+
+    /// The view: the trivial branch (label `{prefix}1`, with c and its other bifurcations),
+    /// then the chain of whirl pieces (`{prefix}2` …) with their smooth bifurcations and the
+    /// junctions f, d, g, h between them.
+    fn view(
+        &self,
+        recipe: &Recipe,
+        diagram: &Diagram<EquilibriumKind>,
+        omega_max: f64,
+    ) -> Result<Figure, String> {
+        let p = recipe.prefix;
+        let trivial = diagram.branches.first().ok_or_else(|| {
+            format!(
+                "the trivial branch {p}1 could not be started: {:?}",
+                diagram.unfollowed
+            )
+        })?;
+        let b1 = &trivial.halves[0];
+        let pieces = chain(diagram);
+        let c = pieces
+            .first()
+            .and_then(|&(_, at)| at)
+            .map(|i| &b1.detections[i])
+            .ok_or_else(|| {
+                format!(
+                    "no bifurcation c on {p}1: no lateral eigenvalue of the trivial branch crosses the imaginary axis for omega up to {omega_max} (with D = 0 the crossing is a degenerate double zero, not detected)"
+                )
+            })?;
+        let whirl_speed = critical_frequency(&c.point.spectrum);
+        let trivial_points = with_detections(b1)
+            .iter()
+            .map(|q| equilibrium_point(q, &FS::NAMES, 0.0, q.lambda))
+            .collect();
+        let trivial_mode = match trivial.kind {
+            EquilibriumKind::Trivial(m) | EquilibriumKind::Whirl(m) => m,
+        };
+        let mut branches = split_by_stability(
+            &format!("{p}1"),
+            &trivial_mode.describe(),
+            b1,
+            trivial_points,
+        );
+        let mut bifurcations = vec![Bifurcation {
+            label: "c".into(),
+            kind: BifurcationType::Pitchfork,
+            discontinuous: false,
+            omega: c.point.lambda,
+            y: 0.0,
+            branch: format!("{p}1"),
+            converged: c.location == Location::Converged,
+            before: None,
+            after: None,
+            jump_path: None,
+            events_before: None,
+            events_after: None,
+            details: NamedValues(vec![("whirl_speed".into(), whirl_speed)]),
+        }];
+        for d in b1.detections.iter().filter(|d| !std::ptr::eq(*d, c)) {
+            push_smooth(&mut bifurcations, d, &format!("{p}1"), 0.0);
+        }
+        let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
+        let junction_labels = ["f", "d", "g", "h"];
+        let lyapunov = |mode: Mode, pt: &Point, frequency: f64| {
+            let problem = Equilibrium::new(self.polar, mode, &to_s::<NP>(&pt.u), pt.lambda);
+            let jac = |x: &DVector<f64>| {
+                nalgebra::DMatrix::from_column_slice(
+                    NP,
+                    NP,
+                    problem.field_jacobian(&to_s(x), pt.lambda).as_slice(),
+                )
+            };
+            first_lyapunov(&jac, &pt.u, frequency)
+        };
+        for (k, &(id, _)) in pieces.iter().enumerate() {
+            let piece = &diagram.branches[id];
+            let EquilibriumKind::Whirl(mode) = piece.kind else {
+                return Err(format!(
+                    "piece {k} of the whirl branch is not in polar coordinates"
+                ));
+            };
+            // The boundary point the next piece was born at.
+            let end = pieces
+                .get(k + 1)
+                .and_then(|&(_, at)| at)
+                .map(|i| &piece.halves[0].detections[i]);
+            let junction = end.and_then(|d| match d.change {
+                Change::Boundary(index) => junction(self.polar, mode, index, &d.point),
+                _ => None,
+            });
+            add_piece(
+                &mut branches,
+                &mut bifurcations,
+                (mode, &piece.halves[0], junction.as_ref()),
+                &FP::NAMES,
+                &lyapunov,
+                &labels[k],
+                junction_labels.get(k).copied(),
+                &labels[k + 1],
+            )?;
+        }
+        Ok(Figure {
+            figure: recipe.figure,
+            title: recipe.title.into(),
+            x_label: "rotary speed ω [rad/s]".into(),
+            y_label: "radial displacement r [m]".into(),
+            y_axis: super::y_axis(recipe.figure),
+            window: None,
+            branches,
+            bifurcations,
+        })
+    }
+}
+
+/// The whirl pieces in their order along the branch, each with the detection of its
+/// parent it was born at: the piece born on the trivial branch (at c), then each piece born
+/// on the one before.
+fn chain<K>(diagram: &Diagram<K>) -> Vec<(usize, Option<usize>)> {
+    let born_on = |parent: usize| {
+        diagram.branches.iter().position(|b| {
+            matches!(b.origins.first(), Some(Origin::Switch { branch, .. }) if *branch == parent)
+        })
+    };
+    let mut out: Vec<(usize, Option<usize>)> = Vec::new();
+    let mut parent = 0;
+    while let Some(child) = born_on(parent) {
+        let at = match diagram.branches[child].origins[0] {
+            Origin::Switch { detection, .. } => Some(detection),
+            Origin::Seed(_) => None,
+        };
+        out.push((child, at));
+        parent = child;
+    }
+    out
 }
 
 /// The detection of the trivial branch where the whirl branch bifurcates: the critical
@@ -254,37 +452,32 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
 fn add_piece<const N: usize>(
     branches: &mut Vec<BranchData>,
     bifurcations: &mut Vec<Bifurcation>,
-    piece: &Piece<N>,
+    (mode, branch, junction): (Mode, &Branch, Option<&Junction<N>>),
     names: &[&str],
     lyapunov: &dyn Fn(Mode, &crate::continuation::Point, f64) -> Option<f64>,
     label: &str,
     junction_label: Option<&str>,
     next_label: &str,
 ) -> Result<(), String> {
-    let points = with_detections(&piece.branch)
+    let points = with_detections(branch)
         .iter()
         .map(|q| equilibrium_point(q, names, q.u[0], q.lambda))
         .collect();
-    branches.extend(split_by_stability(
-        label,
-        &piece.mode.describe(),
-        &piece.branch,
-        points,
-    ));
-    for d in &piece.branch.detections {
+    branches.extend(split_by_stability(label, &mode.describe(), branch, points));
+    for d in &branch.detections {
         push_smooth(bifurcations, d, label, d.point.u[0]);
         if d.change == Change::Hopf
             && let Some(last) = bifurcations.last_mut()
         {
             let frequency = last.details.0.first().map(|(_, f)| *f).unwrap_or(0.0);
-            if let Some(l1) = lyapunov(piece.mode, &d.point, frequency) {
+            if let Some(l1) = lyapunov(mode, &d.point, frequency) {
                 last.details
                     .0
                     .push(("first_lyapunov_coefficient".into(), l1));
             }
         }
     }
-    if let (Some(j), Some(jl)) = (&piece.junction, junction_label) {
+    if let (Some(j), Some(jl)) = (junction, junction_label) {
         let path = jump_path(&j.j_minus, &j.j_plus, SpectrumKind::Eigenvalues, 100)
             .map_err(|e| e.to_string())?;
         bifurcations.push(Bifurcation {
@@ -316,4 +509,124 @@ fn add_piece<const N: usize>(
         });
     }
     Ok(())
+}
+
+fn to_s<const N: usize>(u: &DVector<f64>) -> SVector<f64, N> {
+    SVector::from_iterator(u.iter().copied())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::continuation::Quiet;
+    use crate::dynamics::{Friction, Wall};
+    use crate::model::{Params, WhirlPolar, WhirlStationary};
+
+    /// The switching rules of Fig. 6, run by the engine on the Whirl Model at the paper's
+    /// parameters: c → the whirl branch; f (the wall reached) → slipping contact; d (the
+    /// slip velocity zero) → pure rolling.
+    #[test]
+    fn the_rules_switch_at_c_then_through_f_and_d_into_the_modes_the_filippov_rule_chooses() {
+        let p = Params::default();
+        let free = Mode {
+            bit: None,
+            wall: Some(Wall::Free),
+        };
+        let rules = EquilibriumRules {
+            trivial: move |omega| Filippov::exact(WhirlStationary { params: p, omega }),
+            polar: move |omega| Filippov::exact(WhirlPolar { params: p, omega }),
+            polar_mode: free,
+            polar_start: |_: &DVector<f64>, whirl_speed: f64, eps: f64| {
+                SVector::from([eps, 0.0, whirl_speed])
+            },
+            start_radius: 1e-3,
+        };
+        let s = EquilibriumSettings::default();
+        let mut t0 = DVector::zeros(5);
+        t0[4] = 1.0;
+        let seed = Seed {
+            kind: EquilibriumKind::Trivial(free),
+            start: Start {
+                u: DVector::zeros(4),
+                lambda: 0.05,
+                tangent: t0,
+            },
+            both_ways: false,
+            notes: vec![],
+        };
+        let limits = Limits {
+            depth: MAX_PIECES,
+            ..Limits::default()
+        };
+        let d = explore(
+            &rules,
+            vec![("e1".into(), seed)],
+            &s.continuation,
+            &limits,
+            &mut Quiet,
+        );
+        let kinds: Vec<EquilibriumKind> = d.branches.iter().map(|b| b.kind).collect();
+        let contact = |f| Mode {
+            bit: None,
+            wall: Some(Wall::Contact(f)),
+        };
+        assert_eq!(
+            kinds[..2],
+            [EquilibriumKind::Trivial(free), EquilibriumKind::Whirl(free)]
+        );
+        assert!(
+            matches!(kinds[2], EquilibriumKind::Whirl(m) if m == contact(Friction::Slipping(crate::model::Sign::Neg)) || m == contact(Friction::Slipping(crate::model::Sign::Pos))),
+            "{kinds:?}"
+        );
+        assert_eq!(
+            kinds[3],
+            EquilibriumKind::Whirl(contact(Friction::Sticking)),
+            "{kinds:?}"
+        );
+        // c: the whirl branch starts at r = ε with the crossing pair's frequency as its
+        // whirl speed, on the trivial branch's lateral crossing.
+        let whirl = &d.branches[1];
+        let Origin::Switch {
+            branch: 0,
+            detection,
+            ..
+        } = whirl.origins[0]
+        else {
+            panic!("{:?}", whirl.origins);
+        };
+        let c = &d.branches[0].halves[0].detections[detection];
+        let first = &whirl.halves[0].points[0];
+        assert!((first.u[0] - 1e-3).abs() < 1e-12 && (first.lambda - c.point.lambda).abs() < 1e-6);
+        let speed = whirl
+            .notes
+            .iter()
+            .find(|(n, _)| *n == "whirl_speed")
+            .unwrap()
+            .1;
+        assert_eq!(speed, critical_frequency(&c.point.spectrum));
+        // f and d: each piece is born at the boundary point where its parent ended, and
+        // its first step goes into its own region.
+        for k in 2..4 {
+            let (parent, child) = (&d.branches[k - 1].halves[0], &d.branches[k].halves[0]);
+            let Origin::Switch {
+                branch, detection, ..
+            } = d.branches[k].origins[0]
+            else {
+                panic!();
+            };
+            assert_eq!(branch, k - 1);
+            assert!(matches!(
+                parent.detections[detection].change,
+                Change::Boundary(_)
+            ));
+            // (re-solved in the new mode: the corrector accepts |F| ≤ 10 newton_tol, with
+            // updates below newton_tol · max(|x|, 1))
+            let end = &parent.points.last().unwrap().u;
+            let moved = (&child.points[0].u - end).amax();
+            let bound =
+                10.0 * s.continuation.newton_tol * end.amax().max(child.points[0].lambda).max(1.0);
+            assert!(moved < bound, "{moved:e} vs {bound:e}");
+            assert!(child.points[1].region.iter().all(|&h| h > 0.0));
+        }
+    }
 }

@@ -26,6 +26,7 @@ use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::{cycle_start, eigenvector};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::spectrum::eigenvalues;
+use crate::continuation::switch::flip_start;
 use crate::continuation::{Point, Settings, continue_branch, solve_at};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
 use crate::model::{Form, FullPolar, FullStationary, Params, Sign, StickSlip};
@@ -427,44 +428,17 @@ fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize
 const DOUBLED_START: f64 = 1e-5;
 
 /// The start (u0, tangent) of the doubled orbit at a located flip point (see
-/// [`add_period_doubled`]); `None` without a real multiplier near −1.
+/// [`add_period_doubled`] and [`flip_start`]); `None` without a real multiplier near −1.
 fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     base: &Periodic<F, N, M>,
     at: &Point,
 ) -> Option<(DVector<f64>, DVector<f64>)> {
-    let (k, _) = base.section;
     let phi = base.stability_matrix(&at.u, at.lambda)?;
-    let mu = eigenvalues(&phi)
-        .ok()?
-        .into_iter()
-        .filter(|m| m.im.abs() < 1e-8 && (m.re + 1.0).abs() < 1e-3)
-        .min_by(|a, b| (a.re + 1.0).abs().total_cmp(&(b.re + 1.0).abs()))?;
-    let v = eigenvector(&phi, mu)?;
-    let v = DVector::from_iterator(N, v.iter().map(|c| c.re));
     let z = SVector::<f64, N>::from_iterator(at.u.iter().take(N).copied());
     let sys = (base.make)(at.lambda);
     let f = sys.field(sys.initial_mode(&z), &z);
-    if f[k].abs() < 1e-12 {
-        return None;
-    }
-    let v = &v - DVector::from_column_slice(f.as_slice()) * (v[k] / f[k]);
-    // The period-1 orbit run twice solves the doubled problem too: keep the corrector off
-    // it by making the direction orthogonal to that branch's tangent (z′, 2T′, ω′), so
-    // that the corrector's hyperplane does not meet it near the flip point.
-    let base = DVector::from_iterator(
-        N + 2,
-        (0..N)
-            .map(|i| at.tangent[i])
-            .chain([2.0 * at.tangent[N], at.tangent[N + 1]]),
-    )
-    .normalize();
-    let t0 = DVector::from_iterator(N + 2, v.iter().copied().chain([0.0, 0.0]));
-    let t0 = (&t0 - &base * base.dot(&t0)).normalize();
-    let u0 = DVector::from_iterator(
-        N + 1,
-        (0..=N).map(|i| if i < N { z[i] } else { 2.0 * at.u[N] } + DOUBLED_START * t0[i]),
-    );
-    Some((u0, t0))
+    let f = DVector::from_column_slice(f.as_slice());
+    flip_start(&phi, &f, base.section.0, at, DOUBLED_START).map(|s| (s.u, s.tangent))
 }
 
 /// The mode of the periodic branches in polar coordinates.

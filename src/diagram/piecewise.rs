@@ -1,11 +1,12 @@
-//! Following an equilibrium branch of the Filippov system through its boundary points:
-//! continue in one mode until the solution reaches a switching surface of that mode, let
-//! the Filippov rule of `dynamics` choose the mode on the other side, and go on from the
-//! located boundary point in the new mode, recording the Jacobians of both sides there.
+//! An equilibrium branch of the Filippov system through its boundary points: it is
+//! continued in one mode until the solution reaches a switching surface of that mode; the
+//! Filippov rule of `dynamics` chooses the mode on the other side, and the branch goes on
+//! from the located boundary point in the new mode ([`into_next_piece`], a switching rule
+//! of the diagram engine), with the Jacobians of both sides recorded there ([`junction`]).
 
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::palc::tangent;
-use crate::continuation::{Branch, Problem, Settings, Spectrum, StopReason, continue_branch};
+use crate::continuation::{Point, Problem, Spectrum};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DMatrix, DVector, SVector};
@@ -29,15 +30,6 @@ pub struct Junction<const N: usize> {
     pub tangent_after: DVector<f64>,
 }
 
-/// One smooth piece of a piecewise branch.
-#[derive(Clone, Debug)]
-pub struct Piece<const N: usize> {
-    pub mode: Mode,
-    pub branch: Branch,
-    /// How the piece ended, if at a boundary point.
-    pub junction: Option<Junction<N>>,
-}
-
 fn to_s<const N: usize>(u: &DVector<f64>) -> SVector<f64, N> {
     SVector::from_iterator(u.iter().copied())
 }
@@ -46,100 +38,66 @@ fn join<const N: usize>(z: &SVector<f64, N>, omega: f64) -> DVector<f64> {
     DVector::from_iterator(N + 1, z.iter().copied().chain([omega]))
 }
 
-/// Follow from `(z0, ω0)` in `mode`, direction `t0`, through at most `max_pieces` pieces,
-/// each run watched by `watch`.
-#[allow(clippy::too_many_arguments)]
-pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
+/// The switching rule at a boundary point `end` of an equilibrium branch of `make` in
+/// `mode`, where its region value `index` reached zero: the mode the Filippov rule of
+/// `dynamics` chooses on the other side, and the tangent of the branch there, oriented into
+/// the new piece (its region values that are ≈ 0 at `end` grow along it). `None` where the
+/// new piece has no tangent at `end`.
+pub fn into_next_piece<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
     make: M,
-    mut mode: Mode,
-    z0: SVector<f64, N>,
-    omega0: f64,
-    t0: DVector<f64>,
-    settings: &Settings,
-    max_pieces: usize,
-    watch: &super::Watch,
-) -> Vec<Piece<N>> {
-    let (mut z, mut omega, mut t) = (z0, omega0, t0);
-    let mut pieces = Vec::new();
-    for _ in 0..max_pieces {
-        let problem = Equilibrium::new(make, mode, &z, omega);
-        let u = DVector::from_column_slice(z.as_slice());
-        let branch = continue_branch(&problem, &u, omega, &t, settings, &mut watch.observer());
-        let StopReason::Boundary { index, .. } = branch.stop else {
-            pieces.push(Piece {
-                mode,
-                branch,
-                junction: None,
-            });
-            break;
-        };
-        let end = branch.points.last().expect("a boundary point").clone();
-        let zb = to_s::<N>(&end.u);
-        let sys = make(end.lambda);
-        let surface = sys.surfaces(mode).as_slice()[index];
-        let next_mode = sys.transition(mode, surface, &zb);
-        let next = Equilibrium::new(make, next_mode, &zb, end.lambda);
-        let x = join(&zb, end.lambda);
-        let Some(mut tn) = tangent(&next, &x, &end.tangent) else {
-            pieces.push(Piece {
-                mode,
-                branch,
-                junction: None,
-            });
-            break;
-        };
-        // Go into the new piece: its region values that are ≈ 0 here must grow along tn.
-        let grows = |t: &DVector<f64>| {
-            let xp = &x + t * 1e-7;
-            let (up, lp) = (xp.rows(0, N).into_owned(), xp[N]);
-            let now = next.region(&DVector::from_column_slice(zb.as_slice()), end.lambda);
-            let later = next.region(&up, lp);
-            now.iter()
-                .zip(&later)
-                .filter(|(a, _)| a.abs() < 1e-6)
-                .all(|(a, b)| b > a)
-        };
-        if !grows(&tn) {
-            tn = -tn;
-        }
-        let (Ok(before), Ok(after)) = (
-            problem.spectrum(&end.u, end.lambda),
-            next.spectrum(&end.u, end.lambda),
-        ) else {
-            pieces.push(Piece {
-                mode,
-                branch,
-                junction: None,
-            });
-            break;
-        };
-        let junction = Junction {
-            z: zb,
-            omega: end.lambda,
-            next_mode,
-            j_minus: DMatrix::from_column_slice(
-                N,
-                N,
-                problem.field_jacobian(&zb, end.lambda).as_slice(),
-            ),
-            j_plus: DMatrix::from_column_slice(
-                N,
-                N,
-                next.field_jacobian(&zb, end.lambda).as_slice(),
-            ),
-            before,
-            after,
-            omega_rate_before: end.tangent[N],
-            omega_rate_after: tn[N],
-            tangent_before: end.tangent.clone(),
-            tangent_after: tn.clone(),
-        };
-        pieces.push(Piece {
-            mode,
-            branch,
-            junction: Some(junction),
-        });
-        (z, omega, t, mode) = (zb, end.lambda, tn, next_mode);
-    }
-    pieces
+    mode: Mode,
+    index: usize,
+    end: &Point,
+) -> Option<(Mode, DVector<f64>)> {
+    let zb = to_s::<N>(&end.u);
+    let sys = make(end.lambda);
+    let surface = *sys.surfaces(mode).as_slice().get(index)?;
+    let next_mode = sys.transition(mode, surface, &zb);
+    let next = Equilibrium::new(make, next_mode, &zb, end.lambda);
+    let x = join(&zb, end.lambda);
+    let tn = tangent(&next, &x, &end.tangent)?;
+    let grows = |t: &DVector<f64>| {
+        let xp = &x + t * 1e-7;
+        let (up, lp) = (xp.rows(0, N).into_owned(), xp[N]);
+        let now = next.region(&end.u, end.lambda);
+        let later = next.region(&up, lp);
+        now.iter()
+            .zip(&later)
+            .filter(|(a, _)| a.abs() < 1e-6)
+            .all(|(a, b)| b > a)
+    };
+    Some((next_mode, if grows(&tn) { tn } else { -tn }))
+}
+
+/// The junction at the boundary point `end` (region value `index`) where the branch of
+/// `make` in `mode` passes into the next piece: both sides' Jacobians, spectra and
+/// tangents there.
+pub fn junction<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
+    make: M,
+    mode: Mode,
+    index: usize,
+    end: &Point,
+) -> Option<Junction<N>> {
+    let (next_mode, tn) = into_next_piece(make, mode, index, end)?;
+    let zb = to_s::<N>(&end.u);
+    let problem = Equilibrium::new(make, mode, &zb, end.lambda);
+    let next = Equilibrium::new(make, next_mode, &zb, end.lambda);
+    let before = problem.spectrum(&end.u, end.lambda).ok()?;
+    let after = next.spectrum(&end.u, end.lambda).ok()?;
+    let jacobian = |p: &Equilibrium<F, N, M>| {
+        DMatrix::from_column_slice(N, N, p.field_jacobian(&zb, end.lambda).as_slice())
+    };
+    Some(Junction {
+        z: zb,
+        omega: end.lambda,
+        next_mode,
+        j_minus: jacobian(&problem),
+        j_plus: jacobian(&next),
+        before,
+        after,
+        omega_rate_before: end.tangent[N],
+        omega_rate_after: tn[N],
+        tangent_before: end.tangent.clone(),
+        tangent_after: tn,
+    })
 }
