@@ -459,6 +459,7 @@ fn pitchfork_diagram(ds: f64) -> Diagram<Kind> {
         &settings(ds, -1.0, 2.0),
         &Limits::default(),
         &mut Quiet,
+        &mut |_| {},
     )
 }
 
@@ -595,7 +596,14 @@ fn hopf_flip_diagram(ds: f64, limits: &Limits) -> (Diagram<Kind>, f64) {
         equilibrium_seed([0.0; 4], -0.5),
         ("simulated attractor at 0.5".into(), attractor),
     ];
-    let d = explore(&rules, seeds, &settings(ds, -0.5, 2.0), limits, &mut Quiet);
+    let d = explore(
+        &rules,
+        seeds,
+        &settings(ds, -0.5, 2.0),
+        limits,
+        &mut Quiet,
+        &mut |_| {},
+    );
     (d, period)
 }
 

@@ -63,6 +63,10 @@ pub trait Rules {
         branch: &Branch,
         d: &Detection,
     ) -> Vec<Seed<Self::Kind>>;
+    /// The continuation settings of a branch of `kind` (by default the engine's own).
+    fn settings(&self, _kind: &Self::Kind, engine: &Settings) -> Settings {
+        *engine
+    }
     /// Whether `p`, the first point after a seed's start, is a solution of the kind the seed
     /// meant (e.g. a doubled orbit that is not the base orbit run twice). `Err` says why not.
     fn admits(
@@ -146,12 +150,15 @@ const SAME_POINT: f64 = 1e-7;
 const PROBE_STEPS: usize = 2;
 
 /// Explore the diagram of `rules` from `seeds`: the loop described in the module docs.
+/// `observer` watches every branch run (progress, cancellation); `finished` sees each new
+/// branch as soon as it is computed (to stream it).
 pub fn explore<R: Rules>(
     rules: &R,
     seeds: Vec<(String, Seed<R::Kind>)>,
     settings: &Settings,
     limits: &Limits,
     observer: &mut dyn Observer,
+    finished: &mut dyn FnMut(&DiagramBranch<R::Kind>),
 ) -> Diagram<R::Kind> {
     let mut diagram = Diagram {
         branches: Vec::new(),
@@ -167,6 +174,7 @@ pub fn explore<R: Rules>(
             continue;
         }
         let problem = rules.problem(&seed.kind, &seed.start);
+        let settings = &rules.settings(&seed.kind, settings);
         let probe = match probe(rules, &problem, &seed, settings) {
             Ok(p) => p,
             Err(why) => {
@@ -192,13 +200,15 @@ pub fn explore<R: Rules>(
                 }
             }
         }
-        diagram.branches.push(DiagramBranch {
+        let branch = DiagramBranch {
             kind: seed.kind,
             halves,
             depth,
             origins: vec![origin],
             notes: seed.notes,
-        });
+        };
+        finished(&branch);
+        diagram.branches.push(branch);
     }
     diagram
 }

@@ -125,6 +125,7 @@ where
         &cont,
         &limits,
         &mut watch.observer(),
+        &mut |_| {},
     );
     let fig = rules.view(recipe, &diagram, s.omega_max).map_err(fail)?;
     watch.computed(&fig.branches);
@@ -564,6 +565,7 @@ mod tests {
             &s.continuation,
             &limits,
             &mut Quiet,
+            &mut |_| {},
         );
         let kinds: Vec<EquilibriumKind> = d.branches.iter().map(|b| b.kind).collect();
         let contact = |f| Mode {
