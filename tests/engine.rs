@@ -360,6 +360,28 @@ where
             Err(format!("the base cycle run twice (gap {gap:e})"))
         }
     }
+
+    /// A cycle of `multiple` m started at its other m − 1 crossings of the section: the
+    /// shot over j/m of its period, with the same RK4 step.
+    fn representations(
+        &self,
+        kind: &Kind,
+        _problem: &Posed<'a, S, N, A>,
+        p: &Point,
+    ) -> Vec<DVector<f64>> {
+        let Kind::Cycles { k, multiple } = *kind else {
+            return Vec::new();
+        };
+        (1..multiple)
+            .map(|j| {
+                let part = Cycles::new(self.sys, k, STEPS * j);
+                let mut u = p.u.clone();
+                u[N] *= j as f64 / multiple as f64;
+                let end = part.shoot(&u, p.lambda).end;
+                DVector::from_iterator(N + 1, end.iter().copied().chain([p.u[N]]))
+            })
+            .collect()
+    }
 }
 
 impl<'a, S, const N: usize, const A: usize> Textbook<'a, S, N, A>
@@ -534,20 +556,21 @@ fn the_pitchfork_with_hopf_points_is_found_whole_and_each_branch_once() {
 }
 
 /// A trajectory of `sys` at λ by RK4 with step `h` until it has crossed z[k] = 0 upwards
-/// twice after `t_settle`: the state at the second crossing and the time between them (the
-/// crossings located on the step's cubic Hermite interpolant, error O(h⁴)).
-fn simulate_cycle<S: System<N, A>, const N: usize, const A: usize>(
+/// `count` times after `t_settle`: the times and states of those crossings (located on the
+/// step's cubic Hermite interpolant, error O(h⁴)).
+fn simulate<S: System<N, A>, const N: usize, const A: usize>(
     sys: &S,
     z0: [f64; N],
     lambda: f64,
     k: usize,
     t_settle: f64,
-) -> (SVector<f64, N>, f64) {
+    count: usize,
+) -> Vec<(f64, SVector<f64, N>)> {
     let h = 1e-3;
     let f = |z: &SVector<f64, N>| eval(sys, z, lambda).0;
     let (mut z, mut t) = (SVector::<f64, N>::from(z0), 0.0);
     let mut crossings: Vec<(f64, SVector<f64, N>)> = Vec::new();
-    while crossings.len() < 2 {
+    while crossings.len() < count {
         let (a1, a2) = (f(&z), f(&(z + f(&z) * (h / 2.0))));
         let a3 = f(&(z + a2 * (h / 2.0)));
         let a4 = f(&(z + a3 * h));
@@ -573,28 +596,43 @@ fn simulate_cycle<S: System<N, A>, const N: usize, const A: usize>(
         z = next;
         t += h;
     }
-    (crossings[1].1, crossings[1].0 - crossings[0].0)
+    crossings
+}
+
+/// A simulated cycle's seed on the section y = 0, at crossing `at` of those `simulate`
+/// found, with the period from crossing 0 to crossing `multiple`.
+fn attractor_seed(
+    c: &[(f64, SVector<f64, 4>)],
+    at: usize,
+    multiple: usize,
+    lambda: f64,
+) -> Seed<Kind> {
+    let mut tangent = DVector::zeros(6);
+    tangent[5] = 1.0;
+    let period = c[multiple].0 - c[0].0;
+    Seed {
+        kind: Kind::Cycles { k: 1, multiple },
+        start: Start {
+            u: DVector::from_iterator(5, c[at].1.iter().copied().chain([period])),
+            lambda,
+            tangent,
+        },
+        both_ways: true,
+        notes: vec![],
+    }
 }
 
 fn hopf_flip_diagram(ds: f64, limits: &Limits) -> (Diagram<Kind>, f64) {
     let rules = Textbook { sys: &HopfFlip, ds };
     // The stable cycle at λ = 0.5, found by simulation and seeded on the section y = 0.
-    let (z, period) = simulate_cycle(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0);
-    let mut tangent = DVector::zeros(6);
-    tangent[5] = 1.0;
-    let attractor = Seed {
-        kind: Kind::Cycles { k: 1, multiple: 1 },
-        start: Start {
-            u: DVector::from_iterator(5, z.iter().copied().chain([period])),
-            lambda: 0.5,
-            tangent,
-        },
-        both_ways: true,
-        notes: vec![],
-    };
+    let c = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
+    let period = c[1].0 - c[0].0;
     let seeds = vec![
         equilibrium_seed([0.0; 4], -0.5),
-        ("simulated attractor at 0.5".into(), attractor),
+        (
+            "simulated attractor at 0.5".into(),
+            attractor_seed(&c, 1, 1, 0.5),
+        ),
     ];
     let d = explore(
         &rules,
@@ -624,6 +662,7 @@ fn the_hopf_normal_form_with_a_flip_is_found_whole_and_the_attractor_is_its_cycl
     // The simulated cycle's period is the shooting's, and both are 2π.
     let cycle = &d.branches[1];
     let at_seed = &cycle.halves[0].points[0];
+    assert_eq!(at_seed.lambda, 0.5);
     assert!(
         (at_seed.u[4] - simulated).abs() < 1e-8,
         "{} vs {simulated}",
@@ -721,4 +760,55 @@ fn the_engine_stops_at_its_depth_and_says_what_it_did_not_follow() {
             .iter()
             .any(|o| matches!(o, Origin::Switch { branch: 1, .. }))
     );
+}
+
+#[test]
+fn a_doubled_cycle_seeded_at_either_of_its_crossings_is_one_branch() {
+    // The doubled cycle attracts at λ = 1.5 (the base cycle is unstable there): simulated,
+    // it crosses y = 0 upwards twice a period, with q and −q. Each crossing is a seed,
+    // followed upwards only (downwards the branch runs through the flip, where the doubled
+    // problem has a pitchfork, onto the other phase, and would hold both).
+    let c = simulate(&HopfFlip, [1.2, 0.0, 0.3, 0.1], 1.5, 1, 200.0, 3);
+    assert!(
+        (c[0].1[2] + c[1].1[2]).abs() < 1e-6,
+        "the crossings are q and −q: {c:?}"
+    );
+    let rules = Textbook {
+        sys: &HopfFlip,
+        ds: 0.05,
+    };
+    let upwards = |at| Seed {
+        both_ways: false,
+        ..attractor_seed(&c, at, 2, 1.5)
+    };
+    let seeds = vec![
+        ("doubled cycle, first crossing".into(), upwards(0)),
+        ("doubled cycle, second crossing".into(), upwards(1)),
+    ];
+    let d = explore(
+        &rules,
+        seeds,
+        &settings(0.05, -0.5, 2.0),
+        &Limits::default(),
+        &mut Quiet,
+        &mut |_| {},
+    );
+    assert_eq!(
+        d.branches.len(),
+        1,
+        "{:?}",
+        d.branches.iter().map(|b| &b.origins).collect::<Vec<_>>()
+    );
+    let doubled = &d.branches[0];
+    assert_eq!(doubled.origins.len(), 2, "{:?}", doubled.origins);
+    // Its period is the simulated one, 4π; |q|² = √λ − 1 along it.
+    let period = c[2].0 - c[0].0;
+    let start = &doubled.halves[0].points[0];
+    assert!(
+        (start.u[4] - period).abs() < 1e-8 && (period - 4.0 * PI).abs() < 1e-8,
+        "{} {period}",
+        start.u[4]
+    );
+    let q2 = |p: &Point| p.u[2] * p.u[2] + p.u[3] * p.u[3];
+    assert!(worst(doubled, |p| (q2(p) - (p.lambda.sqrt() - 1.0)).abs()) < 1e-8);
 }

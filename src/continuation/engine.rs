@@ -63,6 +63,18 @@ pub trait Rules {
         branch: &Branch,
         d: &Detection,
     ) -> Vec<Seed<Self::Kind>>;
+    /// The same solution as `p`, posed differently: e.g. a periodic orbit that crosses its
+    /// section more than once (a doubled orbit twice) started at its other crossings. A
+    /// seed's first point lies on a known branch if it or any of these does; without them
+    /// the same orbit reached at another phase would be computed twice.
+    fn representations(
+        &self,
+        _kind: &Self::Kind,
+        _problem: &Self::Problem,
+        _p: &Point,
+    ) -> Vec<DVector<f64>> {
+        Vec::new()
+    }
     /// The continuation settings of a branch of `kind` (by default the engine's own).
     fn settings(&self, _kind: &Self::Kind, engine: &Settings) -> Settings {
         *engine
@@ -182,7 +194,12 @@ pub fn explore<R: Rules>(
                 continue;
             }
         };
-        if let Some(known) = known_branch(&diagram, &problem, &seed.kind, &probe, settings) {
+        let mut forms = vec![probe.u.clone()];
+        forms.extend(rules.representations(&seed.kind, &problem, &probe));
+        let known = forms
+            .iter()
+            .find_map(|u| known_branch(&diagram, &problem, &seed.kind, u, probe.lambda, settings));
+        if let Some(known) = known {
             diagram.branches[known].origins.push(origin);
             continue;
         }
@@ -259,21 +276,23 @@ fn probe<R: Rules>(
     Ok(p)
 }
 
-/// The branch of the same kind that `p` lies on, if any (see [`SAME_POINT`]).
+/// The branch of the same kind that the solution (u, λ) lies on, if any (see
+/// [`SAME_POINT`]).
 fn known_branch<K: PartialEq, P: Problem>(
     d: &Diagram<K>,
     problem: &P,
     kind: &K,
-    p: &Point,
+    u: &DVector<f64>,
+    lambda: f64,
     settings: &Settings,
 ) -> Option<usize> {
-    let dist = |q: &Point| (&q.u - &p.u).norm() + (q.lambda - p.lambda).abs();
+    let dist = |q: &Point| (&q.u - u).norm() + (q.lambda - lambda).abs();
     d.branches.iter().position(|b| {
         b.kind == *kind
             && b.points()
                 .min_by(|a, c| dist(a).total_cmp(&dist(c)))
-                .and_then(|nearest| solve_at(problem, &nearest.u, p.lambda, settings).ok())
-                .is_some_and(|q| (&q.u - &p.u).amax() <= SAME_POINT * p.u.amax().max(1.0))
+                .and_then(|nearest| solve_at(problem, &nearest.u, lambda, settings).ok())
+                .is_some_and(|q| (&q.u - u).amax() <= SAME_POINT * u.amax().max(1.0))
     })
 }
 
