@@ -15,11 +15,11 @@ impl Problem for Textbook {
     fn dim(&self) -> usize {
         self.n
     }
-    fn residual(&self, u: &DVector<f64>, l: f64) -> DVector<f64> {
-        (self.f)(u, l)
+    fn residual(&self, u: &DVector<f64>, l: f64) -> Result<DVector<f64>, ProblemError> {
+        Ok((self.f)(u, l))
     }
     /// Central differences (step 1e-6): exact for these polynomials up to O(h²)·F''' ≈ 1e-12.
-    fn jacobian(&self, u: &DVector<f64>, l: f64) -> DMatrix<f64> {
+    fn jacobian(&self, u: &DVector<f64>, l: f64) -> Result<DMatrix<f64>, ProblemError> {
         let h = 1e-6;
         let mut j = DMatrix::zeros(self.n, self.n + 1);
         for c in 0..=self.n {
@@ -33,10 +33,14 @@ impl Problem for Textbook {
             }
             j.set_column(c, &(((self.f)(&up, lp) - (self.f)(&um, lm)) / (2.0 * h)));
         }
-        j
+        Ok(j)
     }
     fn spectrum(&self, u: &DVector<f64>, l: f64) -> Result<Spectrum, spectrum::SpectrumError> {
-        let j = self.jacobian(u, l).columns(0, self.n).into_owned();
+        let j = self
+            .jacobian(u, l)
+            .expect("polynomial")
+            .columns(0, self.n)
+            .into_owned();
         let values = eigenvalues(&j)?;
         let unstable = unstable_count(&values, 1e-10);
         Ok(Spectrum {
@@ -182,5 +186,72 @@ fn first_lyapunov_coefficient_of_normal_forms() {
             "l1 = {l1}, expected {}",
             2.0 * a / w0
         );
+    }
+}
+
+/// u = λ, defined only for λ ≤ 0.5: beyond, the residual is an error (`nan` false) or, for
+/// a problem that does not say why, a NaN inside `Ok` (`nan` true).
+struct Bounded {
+    nan: bool,
+}
+
+impl Problem for Bounded {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn residual(&self, u: &DVector<f64>, l: f64) -> Result<DVector<f64>, ProblemError> {
+        match (l > 0.5, self.nan) {
+            (false, _) => Ok(DVector::from_element(1, u[0] - l)),
+            (true, true) => Ok(DVector::from_element(1, f64::NAN)),
+            (true, false) => Err(ProblemError::Domain {
+                lambda: l,
+                reason: "the test model ends at 0.5".into(),
+            }),
+        }
+    }
+    fn jacobian(&self, u: &DVector<f64>, l: f64) -> Result<DMatrix<f64>, ProblemError> {
+        self.residual(u, l)?;
+        Ok(DMatrix::from_row_slice(1, 2, &[1.0, -1.0]))
+    }
+    fn spectrum(&self, _: &DVector<f64>, _: f64) -> Result<Spectrum, spectrum::SpectrumError> {
+        Ok(Spectrum {
+            kind: SpectrumKind::Eigenvalues,
+            values: vec![nalgebra::Complex::new(-1.0, 0.0)],
+            unstable: 0,
+        })
+    }
+}
+
+/// Where the residual stops being defined, the branch ends there with the corrector's
+/// failure, and its message is the problem's reason (or, for a NaN inside `Ok`, names the
+/// non-finite residual), not a generic Newton failure.
+#[test]
+fn a_residual_error_ends_the_branch_with_its_reason() {
+    for (nan, reason) in [
+        (false, "outside the problem's domain at lambda = 0.5"),
+        (true, "non-finite residual at lambda = 0.5"),
+    ] {
+        let b = continue_branch(
+            &Bounded { nan },
+            &DVector::from_element(1, 0.0),
+            0.0,
+            &DVector::from_vec(vec![1.0, 1.0]),
+            &settings(),
+            &mut Quiet,
+        );
+        let StopReason::CorrectorFailed { lambda, message } = &b.stop else {
+            panic!("{:?}", b.stop);
+        };
+        // The steps halve down to ds_min = 1e-8 (arclength) at the edge.
+        assert!(
+            *lambda <= 0.5 && *lambda > 0.5 - 1e-7,
+            "stopped at {lambda}"
+        );
+        eprintln!("stopped at lambda = {lambda}: {message}");
+        assert!(message.starts_with(reason), "{message}");
+        if !nan {
+            assert!(message.ends_with("the test model ends at 0.5"), "{message}");
+        }
+        assert!(b.points.iter().all(|p| p.lambda <= 0.5));
     }
 }

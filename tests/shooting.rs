@@ -8,7 +8,7 @@
 
 use nalgebra::{DVector, SVector};
 use stickwhirl::continuation::periodic::Periodic;
-use stickwhirl::continuation::{Problem, Quiet, Settings, continue_branch};
+use stickwhirl::continuation::{Problem, Quiet, Settings, StopReason, continue_branch};
 use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::fig7::figure7;
 use stickwhirl::diagram::periodic_branches::{PeriodicSettings, settle_on_section};
@@ -81,13 +81,9 @@ fn opts() -> Options {
     }
 }
 
-#[test]
-fn hopf_normal_form_cycles_by_shooting() {
-    let params = Params::leine2002();
-    let make = move |lambda| Filippov::exact(HopfNormalForm { params, lambda });
-    // Section y = 0 (crossed upwards at x > 0); start off the exact cycle.
-    let problem = Periodic::new(make, (1, 0.0), opts());
-    let u0 = DVector::from_vec(vec![0.5, 0.0, 6.0]);
+/// The direction up in λ and the settings of a run along the normal form's cycles
+/// (λ ∈ [0.05, 0.6]).
+fn up_in_lambda() -> (DVector<f64>, Settings) {
     let mut t = DVector::zeros(4);
     t[3] = 1.0;
     let s = Settings {
@@ -98,6 +94,17 @@ fn hopf_normal_form_cycles_by_shooting() {
         newton_tol: 1e-10,
         ..Settings::default()
     };
+    (t, s)
+}
+
+#[test]
+fn hopf_normal_form_cycles_by_shooting() {
+    let params = Params::leine2002();
+    let make = move |lambda| Filippov::exact(HopfNormalForm { params, lambda });
+    // Section y = 0 (crossed upwards at x > 0); start off the exact cycle.
+    let problem = Periodic::new(make, (1, 0.0), opts());
+    let u0 = DVector::from_vec(vec![0.5, 0.0, 6.0]);
+    let (t, s) = up_in_lambda();
     let b = continue_branch(&problem, &u0, 0.25, &t, &s, &mut Quiet);
     assert!(b.points.len() > 10, "{:?}", b.stop);
     for p in &b.points {
@@ -123,6 +130,36 @@ fn hopf_normal_form_cycles_by_shooting() {
         );
         assert!((mu[1] - 1.0).abs() < 1e-9, "trivial multiplier {}", mu[1]);
         assert!(p.spectrum.stable());
+    }
+}
+
+/// A shot that fails ends the branch with its reason: the Hopf normal form's cycles,
+/// continued up in λ with the model undefined (λ NaN in the form) above λ = 0.4, stop at
+/// 0.4 with the corrector's failure, whose message is the integrator's, from the shot
+/// (or from a shot of the ω column's central differences, 1e-6 further).
+#[test]
+fn a_failed_shot_ends_the_branch_with_the_integrators_reason() {
+    let params = Params::leine2002();
+    let make = move |lambda: f64| {
+        let lambda = if lambda > 0.4 { f64::NAN } else { lambda };
+        Filippov::exact(HopfNormalForm { params, lambda })
+    };
+    let u0 = DVector::from_vec(vec![0.5, 0.0, 2.0 * std::f64::consts::PI]);
+    let (t, s) = up_in_lambda();
+    for column in [OmegaColumn::CentralDifferences, OmegaColumn::Sensitivity] {
+        let problem = Periodic::new(make, (1, 0.0), with_column(column));
+        let b = continue_branch(&problem, &u0, 0.25, &t, &s, &mut Quiet);
+        let StopReason::CorrectorFailed { lambda, message } = &b.stop else {
+            panic!("{:?}", b.stop);
+        };
+        eprintln!("{column:?}: stopped at lambda = {lambda}: {message}");
+        assert!(
+            *lambda <= 0.4 && *lambda > 0.4 - 2e-6,
+            "stopped at {lambda}"
+        );
+        assert!(message.contains("shot failed at lambda = 0.4"), "{message}");
+        assert!(message.contains("the state became non-finite"), "{message}");
+        assert!(b.points.len() > 5, "{}", b.points.len());
     }
 }
 
@@ -234,7 +271,7 @@ fn the_omega_column_on_the_hopf_cycle_is_the_closed_form_sensitivity() {
     let period = 2.0 * std::f64::consts::PI;
     let problem = Periodic::new(make, (1, 0.0), with_column(OmegaColumn::Sensitivity));
     let u = DVector::from_vec(vec![lambda.sqrt(), 0.0, period]);
-    let j = problem.jacobian(&u, lambda);
+    let j = problem.jacobian(&u, lambda).expect("the shot");
     let s = lambda.sqrt() * (1.0 - (-2.0 * lambda * period).exp()) / (2.0 * lambda);
     eprintln!(
         "omega column {:?}, closed form ({s}, 0)",
@@ -268,8 +305,8 @@ fn the_omega_column_comes_from_the_sensitivity_when_asked_for() {
     let make = move |omega| Filippov::exact(StickSlip { params: p, omega });
     let (u, omega) = stick_slip_point();
     let exact = Periodic::new(make, (1, 0.0), with_column(OmegaColumn::Sensitivity));
-    let _ = exact.residual(&u, omega);
-    let j = exact.jacobian(&u, omega);
+    exact.residual(&u, omega).expect("the shot");
+    let j = exact.jacobian(&u, omega).expect("the shot");
     assert_eq!(exact.shots(), 1, "one shot per Newton step");
     let z0 = SVector::from([u[0], u[1]]);
     let set = ParamSet::new(&[Param::OMEGA]).unwrap();
@@ -291,8 +328,8 @@ fn the_omega_column_comes_from_the_sensitivity_when_asked_for() {
     );
 
     let fd = Periodic::new(make, (1, 0.0), with_column(OmegaColumn::CentralDifferences));
-    let _ = fd.residual(&u, omega);
-    let jf = fd.jacobian(&u, omega);
+    fd.residual(&u, omega).expect("the shot");
+    let jf = fd.jacobian(&u, omega).expect("the shot");
     assert_eq!(fd.shots(), 3);
     assert_ne!([jf[(0, 3)], jf[(1, 3)]], [s[0], s[1]]);
     // The two agree to the differences' accuracy: noise rtol·|z|/h = 1e-12/1e-6 = 1e-6 of

@@ -56,7 +56,7 @@ impl Observer for Control {
 mod tests {
     use super::*;
     use crate::continuation::{
-        Problem, Settings, Spectrum, SpectrumKind, StopReason, continue_branch,
+        Problem, ProblemError, Settings, Spectrum, SpectrumKind, StopReason, continue_branch,
     };
     use nalgebra::{DMatrix, DVector};
 
@@ -66,11 +66,11 @@ mod tests {
         fn dim(&self) -> usize {
             1
         }
-        fn residual(&self, u: &DVector<f64>, l: f64) -> DVector<f64> {
-            DVector::from_element(1, u[0] * u[0] + l * l - 1.0)
+        fn residual(&self, u: &DVector<f64>, l: f64) -> Result<DVector<f64>, ProblemError> {
+            Ok(DVector::from_element(1, u[0] * u[0] + l * l - 1.0))
         }
-        fn jacobian(&self, u: &DVector<f64>, l: f64) -> DMatrix<f64> {
-            DMatrix::from_row_slice(1, 2, &[2.0 * u[0], 2.0 * l])
+        fn jacobian(&self, u: &DVector<f64>, l: f64) -> Result<DMatrix<f64>, ProblemError> {
+            Ok(DMatrix::from_row_slice(1, 2, &[2.0 * u[0], 2.0 * l]))
         }
         fn spectrum(
             &self,

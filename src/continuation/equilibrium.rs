@@ -9,9 +9,11 @@
 //! the Jacobian leaves invariant at an equilibrium.
 //!
 //! The region of the piece is where every switching surface of the mode is positive; the
-//! parameter is ω, set into the form by `make` at every evaluation.
+//! parameter is ω, set into the form by `make` at every evaluation. A residual or Jacobian
+//! with a non-finite entry (a state far outside the model's range) is an error, not passed
+//! on.
 
-use super::problem::{Problem, Spectrum, SpectrumKind};
+use super::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
 use super::spectrum::{SpectrumError, eigenvalues, unstable_count};
 use crate::dynamics::mode::{ContactId, Surface};
 use crate::dynamics::rk::field_and_jacobian;
@@ -137,12 +139,14 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equil
         N
     }
 
-    fn residual(&self, u: &DVector<f64>, lambda: f64) -> DVector<f64> {
+    fn residual(&self, u: &DVector<f64>, lambda: f64) -> Result<DVector<f64>, ProblemError> {
         let z = to_s::<N>(u);
-        DVector::from_column_slice(self.residual_generic(&(self.make)(lambda), &z).as_slice())
+        let f = self.residual_generic(&(self.make)(lambda), &z);
+        finite(f.as_slice(), "residual", lambda)?;
+        Ok(DVector::from_column_slice(f.as_slice()))
     }
 
-    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64> {
+    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> Result<DMatrix<f64>, ProblemError> {
         let z = to_s::<N>(u);
         let sys = (self.make)(lambda);
         let (_, ju) = jacobian(
@@ -160,7 +164,8 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N>> Problem for Equil
             N,
             &DVector::from_column_slice(((fp - fm) / (2.0 * h)).as_slice()),
         );
-        j
+        finite(j.as_slice(), "Jacobian", lambda)?;
+        Ok(j)
     }
 
     fn spectrum(&self, u: &DVector<f64>, lambda: f64) -> Result<Spectrum, SpectrumError> {

@@ -19,4 +19,4 @@ pub use palc::{
     Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason,
     continue_branch, solve_at, step_from,
 };
-pub use problem::{Problem, Spectrum, SpectrumKind};
+pub use problem::{Problem, ProblemError, Spectrum, SpectrumKind};

@@ -7,8 +7,14 @@
 //! corrector from the previous point (or, for a region boundary the bisection cannot
 //! reach, walk up to it with halving steps); record; adapt the step. A branch always
 //! ends with a [`StopReason`].
+//!
+//! A residual or Jacobian that cannot be evaluated is the problem's [`ProblemError`] (a
+//! residual with a non-finite entry counts as one, checked here for every problem): the
+//! corrector halves a Newton step that leaves the problem's domain, and a corrector that
+//! fails ends with the error's message (e.g. "shot failed at lambda = …: more than …
+//! steps") in [`StopReason::CorrectorFailed`].
 
-use super::problem::{Problem, Spectrum, SpectrumKind};
+use super::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
 use super::spectrum::SpectrumError;
 use crate::dynamics::EventKind;
 use nalgebra::{Complex, DMatrix, DVector};
@@ -235,7 +241,7 @@ pub fn step_from<P: Problem>(p: &P, from: &Point, ds: f64, s: &Settings) -> Resu
     // The tangent at a located boundary point may be off the new side's direction (the
     // branch has a corner there), so the corrector may move several times the step.
     let (x, _) = correct(p, &x_pred, &from.tangent, s, 10.0 * ds.abs())?;
-    let t = tangent(p, &x, &from.tangent).ok_or("no tangent")?;
+    let t = tangent(p, &x, &from.tangent)?;
     make_point(p, x, t).map_err(|e| e.to_string())
 }
 
@@ -265,15 +271,41 @@ fn bordered(j: &DMatrix<f64>, t: &DVector<f64>) -> DMatrix<f64> {
     b
 }
 
-/// Unit tangent: solves [J; t_refᵀ] t = e_{n+1}, oriented along `t_ref`.
-pub fn tangent<P: Problem>(p: &P, x: &DVector<f64>, t_ref: &DVector<f64>) -> Option<DVector<f64>> {
+/// F(u, λ) with every entry finite, or why not: the one place where a problem's
+/// non-finite residual becomes an error.
+fn residual<P: Problem>(p: &P, u: &DVector<f64>, l: f64) -> Result<DVector<f64>, ProblemError> {
+    let f = p.residual(u, l)?;
+    finite(f.as_slice(), "residual", l)?;
+    Ok(f)
+}
+
+/// [∂F/∂u | ∂F/∂λ] with every entry finite, or why not.
+fn jacobian<P: Problem>(p: &P, u: &DVector<f64>, l: f64) -> Result<DMatrix<f64>, ProblemError> {
+    let j = p.jacobian(u, l)?;
+    finite(j.as_slice(), "Jacobian", l)?;
+    Ok(j)
+}
+
+/// Unit tangent: solves [J; t_refᵀ] t = e_{n+1}, oriented along `t_ref`; or why there is
+/// none (the Jacobian cannot be evaluated, or the bordered matrix is singular).
+pub fn tangent<P: Problem>(
+    p: &P,
+    x: &DVector<f64>,
+    t_ref: &DVector<f64>,
+) -> Result<DVector<f64>, String> {
     let (u, l) = split(x);
-    let b = bordered(&p.jacobian(&u, l), t_ref);
+    let b = bordered(
+        &jacobian(p, &u, l).map_err(|e| format!("no tangent: {e}"))?,
+        t_ref,
+    );
     let mut rhs = DVector::zeros(x.len());
     rhs[x.len() - 1] = 1.0;
-    let t = b.lu().solve(&rhs)?;
+    let t = b
+        .lu()
+        .solve(&rhs)
+        .ok_or_else(|| format!("no tangent: singular bordered Jacobian at lambda = {l}"))?;
     let t = t.normalize();
-    Some(if t.dot(t_ref) < 0.0 { -t } else { t })
+    Ok(if t.dot(t_ref) < 0.0 { -t } else { t })
 }
 
 /// Newton on [F(x); tᵀ(x − x_pred)] = 0. Returns the point and the iteration count.
@@ -290,22 +322,20 @@ fn correct<P: Problem>(
     let mut x = x_pred.clone();
     for it in 1..=s.newton_max_iter {
         let (u, l) = split(&x);
-        let f = p.residual(&u, l);
-        if !f.iter().all(|v| v.is_finite()) {
-            return Err(format!("non-finite residual at lambda = {l}"));
-        }
+        let f = residual(p, &u, l).map_err(|e| e.to_string())?;
         let mut rhs = join(&f, t.dot(&(&x - x_pred)));
         rhs.neg_mut();
-        let b = bordered(&p.jacobian(&u, l), t);
+        let b = bordered(&jacobian(p, &u, l).map_err(|e| e.to_string())?, t);
         let mut dx = b
             .lu()
             .solve(&rhs)
             .ok_or_else(|| format!("singular bordered Jacobian at lambda = {l}"))?;
         // Far from a solution a full step can leave the problem's domain (a negative period,
-        // a shot that fails): halve it until the residual is defined, at most 8 times.
+        // a shot that fails): halve it until the residual is defined, at most 8 times. Still
+        // undefined, the step is taken, and the next iteration ends with the reason.
         let defined = |x: &DVector<f64>| {
             let (u, l) = split(x);
-            p.residual(&u, l).iter().all(|v| v.is_finite())
+            residual(p, &u, l).is_ok()
         };
         for _ in 0..8 {
             if defined(&(&x + &dx)) {
@@ -327,10 +357,13 @@ fn correct<P: Problem>(
         }
     }
     let (u, l) = split(&x);
+    let size = match residual(p, &u, l) {
+        Ok(f) => format!("|F| = {:e}", f.amax()),
+        Err(e) => e.to_string(),
+    };
     Err(format!(
-        "Newton did not converge in {} iterations at lambda = {l} (|F| = {:e})",
+        "Newton did not converge in {} iterations at lambda = {l} ({size})",
         s.newton_max_iter,
-        p.residual(&u, l).amax()
     ))
 }
 
@@ -349,11 +382,12 @@ fn make_point<P: Problem>(p: &P, x: DVector<f64>, t: DVector<f64>) -> Result<Poi
     })
 }
 
-/// The sign of det [J; tᵀ] (branch-point test).
+/// The sign of det [J; tᵀ] (branch-point test); NaN where the Jacobian cannot be
+/// evaluated: a test value that is not finite detects no crossing (see `smooth_changes`).
 fn bordered_det_sign<P: Problem>(p: &P, pt: &Point) -> f64 {
-    bordered(&p.jacobian(&pt.u, pt.lambda), &pt.tangent)
-        .determinant()
-        .signum()
+    jacobian(p, &pt.u, pt.lambda).map_or(f64::NAN, |j| {
+        bordered(&j, &pt.tangent).determinant().signum()
+    })
 }
 
 /// A test function over the values of one kind (complex with Im > 0, or real): the product
@@ -515,7 +549,7 @@ fn start<P: Problem>(
 ) -> Result<Point, String> {
     let t0 = t0.normalize();
     let (x, _) = correct(p, &join(u0, lambda0), &t0, s, f64::INFINITY)?;
-    let t = tangent(p, &x, &t0).ok_or("no tangent at the start")?;
+    let t = tangent(p, &x, &t0).map_err(|e| format!("at the start: {e}"))?;
     make_point(p, x, t).map_err(|e| e.to_string())
 }
 
@@ -613,9 +647,9 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
                 }
             }
         };
-        let t = tangent(p, &x, &prev.tangent).ok_or_else(|| StopReason::CorrectorFailed {
+        let t = tangent(p, &x, &prev.tangent).map_err(|message| StopReason::CorrectorFailed {
             lambda: x[x.len() - 1],
-            message: "no tangent".into(),
+            message,
         })?;
         let next = make_point(p, x, t).map_err(|e| StopReason::SpectrumFailed {
             lambda: prev.lambda,
@@ -998,7 +1032,7 @@ fn locate_with_before<P: Problem>(
     let at = |sigma: f64| -> Option<Point> {
         let x_pred = &x_prev + &prev.tangent * sigma;
         let (x, _) = correct(p, &x_pred, &prev.tangent, s, 2.0 * ds.abs().max(s.ds_min)).ok()?;
-        let t = tangent(p, &x, &prev.tangent)?;
+        let t = tangent(p, &x, &prev.tangent).ok()?;
         make_point(p, x, t).ok()
     };
     let (mut a, mut fa) = (0.0, test(prev));

@@ -19,8 +19,13 @@
 //!
 //! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
 //! and signature all ask for the same shot.
+//!
+//! A shot that cannot be made — the integrator stops early ([`IntegrationError`]: too many
+//! steps, a step too small, Zeno, …) or the period unknown is ≤ 0 — makes the residual
+//! and the Jacobian a [`ProblemError`] that names the reason; a central-difference ω
+//! column whose shots fail makes the Jacobian alone one. No NaN stands in for a failure.
 
-use super::problem::{Problem, Spectrum, SpectrumKind};
+use super::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
 use super::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
 use crate::dynamics::{
     Event, EventKind, Filippov, Friction, IntegrationError, Observer, OmegaColumn, Options,
@@ -52,8 +57,8 @@ struct Shot<const N: usize> {
     f_end: SVector<f64, N>,
     signature: Vec<EventKind>,
     measures: Measures,
-    /// ∂φ_T(z0)/∂ω (NaN where a shot failed), when asked for.
-    omega_column: Option<SVector<f64, N>>,
+    /// ∂φ_T(z0)/∂ω, or why it could not be computed, when asked for.
+    omega_column: Option<Result<SVector<f64, N>, ProblemError>>,
 }
 
 /// The size below which an orbit counts as collapsed onto an equilibrium: well below the
@@ -80,7 +85,7 @@ pub struct Periodic<F, const N: usize, M> {
     /// a fold of the section point, not of the orbits. With this on, the branch ends there
     /// (region value `section_tangency`).
     pub upward_section: bool,
-    cache: RefCell<Option<Result<Shot<N>, IntegrationError>>>,
+    cache: RefCell<Option<Result<Shot<N>, ProblemError>>>,
     shots: Cell<u64>,
     _form: std::marker::PhantomData<F>,
 }
@@ -161,7 +166,7 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
     omega: f64,
     opts: &Options,
     sensitivity: bool,
-) -> Result<Shot<N>, IntegrationError> {
+) -> Result<Shot<N>, ProblemError> {
     let sys = make(omega);
     let mut track = Track {
         form: &sys.form,
@@ -173,16 +178,21 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
         wall_slip_min: f64::INFINITY,
     };
     if period.is_nan() || period <= 0.0 {
-        return Err(IntegrationError::BadOptions(format!(
-            "period {period} must be > 0"
-        )));
+        return Err(ProblemError::Period {
+            period,
+            lambda: omega,
+        });
     }
     let params = if sensitivity {
         ParamSet::new(&[Param::OMEGA]).expect("one parameter")
     } else {
         ParamSet::EMPTY
     };
-    let out = integrate_with_sensitivity(&sys, 0.0, *z0, period, opts, &params, &mut track)?;
+    let out = integrate_with_sensitivity(&sys, 0.0, *z0, period, opts, &params, &mut track)
+        .map_err(|error: IntegrationError| ProblemError::Shot {
+            lambda: omega,
+            error,
+        })?;
     let f_end = sys.field(out.mode, &out.z);
     Ok(Shot {
         key: (z0.iter().copied().chain([period]).collect(), omega),
@@ -197,19 +207,20 @@ fn shoot<F: Form<N>, M: Fn(f64) -> Filippov<F, N>, const N: usize>(
             size: track.size,
             wall_slip_min: track.wall_slip_min,
         },
-        omega_column: out.sensitivity.get(Param::OMEGA),
+        omega_column: out.sensitivity.get(Param::OMEGA).map(Ok),
     })
 }
 
 /// ∂φ_T(z0)/∂ω by central differences with step 1e-6·max(|ω|, 1): two shots without
-/// variational equations, run in parallel.
+/// variational equations, run in parallel. Either failing, the column is an error naming
+/// that shot's reason.
 fn omega_column<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     make: &M,
     z0: &SVector<f64, N>,
     period: f64,
     omega: f64,
     opts: &Options,
-) -> SVector<f64, N> {
+) -> Result<SVector<f64, N>, ProblemError> {
     let h = 1e-6 * omega.abs().max(1.0);
     let fd = Options {
         variational: false,
@@ -220,8 +231,11 @@ fn omega_column<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>
         || shoot(make, z0, period, omega - h, &fd, false),
     );
     match (plus, minus) {
-        (Ok(p), Ok(m)) => (p.end - m.end) / (2.0 * h),
-        _ => SVector::from_element(f64::NAN),
+        (Ok(p), Ok(m)) => Ok((p.end - m.end) / (2.0 * h)),
+        (Err(e), _) | (_, Err(e)) => Err(ProblemError::Column {
+            lambda: omega,
+            reason: format!("central difference: {e}"),
+        }),
     }
 }
 
@@ -250,12 +264,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
     /// the same one), with the ω column if `column`: from the shot's own sensitivity, or
     /// (see [`OmegaColumn`]) from two more shots run in parallel with it. Measures of
     /// points already computed need no column.
-    fn shot(
-        &self,
-        u: &DVector<f64>,
-        omega: f64,
-        column: bool,
-    ) -> Result<Shot<N>, IntegrationError> {
+    fn shot(&self, u: &DVector<f64>, omega: f64, column: bool) -> Result<Shot<N>, ProblemError> {
         let z0 = SVector::<f64, N>::from_iterator(u.iter().take(N).copied());
         let (make, opts) = (&self.make, &self.opts);
         let exact = opts.omega_column == OmegaColumn::Sensitivity;
@@ -334,22 +343,24 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
         N + 1
     }
 
-    fn residual(&self, u: &DVector<f64>, omega: f64) -> DVector<f64> {
+    /// The shot is made with the ω column (the Jacobian asks for the same shot next).
+    fn residual(&self, u: &DVector<f64>, omega: f64) -> Result<DVector<f64>, ProblemError> {
         let (k, c) = self.section;
-        match self.shot(u, omega, true) {
-            Ok(s) => {
-                DVector::from_iterator(N + 1, (0..N).map(|i| s.end[i] - u[i]).chain([u[k] - c]))
-            }
-            Err(_) => DVector::from_element(N + 1, f64::NAN),
-        }
+        let s = self.shot(u, omega, true)?;
+        let f = DVector::from_iterator(N + 1, (0..N).map(|i| s.end[i] - u[i]).chain([u[k] - c]));
+        finite(f.as_slice(), "residual", omega)?;
+        Ok(f)
     }
 
-    fn jacobian(&self, u: &DVector<f64>, omega: f64) -> DMatrix<f64> {
+    fn jacobian(&self, u: &DVector<f64>, omega: f64) -> Result<DMatrix<f64>, ProblemError> {
         let mut j = DMatrix::zeros(N + 1, N + 2);
-        let Ok(s) = self.shot(u, omega, true) else {
-            return DMatrix::from_element(N + 1, N + 2, f64::NAN);
-        };
-        let column = s.omega_column.unwrap_or(SVector::from_element(f64::NAN));
+        let s = self.shot(u, omega, true)?;
+        let column = s.omega_column.unwrap_or_else(|| {
+            Err(ProblemError::Column {
+                lambda: omega,
+                reason: "the shot carried no sensitivity".into(),
+            })
+        })?;
         for r in 0..N {
             for c in 0..N {
                 j[(r, c)] = s.phi[(r, c)] - if r == c { 1.0 } else { 0.0 };
@@ -358,7 +369,8 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
             j[(r, N + 1)] = column[r];
         }
         j[(N, self.section.0)] = 1.0;
-        j
+        finite(j.as_slice(), "Jacobian", omega)?;
+        Ok(j)
     }
 
     fn spectrum(&self, u: &DVector<f64>, omega: f64) -> Result<Spectrum, SpectrumError> {
@@ -434,5 +446,102 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     fn stability_matrix(&self, u: &DVector<f64>, omega: f64) -> Option<DMatrix<f64>> {
         self.monodromy(u, omega)
             .map(|phi| DMatrix::from_column_slice(N, N, phi.as_slice()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Params, StickSlip};
+
+    /// The stick-slip model at ω = 1, where the model is undefined (its ω NaN) at any other
+    /// ω when `only_at_one`: so that the central-difference shots of the ω column fail
+    /// while the shot itself does not.
+    fn problem(
+        opts: Options,
+        only_at_one: bool,
+    ) -> Periodic<StickSlip, 2, impl Fn(f64) -> Filippov<StickSlip, 2> + Sync> {
+        let params = Params::leine2002();
+        let make = move |omega: f64| {
+            let omega = if only_at_one && omega != 1.0 {
+                f64::NAN
+            } else {
+                omega
+            };
+            Filippov::exact(StickSlip { params, omega })
+        };
+        Periodic::new(make, (1, 0.0), opts)
+    }
+
+    /// Near the stick-slip cycle at ω = 1 (period ≈ 6.3 s, see tests/shooting.rs).
+    fn u(period: f64) -> DVector<f64> {
+        DVector::from_vec(vec![0.0, 0.5, period])
+    }
+
+    #[test]
+    fn a_period_not_above_zero_is_an_error_naming_it() {
+        let p = problem(Options::default(), false);
+        assert!(p.residual(&u(6.3), 1.0).is_ok());
+        for period in [0.0, -1.0, f64::NAN] {
+            let e = p.residual(&u(period), 1.0).unwrap_err();
+            assert!(matches!(e, ProblemError::Period { .. }), "{e:?}");
+            assert!(e.to_string().contains("must be > 0"), "{e}");
+            // (NaN ≠ NaN: compared by message.)
+            let j = p.jacobian(&u(period), 1.0).unwrap_err();
+            assert_eq!(j.to_string(), e.to_string());
+        }
+    }
+
+    /// A shot that cannot finish within `max_steps` is the integrator's error, with its
+    /// message; the same shot with the default limit succeeds.
+    #[test]
+    fn a_shot_that_runs_out_of_steps_is_an_error_with_the_integrators_reason() {
+        assert!(
+            problem(Options::default(), false)
+                .residual(&u(6.3), 1.0)
+                .is_ok()
+        );
+        let opts = Options {
+            max_steps: 5,
+            ..Options::default()
+        };
+        let p = problem(opts, false);
+        let e = p.residual(&u(6.3), 1.0).unwrap_err();
+        let ProblemError::Shot { lambda, error } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(*lambda, 1.0);
+        assert!(
+            matches!(error, IntegrationError::MaxSteps { steps: 5, .. }),
+            "{error:?}"
+        );
+        let message = e.to_string();
+        assert!(
+            message.starts_with("shot failed at lambda = 1: more than 5 steps before t ="),
+            "{message}"
+        );
+        assert_eq!(p.jacobian(&u(6.3), 1.0).unwrap_err(), e);
+    }
+
+    /// With central differences, a failed shot at ω ± h leaves the residual defined and
+    /// makes the Jacobian an error naming that shot (not a NaN column).
+    #[test]
+    fn a_failed_central_difference_shot_makes_the_jacobian_an_error() {
+        let opts = Options {
+            omega_column: OmegaColumn::CentralDifferences,
+            ..Options::default()
+        };
+        let p = problem(opts, true);
+        assert!(p.residual(&u(6.3), 1.0).is_ok());
+        let e = p.jacobian(&u(6.3), 1.0).unwrap_err();
+        assert!(matches!(e, ProblemError::Column { .. }), "{e:?}");
+        let message = e.to_string();
+        assert!(
+            message.contains("central difference: shot failed at lambda = 1.000001"),
+            "{message}"
+        );
+        // Without the failing neighbours the same Jacobian is finite.
+        let j = problem(opts, false).jacobian(&u(6.3), 1.0).unwrap();
+        assert!(j.iter().all(|v| v.is_finite()), "{j}");
     }
 }

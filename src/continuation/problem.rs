@@ -2,10 +2,47 @@
 //! λ, its Jacobian, the stability spectrum of a solution, and the *region* of the smooth
 //! piece the problem is posed on (values that stay > 0 while the solution is in it; one
 //! reaching 0 marks a boundary point of the non-smooth system).
+//!
+//! A residual or Jacobian that cannot be evaluated is a [`ProblemError`] with its reason
+//! (a shot that failed, a period ≤ 0, a non-finite value), never a NaN passed on.
 
 use super::spectrum::SpectrumError;
-use crate::dynamics::EventKind;
+use crate::dynamics::{EventKind, IntegrationError};
 use nalgebra::{Complex, DMatrix, DVector};
+
+/// Why a problem's residual or Jacobian could not be evaluated at (u, λ).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ProblemError {
+    /// The shot (the integration over a period) stopped early.
+    #[error("shot failed at lambda = {lambda}: {error}")]
+    Shot {
+        lambda: f64,
+        error: IntegrationError,
+    },
+    /// A periodic orbit's period unknown is not positive (or is NaN).
+    #[error("period T = {period} must be > 0 (at lambda = {lambda})")]
+    Period { period: f64, lambda: f64 },
+    /// The residual or Jacobian has a non-finite entry.
+    #[error("non-finite {what} at lambda = {lambda}")]
+    NonFinite { what: &'static str, lambda: f64 },
+    /// The ∂F/∂λ column of the Jacobian could not be computed (e.g. a shot of its central
+    /// differences failed), though the residual could.
+    #[error("the d/dlambda column could not be computed at lambda = {lambda}: {reason}")]
+    Column { lambda: f64, reason: String },
+    /// (u, λ) lies outside the problem's domain for another reason.
+    #[error("outside the problem's domain at lambda = {lambda}: {reason}")]
+    Domain { lambda: f64, reason: String },
+}
+
+/// `Err(NonFinite)` unless every value is finite: what a residual or Jacobian checks before
+/// it is used (`what` names it in the message).
+pub fn finite(values: &[f64], what: &'static str, lambda: f64) -> Result<(), ProblemError> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(ProblemError::NonFinite { what, lambda })
+    }
+}
 
 /// What the spectrum of a solution is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -36,10 +73,10 @@ impl Spectrum {
 pub trait Problem {
     /// Number of unknowns u (the parameter not counted).
     fn dim(&self) -> usize;
-    /// F(u, λ).
-    fn residual(&self, u: &DVector<f64>, lambda: f64) -> DVector<f64>;
-    /// [∂F/∂u | ∂F/∂λ], n × (n + 1).
-    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64>;
+    /// F(u, λ), or why it cannot be evaluated there.
+    fn residual(&self, u: &DVector<f64>, lambda: f64) -> Result<DVector<f64>, ProblemError>;
+    /// [∂F/∂u | ∂F/∂λ], n × (n + 1), or why it cannot be evaluated there.
+    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> Result<DMatrix<f64>, ProblemError>;
     /// The stability spectrum of a solution.
     fn spectrum(&self, u: &DVector<f64>, lambda: f64) -> Result<Spectrum, SpectrumError>;
     /// Region values: all > 0 while the solution lies in this problem's smooth piece.

@@ -417,8 +417,9 @@ fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize
     };
     let mut half = q.u.clone();
     half[N] *= 0.5;
-    let gap = base.residual(&half, q.lambda).amax();
-    gap.is_finite() && gap > 1e-6
+    // A half-period shot that fails tells nothing about closing: not counted as doubled.
+    base.residual(&half, q.lambda)
+        .is_ok_and(|gap| gap.amax().is_finite() && gap.amax() > 1e-6)
 }
 
 /// How far from the flip point the doubled orbit is started (in the state's units): small,

@@ -269,7 +269,7 @@ fn corner<P: Problem>(
         DVector::from_iterator(u.len() + 1, u.iter().copied().chain([l]))
     };
     let (xa, xb) = (join(u_a, omega_a), join(&b.u, b.lambda));
-    let ta = crate::continuation::palc::tangent(problem, &xa, &b.tangent)?;
+    let ta = crate::continuation::palc::tangent(problem, &xa, &b.tangent).ok()?;
     let tb = &b.tangent;
     // Closest points xa + α ta and xb + β tb (ta, tb unit vectors).
     let (c, d) = (ta.dot(tb), &xa - &xb);

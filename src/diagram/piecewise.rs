@@ -80,7 +80,7 @@ pub fn follow<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: usize>(
         let next_mode = sys.transition(mode, surface, &zb);
         let next = Equilibrium::new(make, next_mode, &zb, end.lambda);
         let x = join(&zb, end.lambda);
-        let Some(mut tn) = tangent(&next, &x, &end.tangent) else {
+        let Ok(mut tn) = tangent(&next, &x, &end.tangent) else {
             pieces.push(Piece {
                 mode,
                 branch,

@@ -240,7 +240,10 @@ pub fn converge(
             seed.simulated_period
         )));
     }
-    if problem.residual(&point.u, point.lambda).amax() > 1e-6 {
+    let residual = problem
+        .residual(&point.u, point.lambda)
+        .map_err(|e| SeedError::Shooting(format!("the converged orbit: {e}")))?;
+    if residual.amax() > 1e-6 {
         return Err(SeedError::Shooting(
             "the converged residual is large".into(),
         ));
