@@ -237,12 +237,27 @@ pub fn solve_at<P: Problem>(
 /// One predictor–corrector step of arclength `ds` from `from` along its tangent: a point a
 /// given distance further along the branch (e.g. just past a located boundary point).
 pub fn step_from<P: Problem>(p: &P, from: &Point, ds: f64, s: &Settings) -> Result<Point, String> {
-    let x_pred = &join(&from.u, from.lambda) + &from.tangent * ds;
+    match step_or_secant(p, from, ds, s)? {
+        (q, None) => Ok(q),
+        (_, Some(no_tangent)) => Err(no_tangent),
+    }
+}
+
+/// [`step_from`], keeping a converged point that has no tangent (its direction the
+/// secant, see [`tangent_or_secant`]) with the reason.
+fn step_or_secant<P: Problem>(
+    p: &P,
+    from: &Point,
+    ds: f64,
+    s: &Settings,
+) -> Result<(Point, Option<String>), String> {
+    let x_from = join(&from.u, from.lambda);
+    let x_pred = &x_from + &from.tangent * ds;
     // The tangent at a located boundary point may be off the new side's direction (the
     // branch has a corner there), so the corrector may move several times the step.
     let (x, _) = correct(p, &x_pred, &from.tangent, s, 10.0 * ds.abs())?;
-    let t = tangent(p, &x, &from.tangent)?;
-    make_point(p, x, t).map_err(|e| e.to_string())
+    let (t, no_tangent) = tangent_or_secant(p, &x, &x_from, &from.tangent)?;
+    Ok((make_point(p, x, t).map_err(|e| e.to_string())?, no_tangent))
 }
 
 /// The distance between two points in (u, λ).
@@ -306,6 +321,30 @@ pub fn tangent<P: Problem>(
         .ok_or_else(|| format!("no tangent: singular bordered Jacobian at lambda = {l}"))?;
     let t = t.normalize();
     Ok(if t.dot(t_ref) < 0.0 { -t } else { t })
+}
+
+/// The tangent at a converged `x`, or, where there is none (beside the end of a branch a
+/// shot of the central-difference ω column can fail while the residual is defined), the
+/// unit secant from `from` with the reason: the point is a solution, only its direction
+/// is approximate. `Err` if the secant is empty too.
+fn tangent_or_secant<P: Problem>(
+    p: &P,
+    x: &DVector<f64>,
+    from: &DVector<f64>,
+    t_ref: &DVector<f64>,
+) -> Result<(DVector<f64>, Option<String>), String> {
+    match tangent(p, x, t_ref) {
+        Ok(t) => Ok((t, None)),
+        Err(message) => {
+            let chord = x - from;
+            let len = chord.norm();
+            if len > 0.0 && len.is_finite() {
+                Ok((chord / len, Some(message)))
+            } else {
+                Err(message)
+            }
+        }
+    }
 }
 
 /// Newton on [F(x); tᵀ(x − x_pred)] = 0. Returns the point and the iteration count.
@@ -587,14 +626,9 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
             if self.obs.cancelled() {
                 return StopReason::Cancelled;
             }
-            let (next, iters) = match self.predict_correct() {
+            let (next, iters, no_tangent) = match self.predict_correct() {
                 Ok(step) => step,
-                Err(stop) => {
-                    if let StopReason::Boundary { index, .. } = stop {
-                        self.extrapolate_end(index);
-                    }
-                    return stop;
-                }
+                Err(stop) => return self.stopped(stop),
             };
             if let Some(i) = next.region.iter().position(|&h| h <= 0.0) {
                 return self.end_at_boundary(i);
@@ -613,8 +647,23 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
                 return StopReason::LeftWindow { lambda };
             }
             self.adapt(step.ds, same_structure, step.iters);
+            if let Some(message) = no_tangent {
+                // No direction to step along from the point just recorded: the branch ends
+                // as when no step converges (at the region boundary it was about to cross,
+                // or with the reason).
+                let stop = give_up(&self.points, &mut self.detections, self.ds, message);
+                return self.stopped(stop);
+            }
         }
         StopReason::MaxSteps
+    }
+
+    /// The branch stops with `stop`; at a region boundary, its end is extrapolated.
+    fn stopped(&mut self, stop: StopReason) -> StopReason {
+        if let StopReason::Boundary { index, .. } = stop {
+            self.extrapolate_end(index);
+        }
+        stop
     }
 
     fn last(&self) -> &Point {
@@ -630,7 +679,10 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
 
     /// Predict along the tangent and correct, halving the step on failure; below ds_min the
     /// branch ends (at a region boundary if it was about to leave its region).
-    fn predict_correct(&mut self) -> Result<(Point, usize), StopReason> {
+    ///
+    /// A converged point without a tangent (see [`tangent_or_secant`]) is returned with
+    /// the reason: it is the branch's last point.
+    fn predict_correct(&mut self) -> Result<(Point, usize, Option<String>), StopReason> {
         let (p, s) = (self.p, self.s);
         let prev = self.points.last().expect("a first point");
         let x_prev = join(&prev.u, prev.lambda);
@@ -647,15 +699,18 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
                 }
             }
         };
-        let t = tangent(p, &x, &prev.tangent).map_err(|message| StopReason::CorrectorFailed {
-            lambda: x[x.len() - 1],
-            message,
-        })?;
+        let (t, no_tangent) =
+            tangent_or_secant(p, &x, &x_prev, &prev.tangent).map_err(|message| {
+                StopReason::CorrectorFailed {
+                    lambda: x[x.len() - 1],
+                    message,
+                }
+            })?;
         let next = make_point(p, x, t).map_err(|e| StopReason::SpectrumFailed {
             lambda: prev.lambda,
             message: e.to_string(),
         })?;
-        Ok((next, iters))
+        Ok((next, iters, no_tangent))
     }
 
     /// A region value reached zero within the step: the branch ends at the located boundary
@@ -857,7 +912,8 @@ const JOINED: f64 = 1e4;
 /// one tangent cannot: from the last point inside, steps that land outside or fail are
 /// halved, the others taken (each from the point before, with its own tangent), until
 /// the step is below `locate_tol` (converged: the boundary lies within it) or four
-/// steps in a row fail (a guess). Returns the points walked, all inside.
+/// steps in a row fail (a guess). A point inside without a tangent is walked to, and the
+/// walk goes no further (every later step fails). Returns the points walked, all inside.
 fn approach<P: Problem>(
     p: &P,
     prev: &Point,
@@ -865,13 +921,19 @@ fn approach<P: Problem>(
     s: &Settings,
     i: usize,
 ) -> (Vec<Point>, Location) {
-    let (mut h, mut walked, mut failed) = (0.5 * ds, Vec::new(), 0);
+    let (mut h, mut walked, mut failed, mut stuck) = (0.5 * ds, Vec::new(), 0, false);
     while failed < 4 {
         if h <= s.locate_tol {
             return (walked, Location::Converged);
         }
-        match step_from(p, walked.last().unwrap_or(prev), h, s) {
-            Ok(q) if q.region.get(i).is_some_and(|&v| v > 0.0) => {
+        let step = if stuck {
+            Err(String::new())
+        } else {
+            step_or_secant(p, walked.last().unwrap_or(prev), h, s)
+        };
+        match step {
+            Ok((q, no_tangent)) if q.region.get(i).is_some_and(|&v| v > 0.0) => {
+                stuck = no_tangent.is_some();
                 walked.push(q);
                 failed = 0;
             }
@@ -1032,7 +1094,9 @@ fn locate_with_before<P: Problem>(
     let at = |sigma: f64| -> Option<Point> {
         let x_pred = &x_prev + &prev.tangent * sigma;
         let (x, _) = correct(p, &x_pred, &prev.tangent, s, 2.0 * ds.abs().max(s.ds_min)).ok()?;
-        let t = tangent(p, &x, &prev.tangent).ok()?;
+        // A bisection point needs its (u, λ), spectrum, region and signature; its
+        // direction may be the secant.
+        let (t, _) = tangent_or_secant(p, &x, &x_prev, &prev.tangent).ok()?;
         make_point(p, x, t).ok()
     };
     let (mut a, mut fa) = (0.0, test(prev));
