@@ -12,7 +12,8 @@
 //! residual with a non-finite entry counts as one, checked here for every problem): the
 //! corrector halves a Newton step that leaves the problem's domain, and a corrector that
 //! fails ends with the error's message (e.g. "shot failed at lambda = …: more than …
-//! steps") in [`StopReason::CorrectorFailed`].
+//! steps") in [`StopReason::CorrectorFailed`]. A converged point whose tangent cannot be
+//! computed keeps the secant as its direction and is the branch's last point.
 
 use super::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
 use super::spectrum::SpectrumError;
