@@ -21,7 +21,8 @@ use stickwhirl::continuation::spectrum::{
 };
 use stickwhirl::continuation::switch::{Start, flip_start, other_branch};
 use stickwhirl::continuation::{
-    Branch, Change, Detection, Point, Problem, Quiet, Settings, Spectrum, SpectrumKind,
+    Branch, Change, Detection, Point, Problem, ProblemError, Quiet, Settings, Spectrum,
+    SpectrumKind,
 };
 use stickwhirl::model::Scalar;
 
@@ -91,19 +92,27 @@ impl System<4, 5> for HopfFlip {
 /// Equilibria: F = f(z, λ), with the eigenvalues of ∂f/∂z.
 struct Equilibria<'a, S, const N: usize, const A: usize>(&'a S);
 
+impl<S: System<N, A>, const N: usize, const A: usize> Equilibria<'_, S, N, A> {
+    /// [∂f/∂z | ∂f/∂λ].
+    fn field_jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64> {
+        DMatrix::from_column_slice(N, A, eval(self.0, &state(u), lambda).1.as_slice())
+    }
+}
+
 impl<S: System<N, A>, const N: usize, const A: usize> Problem for Equilibria<'_, S, N, A> {
     fn dim(&self) -> usize {
         N
     }
-    fn residual(&self, u: &DVector<f64>, lambda: f64) -> DVector<f64> {
-        DVector::from_column_slice(eval(self.0, &state(u), lambda).0.as_slice())
+    fn residual(&self, u: &DVector<f64>, lambda: f64) -> Result<DVector<f64>, ProblemError> {
+        Ok(DVector::from_column_slice(
+            eval(self.0, &state(u), lambda).0.as_slice(),
+        ))
     }
-    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64> {
-        DMatrix::from_column_slice(N, A, eval(self.0, &state(u), lambda).1.as_slice())
+    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> Result<DMatrix<f64>, ProblemError> {
+        Ok(self.field_jacobian(u, lambda))
     }
     fn spectrum(&self, u: &DVector<f64>, lambda: f64) -> Result<Spectrum, SpectrumError> {
-        let j = self.jacobian(u, lambda).columns(0, N).into_owned();
-        let values = eigenvalues(&j)?;
+        let values = eigenvalues(&self.field_jacobian(u, lambda).columns(0, N).into_owned())?;
         let unstable = unstable_count(&values, 1e-9);
         Ok(Spectrum {
             kind: SpectrumKind::Eigenvalues,
@@ -112,7 +121,7 @@ impl<S: System<N, A>, const N: usize, const A: usize> Problem for Equilibria<'_,
         })
     }
     fn stability_matrix(&self, u: &DVector<f64>, lambda: f64) -> Option<DMatrix<f64>> {
-        Some(self.jacobian(u, lambda).columns(0, N).into_owned())
+        Some(self.field_jacobian(u, lambda).columns(0, N).into_owned())
     }
 }
 
@@ -223,11 +232,14 @@ where
     fn dim(&self) -> usize {
         N + 1
     }
-    fn residual(&self, u: &DVector<f64>, lambda: f64) -> DVector<f64> {
+    fn residual(&self, u: &DVector<f64>, lambda: f64) -> Result<DVector<f64>, ProblemError> {
         let s = self.shoot(u, lambda);
-        DVector::from_iterator(N + 1, (0..N).map(|i| s.end[i] - u[i]).chain([u[self.k]]))
+        Ok(DVector::from_iterator(
+            N + 1,
+            (0..N).map(|i| s.end[i] - u[i]).chain([u[self.k]]),
+        ))
     }
-    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64> {
+    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> Result<DMatrix<f64>, ProblemError> {
         let s = self.shoot(u, lambda);
         let mut j = DMatrix::zeros(N + 1, N + 2);
         j.view_mut((0, 0), (N, N))
@@ -235,7 +247,7 @@ where
         j.view_mut((0, N), (N, 1)).copy_from(&s.f_end);
         j.view_mut((0, N + 1), (N, 1)).copy_from(&s.dlambda);
         j[(N, self.k)] = 1.0;
-        j
+        Ok(j)
     }
     fn spectrum(&self, u: &DVector<f64>, lambda: f64) -> Result<Spectrum, SpectrumError> {
         let values = eigenvalues(&self.shoot(u, lambda).phi)?;
@@ -353,7 +365,10 @@ where
         let half = Cycles::new(self.sys, k, STEPS * multiple / 2);
         let mut u = p.u.clone();
         u[N] /= 2.0;
-        let gap = half.residual(&u, p.lambda).amax();
+        let gap = half
+            .residual(&u, p.lambda)
+            .map_err(|e| e.to_string())?
+            .amax();
         if gap > 1e-6 {
             Ok(())
         } else {

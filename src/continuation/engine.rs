@@ -12,7 +12,7 @@
 //! and points, and on cancellation, and says which seeds it did not follow and why.
 
 use super::palc::{Branch, Detection, Observer, Point, Settings, continue_branch, solve_at};
-use super::problem::{Problem, Spectrum};
+use super::problem::{Problem, ProblemError, Spectrum};
 use super::spectrum::SpectrumError;
 use super::switch::Start;
 use crate::dynamics::EventKind;
@@ -345,10 +345,10 @@ impl<A: Problem, B: Problem> Problem for Either<A, B> {
     fn dim(&self) -> usize {
         either!(self, p => p.dim())
     }
-    fn residual(&self, u: &DVector<f64>, lambda: f64) -> DVector<f64> {
+    fn residual(&self, u: &DVector<f64>, lambda: f64) -> Result<DVector<f64>, ProblemError> {
         either!(self, p => p.residual(u, lambda))
     }
-    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> DMatrix<f64> {
+    fn jacobian(&self, u: &DVector<f64>, lambda: f64) -> Result<DMatrix<f64>, ProblemError> {
         either!(self, p => p.jacobian(u, lambda))
     }
     fn spectrum(&self, u: &DVector<f64>, lambda: f64) -> Result<Spectrum, SpectrumError> {

@@ -31,7 +31,7 @@ pub struct Start {
 /// point itself, where the bordered system is singular. `None` when the kernel is not two
 /// -dimensional to within `1e-6` of the largest singular value (not a simple branch point).
 pub fn other_branch<P: Problem>(p: &P, at: &Point, along: &DVector<f64>, h: f64) -> Option<Start> {
-    let j = p.jacobian(&at.u, at.lambda);
+    let j = p.jacobian(&at.u, at.lambda).ok()?;
     let n = j.ncols();
     // The kernel of J is the eigenspace of JᵀJ for its two smallest eigenvalues.
     let eig = (j.transpose() * &j).symmetric_eigen();

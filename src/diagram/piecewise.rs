@@ -55,7 +55,7 @@ pub fn into_next_piece<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N:
     let next_mode = sys.transition(mode, surface, &zb);
     let next = Equilibrium::new(make, next_mode, &zb, end.lambda);
     let x = join(&zb, end.lambda);
-    let tn = tangent(&next, &x, &end.tangent)?;
+    let tn = tangent(&next, &x, &end.tangent).ok()?;
     let grows = |t: &DVector<f64>| {
         let xp = &x + t * 1e-7;
         let (up, lp) = (xp.rows(0, N).into_owned(), xp[N]);
