@@ -22,7 +22,7 @@ use stickwhirl::continuation::spectrum::{
 use stickwhirl::continuation::switch::{Start, flip_start, other_branch};
 use stickwhirl::continuation::{
     Branch, Change, Detection, Point, Problem, ProblemError, Quiet, Settings, Spectrum,
-    SpectrumKind,
+    SpectrumKind, StopReason,
 };
 use stickwhirl::model::Scalar;
 
@@ -826,4 +826,61 @@ fn a_doubled_cycle_seeded_at_either_of_its_crossings_is_one_branch() {
     );
     let q2 = |p: &Point| p.u[2] * p.u[2] + p.u[3] * p.u[3];
     assert!(worst(doubled, |p| (q2(p) - (p.lambda.sqrt() - 1.0)).abs()) < 1e-8);
+}
+
+#[test]
+fn a_branch_that_runs_onto_a_known_one_stops_there() {
+    // The doubled cycle seeded at λ = 1.5 and followed upwards; then the flip's doubled
+    // branch, born at λ = 1, runs up onto it and is stopped there, joined to it.
+    let rules = Textbook {
+        sys: &HopfFlip,
+        ds: 0.05,
+    };
+    let base = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
+    let doubled = simulate(&HopfFlip, [1.2, 0.0, 0.3, 0.1], 1.5, 1, 200.0, 3);
+    let seeds = vec![
+        ("cycle".into(), attractor_seed(&base, 1, 1, 0.5)),
+        (
+            "doubled cycle, upwards".into(),
+            Seed {
+                both_ways: false,
+                ..attractor_seed(&doubled, 0, 2, 1.5)
+            },
+        ),
+    ];
+    let d = explore(
+        &rules,
+        seeds,
+        &settings(0.05, -0.5, 2.0),
+        &Limits::default(),
+        &mut Quiet,
+        &mut |_| {},
+    );
+    let kinds: Vec<Kind> = d.branches.iter().map(|b| b.kind).collect();
+    let doubled_kind = Kind::Cycles { k: 1, multiple: 2 };
+    assert_eq!(
+        kinds,
+        [
+            Kind::Cycles { k: 1, multiple: 1 },
+            doubled_kind,
+            doubled_kind
+        ]
+    );
+    let from_flip = &d.branches[2];
+    assert!(matches!(
+        from_flip.origins[0],
+        Origin::Switch { branch: 0, .. }
+    ));
+    assert_eq!(from_flip.joins, [Some(1)]);
+    let half = &from_flip.halves[0];
+    let end = half.points.last().unwrap().lambda;
+    assert!(
+        matches!(half.stop, StopReason::Joined { .. }),
+        "{:?}",
+        half.stop
+    );
+    // It stops within a few steps of where the known branch starts (λ = 1.5): its points
+    // count as on it as soon as that branch's problem, re-solved from its first point,
+    // lands on them.
+    assert!((1.25..1.65).contains(&end), "stopped at {end}");
 }

@@ -11,7 +11,9 @@
 //! detections give birth to, one level deeper. It stops at its limits on depth, branches
 //! and points, and on cancellation, and says which seeds it did not follow and why.
 
-use super::palc::{Branch, Detection, Observer, Point, Settings, continue_branch, solve_at};
+use super::palc::{
+    Branch, Detection, Observer, Point, Settings, StopReason, continue_branch, solve_at,
+};
 use super::problem::{Problem, ProblemError, Spectrum};
 use super::spectrum::SpectrumError;
 use super::switch::Start;
@@ -118,6 +120,9 @@ impl Default for Limits {
 pub struct DiagramBranch<K> {
     pub kind: K,
     pub halves: Vec<Branch>,
+    /// For each half, the branch computed before that it ran onto, where it was stopped
+    /// (its last two points lie on that branch; its stop is [`StopReason::Joined`]).
+    pub joins: Vec<Option<usize>>,
     pub depth: usize,
     pub origins: Vec<Origin>,
     pub notes: Vec<(&'static str, f64)>,
@@ -203,7 +208,7 @@ pub fn explore<R: Rules>(
             diagram.branches[known].origins.push(origin);
             continue;
         }
-        let halves = follow(&problem, &seed, settings, &mut *observer);
+        let (halves, joins) = follow(rules, &problem, &seed, settings, &diagram, &mut *observer);
         let id = diagram.branches.len();
         for (h, half) in halves.iter().enumerate() {
             for (i, d) in half.detections.iter().enumerate() {
@@ -220,6 +225,7 @@ pub fn explore<R: Rules>(
         let branch = DiagramBranch {
             kind: seed.kind,
             halves,
+            joins,
             depth,
             origins: vec![origin],
             notes: seed.notes,
@@ -276,8 +282,9 @@ fn probe<R: Rules>(
     Ok(p)
 }
 
-/// The branch of the same kind that the solution (u, λ) lies on, if any (see
-/// [`SAME_POINT`]).
+/// The branch of the same kind that the solution (u, λ) lies on, if any: one with a point
+/// within two steps (its computed extent, not the solution set it continues into), whose
+/// problem re-solved at λ from that point lands on (u, λ) (see [`SAME_POINT`]).
 fn known_branch<K: PartialEq, P: Problem>(
     d: &Diagram<K>,
     problem: &P,
@@ -286,23 +293,35 @@ fn known_branch<K: PartialEq, P: Problem>(
     lambda: f64,
     settings: &Settings,
 ) -> Option<usize> {
-    let dist = |q: &Point| (&q.u - u).norm() + (q.lambda - lambda).abs();
+    // (without allocating: every point of a run is compared with every known one)
+    let dist = |q: &Point| {
+        let du: f64 =
+            q.u.iter()
+                .zip(u.iter())
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
+        du.sqrt() + (q.lambda - lambda).abs()
+    };
     d.branches.iter().position(|b| {
         b.kind == *kind
             && b.points()
                 .min_by(|a, c| dist(a).total_cmp(&dist(c)))
+                .filter(|nearest| dist(nearest) < 2.0 * settings.ds_max)
                 .and_then(|nearest| solve_at(problem, &nearest.u, lambda, settings).ok())
                 .is_some_and(|q| (&q.u - u).amax() <= SAME_POINT * u.amax().max(1.0))
     })
 }
 
-/// The seed followed along its direction, and back along the opposite one if asked.
-fn follow<P: Problem, K>(
-    problem: &P,
-    seed: &Seed<K>,
+/// The seed followed along its direction, and back along the opposite one if asked; each
+/// run stopped where it runs onto a branch of `known` (see [`Overlap`]).
+fn follow<R: Rules>(
+    rules: &R,
+    problem: &R::Problem,
+    seed: &Seed<R::Kind>,
     settings: &Settings,
+    known: &Diagram<R::Kind>,
     observer: &mut dyn Observer,
-) -> Vec<Branch> {
+) -> (Vec<Branch>, Vec<Option<usize>>) {
     let directions = if seed.both_ways {
         vec![1.0, -1.0]
     } else {
@@ -312,17 +331,89 @@ fn follow<P: Problem, K>(
         .into_iter()
         .map(|sign| {
             let t = &seed.start.tangent * sign;
-            let mut watch = &mut *observer;
-            continue_branch(
+            let mut watch = Overlap {
+                inner: &mut *observer,
+                rules,
+                problem,
+                kind: &seed.kind,
+                known,
+                settings,
+                seen: 0,
+                on: [None, None],
+            };
+            let mut b = continue_branch(
                 problem,
                 &seed.start.u,
                 seed.start.lambda,
                 &t,
                 settings,
                 &mut watch,
+            );
+            let joined = watch.joined();
+            if joined.is_some()
+                && b.stop == StopReason::Cancelled
+                && let Some(last) = b.points.last()
+            {
+                b.stop = StopReason::Joined {
+                    lambda: last.lambda,
+                };
+            }
+            (b, joined)
+        })
+        .unzip()
+}
+
+/// Watches a branch run for where it runs onto a branch computed before: two consecutive
+/// points (past the probe's) on the same known branch of its kind, each checked as a seed's
+/// first point is ([`known_branch`]). (Two, not one: a branch that crosses a known one at a
+/// branch point may have a point on it by chance.)
+struct Overlap<'a, R: Rules> {
+    inner: &'a mut dyn Observer,
+    rules: &'a R,
+    problem: &'a R::Problem,
+    kind: &'a R::Kind,
+    known: &'a Diagram<R::Kind>,
+    settings: &'a Settings,
+    seen: usize,
+    /// The known branch each of the last two points lies on.
+    on: [Option<usize>; 2],
+}
+
+impl<R: Rules> Overlap<'_, R> {
+    fn joined(&self) -> Option<usize> {
+        match self.on {
+            [Some(a), Some(b)] if a == b => Some(a),
+            _ => None,
+        }
+    }
+
+    fn lies_on(&self, p: &Point) -> Option<usize> {
+        let mut forms = vec![p.u.clone()];
+        forms.extend(self.rules.representations(self.kind, self.problem, p));
+        forms.iter().find_map(|u| {
+            known_branch(
+                self.known,
+                self.problem,
+                self.kind,
+                u,
+                p.lambda,
+                self.settings,
             )
         })
-        .collect()
+    }
+}
+
+impl<R: Rules> Observer for Overlap<'_, R> {
+    fn on_point(&mut self, p: &Point) {
+        self.inner.on_point(p);
+        self.seen += 1;
+        if self.seen > PROBE_STEPS + 1 && self.joined().is_none() {
+            self.on = [self.on[1], self.lies_on(p)];
+        }
+    }
+    fn cancelled(&self) -> bool {
+        self.inner.cancelled() || self.joined().is_some()
+    }
 }
 
 /// One problem type for a system whose branches are posed in two kinds of problem (the

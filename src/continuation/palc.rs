@@ -182,6 +182,11 @@ pub enum StopReason {
         lambda: f64,
     },
     Cancelled,
+    /// The diagram engine stopped the run where it ran onto a branch computed before
+    /// (see [`super::engine::DiagramBranch::joins`]).
+    Joined {
+        lambda: f64,
+    },
 }
 
 /// A computed branch.
