@@ -637,8 +637,20 @@ fn attractor_seed(
     }
 }
 
-fn hopf_flip_diagram(ds: f64, limits: &Limits) -> (Diagram<Kind>, f64) {
+/// The engine on the Hopf normal form with a flip, over λ ∈ [−0.5, 2].
+fn explore_hopf_flip(seeds: Vec<(String, Seed<Kind>)>, ds: f64, limits: &Limits) -> Diagram<Kind> {
     let rules = Textbook { sys: &HopfFlip, ds };
+    explore(
+        &rules,
+        seeds,
+        &settings(ds, -0.5, 2.0),
+        limits,
+        &mut Quiet,
+        &mut |_| {},
+    )
+}
+
+fn hopf_flip_diagram(ds: f64, limits: &Limits) -> (Diagram<Kind>, f64) {
     // The stable cycle at λ = 0.5, found by simulation and seeded on the section y = 0.
     let c = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
     let period = c[1].0 - c[0].0;
@@ -649,14 +661,7 @@ fn hopf_flip_diagram(ds: f64, limits: &Limits) -> (Diagram<Kind>, f64) {
             attractor_seed(&c, 1, 1, 0.5),
         ),
     ];
-    let d = explore(
-        &rules,
-        seeds,
-        &settings(ds, -0.5, 2.0),
-        limits,
-        &mut Quiet,
-        &mut |_| {},
-    );
+    let d = explore_hopf_flip(seeds, ds, limits);
     (d, period)
 }
 
@@ -788,10 +793,6 @@ fn a_doubled_cycle_seeded_at_either_of_its_crossings_is_one_branch() {
         (c[0].1[2] + c[1].1[2]).abs() < 1e-6,
         "the crossings are q and −q: {c:?}"
     );
-    let rules = Textbook {
-        sys: &HopfFlip,
-        ds: 0.05,
-    };
     let upwards = |at| Seed {
         both_ways: false,
         ..attractor_seed(&c, at, 2, 1.5)
@@ -800,14 +801,7 @@ fn a_doubled_cycle_seeded_at_either_of_its_crossings_is_one_branch() {
         ("doubled cycle, first crossing".into(), upwards(0)),
         ("doubled cycle, second crossing".into(), upwards(1)),
     ];
-    let d = explore(
-        &rules,
-        seeds,
-        &settings(0.05, -0.5, 2.0),
-        &Limits::default(),
-        &mut Quiet,
-        &mut |_| {},
-    );
+    let d = explore_hopf_flip(seeds, 0.05, &Limits::default());
     assert_eq!(
         d.branches.len(),
         1,
@@ -832,10 +826,6 @@ fn a_doubled_cycle_seeded_at_either_of_its_crossings_is_one_branch() {
 fn a_branch_that_runs_onto_a_known_one_stops_there() {
     // The doubled cycle seeded at λ = 1.5 and followed upwards; then the flip's doubled
     // branch, born at λ = 1, runs up onto it and is stopped there, joined to it.
-    let rules = Textbook {
-        sys: &HopfFlip,
-        ds: 0.05,
-    };
     let base = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
     let doubled = simulate(&HopfFlip, [1.2, 0.0, 0.3, 0.1], 1.5, 1, 200.0, 3);
     let seeds = vec![
@@ -848,14 +838,7 @@ fn a_branch_that_runs_onto_a_known_one_stops_there() {
             },
         ),
     ];
-    let d = explore(
-        &rules,
-        seeds,
-        &settings(0.05, -0.5, 2.0),
-        &Limits::default(),
-        &mut Quiet,
-        &mut |_| {},
-    );
+    let d = explore_hopf_flip(seeds, 0.05, &Limits::default());
     let kinds: Vec<Kind> = d.branches.iter().map(|b| b.kind).collect();
     let doubled_kind = Kind::Cycles { k: 1, multiple: 2 };
     assert_eq!(
