@@ -11,14 +11,15 @@
 mod cpu_time;
 
 use cpu_time::ProcessCpu;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::Measurement;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig6::figure6;
 use stickwhirl::diagram::fig8::figure8;
 use stickwhirl::diagram::fig9::{branch_p6, figure9};
 use stickwhirl::diagram::periodic_branches::PeriodicSettings;
+use stickwhirl::diagram::{Figure, Watch};
 use stickwhirl::dynamics::OmegaColumn;
 use stickwhirl::model::Params;
 
@@ -54,21 +55,7 @@ fn bench(c: &mut Criterion) {
             b6.stop
         );
     }
-    g.bench_function("branch_p6", |b| {
-        b.iter(|| {
-            branch_p6(
-                black_box(&p),
-                &PeriodicSettings::default(),
-                &f8,
-                true,
-                &Watch::default(),
-            )
-            .unwrap()
-        })
-    });
-    g.bench_function("branch_p6_exact", |b| {
-        b.iter(|| branch_p6(black_box(&p), &exact, &f8, true, &Watch::default()).unwrap())
-    });
+    p6_benches(&mut g, &p, &f8);
     g.bench_function("figure9", |b| {
         b.iter(|| {
             figure9(
@@ -82,29 +69,28 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// Branch P6 to the wall with the default (central-difference) ω column and with the
+/// exact one, in `g`'s measurement.
+fn p6_benches<M: Measurement>(g: &mut BenchmarkGroup<'_, M>, p: &Params, f8: &Figure) {
+    let mut exact = PeriodicSettings::default();
+    exact.integration.omega_column = OmegaColumn::Sensitivity;
+    for (name, s) in [
+        ("branch_p6", PeriodicSettings::default()),
+        ("branch_p6_exact", exact),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| branch_p6(black_box(p), &s, f8, true, &Watch::default()).unwrap())
+        });
+    }
+}
+
 /// P6 with each ω column, in CPU time.
 fn cpu(c: &mut Criterion<ProcessCpu>) {
     let p = Params::leine2002();
     let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
-    let mut exact = PeriodicSettings::default();
-    exact.integration.omega_column = OmegaColumn::Sensitivity;
     let mut g = c.benchmark_group("diagrams_cpu");
     g.sample_size(10);
-    g.bench_function("branch_p6", |b| {
-        b.iter(|| {
-            branch_p6(
-                black_box(&p),
-                &PeriodicSettings::default(),
-                &f8,
-                true,
-                &Watch::default(),
-            )
-            .unwrap()
-        })
-    });
-    g.bench_function("branch_p6_exact", |b| {
-        b.iter(|| branch_p6(black_box(&p), &exact, &f8, true, &Watch::default()).unwrap())
-    });
+    p6_benches(&mut g, &p, &f8);
     g.finish();
 }
 

@@ -17,7 +17,7 @@ use crate::continuation::engine::{Diagram, DiagramBranch, Either, Limits, Rules,
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::periodic::Periodic;
 use crate::continuation::switch::Start;
-use crate::continuation::{Branch, Detection, Point, Settings};
+use crate::continuation::{Branch, Detection, Settings};
 use crate::dynamics::{Filippov, Friction, Mode};
 use crate::model::{Form, Params, Sign, StickSlip};
 use nalgebra::{DVector, SVector};
@@ -197,13 +197,7 @@ fn view<M: Fn(f64) -> Filippov<StickSlip, 2> + Copy + Sync>(
         return Err("the stick-slip cycle was not followed both ways".into());
     };
     let problem = Periodic::new(rules.make, (1, SECTION_SPEED), rules.integration);
-    let w_min = |q: &Point| {
-        problem
-            .measures(&q.u, q.lambda)
-            .map(|m| m.w_min)
-            .unwrap_or(f64::NAN)
-    };
-    let before = fig.branches.len();
+    let w_min = super::periodic_branches::measured(&problem, |m| m.w_min);
     let runs = Runs::BothWays { down, up };
     add_periodic(
         &problem,
@@ -212,8 +206,8 @@ fn view<M: Fn(f64) -> Filippov<StickSlip, 2> + Copy + Sync>(
         "periodic: stick-slip cycle",
         w_min,
         &mut fig,
+        watch,
     );
-    watch.computed(&fig.branches[before..]);
     name_segments(&mut fig);
     Ok(fig)
 }

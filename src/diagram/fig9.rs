@@ -17,7 +17,8 @@
 use super::equilibria::{DiagramError, EquilibriumSettings};
 use super::fig8::figure8;
 use super::periodic_branches::{
-    PeriodicSettings, SECTION_SPEED, both_ways_branch, periodic_points, settle_on_section,
+    PeriodicSettings, SECTION_SPEED, both_ways_branch, measured, periodic_points, r_max,
+    settle_on_section,
 };
 use super::segments::{Runs, add_periodic, name_segments};
 use super::{Figure, PointData, Watch};
@@ -111,11 +112,7 @@ pub fn add_p1(
     let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
     let p1 = Periodic::new(stationary, (5, SECTION_SPEED), s.integration);
     let u0 = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]);
-    let y = |q: &Point| {
-        p1.measures(&q.u, q.lambda)
-            .map(|m| m.r_max)
-            .unwrap_or(f64::NAN)
-    };
+    let y = measured(&p1, r_max);
     both_ways_branch(
         &p1,
         &u0,
@@ -141,11 +138,7 @@ pub fn add_p6(
     let Some((p6, b6)) = branch_p6(params, s, fig, false, watch)? else {
         return Ok(());
     };
-    let y6 = |q: &Point| {
-        p6.measures(&q.u, q.lambda)
-            .map(|m| m.r_max)
-            .unwrap_or(f64::NAN)
-    };
+    let y6 = measured(&p6, r_max);
     let class = |p: &PointData| {
         if p.events.iter().any(|e| e == "contact_start") {
             "P5"
@@ -154,9 +147,7 @@ pub fn add_p6(
         }
     };
     let family = |p: &PointData| class(p).to_string();
-    let before = fig.branches.len();
-    add_periodic(&p6, Runs::One(&b6), family, POLAR, y6, fig);
-    watch.computed(&fig.branches[before..]);
+    add_periodic(&p6, Runs::One(&b6), family, POLAR, y6, fig, watch);
     add_period_doubled(p6.make, &p6, &b6, class, &window(s), fig, watch);
     Ok(())
 }
@@ -308,16 +299,10 @@ pub fn add_p2(
     let mut t0 = DVector::zeros(7);
     t0[0] = 1.0;
     let b2 = continue_branch(&p2, &u0, ns.omega, &t0, &cont, &mut watch.observer());
-    let y2 = |q: &Point| {
-        p2.measures(&q.u, q.lambda)
-            .map(|m| m.r_max)
-            .unwrap_or(f64::NAN)
-    };
+    let y2 = measured(&p2, r_max);
     let class = stick_slip_whirl_piece;
     let family = |p: &PointData| class(p).to_string();
-    let before = fig.branches.len();
-    add_periodic(&p2, Runs::One(&b2), family, POLAR, y2, fig);
-    watch.computed(&fig.branches[before..]);
+    add_periodic(&p2, Runs::One(&b2), family, POLAR, y2, fig, watch);
     add_period_doubled(polar, &p2, &b2, class, &cont, fig, watch);
     Ok(())
 }
@@ -384,13 +369,7 @@ pub(super) fn add_period_doubled<
             continue;
         }
         let family = format!("{piece}x2");
-        let y = |q: &Point| {
-            doubled
-                .measures(&q.u, q.lambda)
-                .map(|m| m.r_max)
-                .unwrap_or(f64::NAN)
-        };
-        let before = fig.branches.len();
+        let y = measured(&doubled, r_max);
         add_periodic(
             &doubled,
             Runs::One(&branch),
@@ -398,8 +377,8 @@ pub(super) fn add_period_doubled<
             "periodic, polar coordinates, period doubled",
             y,
             fig,
+            watch,
         );
-        watch.computed(&fig.branches[before..]);
     }
 }
 

@@ -9,7 +9,7 @@
 use super::jump::jump_path;
 use super::segments::{Runs, add_periodic};
 use super::{Bifurcation, BifurcationType, Figure, NamedValues, PointData, event_names, pairs};
-use crate::continuation::periodic::Periodic;
+use crate::continuation::periodic::{Measures, Periodic};
 use crate::continuation::{
     Branch, Change, Location, Point, Problem, Settings, SpectrumKind, continue_branch,
 };
@@ -331,6 +331,25 @@ pub fn located_points<P: Problem>(
     out
 }
 
+/// A measure of an orbit of `problem` as a figure's height: `pick` of its [`Measures`], NaN
+/// (a gap in the drawing) where the orbit cannot be shot again.
+pub fn measured<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    pick: fn(&Measures) -> f64,
+) -> impl Fn(&Point) -> f64 + '_ {
+    move |q| {
+        problem
+            .measures(&q.u, q.lambda)
+            .map(|m| pick(&m))
+            .unwrap_or(f64::NAN)
+    }
+}
+
+/// The largest r of an orbit (the height of a periodic point in Figs. 9–12).
+pub fn r_max(m: &Measures) -> f64 {
+    m.r_max
+}
+
 /// A periodic branch continued both ways in ω from a start, added to `fig` as the
 /// segments of family `family` with its located points placed at height `y` (see
 /// [`super::segments`]).
@@ -355,7 +374,5 @@ pub fn both_ways_branch<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N
         down: &down,
         up: &up,
     };
-    let before = fig.branches.len();
-    add_periodic(problem, runs, |_| family.to_string(), mode, y, fig);
-    watch.computed(&fig.branches[before..]);
+    add_periodic(problem, runs, |_| family.to_string(), mode, y, fig, watch);
 }

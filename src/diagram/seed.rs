@@ -297,20 +297,13 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
                 .flatten()
         })
         .collect();
-    let y = |q: &Point| {
-        problem
-            .measures(&q.u, q.lambda)
-            .map(|m| m.r_max)
-            .unwrap_or(f64::NAN)
-    };
+    let y = super::periodic_branches::measured(problem, super::periodic_branches::r_max);
     let runs = super::segments::Runs::BothWays {
         down: &down,
         up: &up,
     };
     let family = |p: &super::PointData| class(p).to_string();
-    let before = fig.branches.len();
-    let labels = super::segments::add_periodic(problem, runs, family, POLAR, y, fig);
-    watch.computed(&fig.branches[before..]);
+    let labels = super::segments::add_periodic(problem, runs, family, POLAR, y, fig, watch);
     // The down half's end is the first segment along the branch, the up half's the last.
     let ends = [labels.first(), labels.last()];
     for (j, end) in junctions.into_iter().zip(ends) {
@@ -393,15 +386,9 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         cont,
         &mut watch.observer(),
     );
-    let y = |q: &Point| {
-        switched
-            .measures(&q.u, q.lambda)
-            .map(|m| m.r_max)
-            .unwrap_or(f64::NAN)
-    };
+    let y = super::periodic_branches::measured(&switched, super::periodic_branches::r_max);
     let located = fig.bifurcations.len();
     let family = |p: &super::PointData| class(p).to_string();
-    let before = fig.branches.len();
     let more = super::segments::add_periodic(
         &switched,
         super::segments::Runs::One(&b),
@@ -409,8 +396,8 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         POLAR,
         y,
         fig,
+        watch,
     );
-    watch.computed(&fig.branches[before..]);
     let tangency = half
         .detections
         .iter()

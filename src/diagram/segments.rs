@@ -127,9 +127,25 @@ pub fn letters(mut i: usize) -> String {
 }
 
 /// The segments and located points of one periodic branch, added to `fig` with labels
-/// unique in it (see the module docs); returns the labels of its segments along the
-/// branch.
+/// unique in it (see the module docs) and handed to `watch` to be drawn; returns the labels
+/// of its segments along the branch.
+#[allow(clippy::too_many_arguments)]
 pub fn add_periodic<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    runs: Runs,
+    family: impl Fn(&PointData) -> String,
+    mode: &str,
+    y: impl Fn(&Point) -> f64,
+    fig: &mut Figure,
+    watch: &super::Watch,
+) -> Vec<String> {
+    let before = fig.branches.len();
+    let labels = add_segments(problem, runs, family, mode, y, fig);
+    watch.computed(&fig.branches[before..]);
+    labels
+}
+
+fn add_segments<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
     problem: &Periodic<F, N, M>,
     runs: Runs,
     family: impl Fn(&PointData) -> String,

@@ -80,12 +80,11 @@ impl Worker {
     /// Compute figure `figure` in the background; returns the job's number.
     pub fn compute(&mut self, figure: u32, params: Params, omega_max: f64) -> u64 {
         let (id, control, tx) = self.start_controlled();
-        let streamed = std::sync::Mutex::new(tx.clone());
+        // (an mpsc `Sender` is `Sync`: Fig. 9's parallel chains may stream at once)
+        let streamed = tx.clone();
         let watch = Watch::streaming(&control, move |branches| {
-            if let Ok(tx) = streamed.lock() {
-                let branches = branches.to_vec();
-                let _ = tx.send(Msg::Branches { id, branches });
-            }
+            let branches = branches.to_vec();
+            let _ = streamed.send(Msg::Branches { id, branches });
         });
         std::thread::spawn(move || {
             let started = Instant::now();
