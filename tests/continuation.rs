@@ -255,3 +255,110 @@ fn a_residual_error_ends_the_branch_with_its_reason() {
         assert!(b.points.iter().all(|p| p.lambda <= 0.5));
     }
 }
+
+/// The unit circle x² + λ² = 1 (a run never leaves its window by itself), with an event
+/// signature that changes where x crosses 0.8 (λ = ±0.6): a curved branch through two
+/// boundary points.
+struct Circle;
+
+impl Problem for Circle {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn residual(&self, u: &DVector<f64>, l: f64) -> Result<DVector<f64>, ProblemError> {
+        Ok(DVector::from_element(1, u[0] * u[0] + l * l - 1.0))
+    }
+    fn jacobian(&self, u: &DVector<f64>, l: f64) -> Result<DMatrix<f64>, ProblemError> {
+        Ok(DMatrix::from_row_slice(1, 2, &[2.0 * u[0], 2.0 * l]))
+    }
+    fn spectrum(&self, u: &DVector<f64>, _: f64) -> Result<Spectrum, spectrum::SpectrumError> {
+        Ok(Spectrum {
+            kind: SpectrumKind::Eigenvalues,
+            values: vec![nalgebra::Complex::new(-2.0 * u[0], 0.0)],
+            unstable: 0,
+        })
+    }
+    fn signature(&self, u: &DVector<f64>, _: f64) -> Vec<stickwhirl::dynamics::EventKind> {
+        if u[0] > 0.8 {
+            vec![stickwhirl::dynamics::EventKind::ContactStart]
+        } else {
+            Vec::new()
+        }
+    }
+}
+
+/// Each change of event signature is located by bisection to `locate_tol` (1e-10 in
+/// arclength) at x = 0.8, and both located points — the change and the bracket's end on the
+/// old side — carry the branch's own tangent there, (x, −λ) up to sign: bisection reads only
+/// the signature of its trial points, but what it returns is continued from (a tangent left
+/// at the step's start would be off by the step's turning, ~1e-2 here).
+#[test]
+fn located_signature_changes_carry_their_own_tangents() {
+    let b = continue_branch(
+        &Circle,
+        &DVector::from_element(1, 0.6),
+        -0.8,
+        &DVector::from_vec(vec![1.0, 0.0]),
+        &Settings {
+            lambda_min: -0.9,
+            lambda_max: 0.9,
+            ..settings()
+        },
+        &mut Quiet,
+    );
+    let changes: Vec<&Detection> = b
+        .detections
+        .iter()
+        .filter(|d| d.change == Change::Signature)
+        .collect();
+    assert_eq!(changes.len(), 2, "{:?}", b.detections);
+    for (d, lambda) in changes.into_iter().zip([-0.6, 0.6]) {
+        assert_eq!(d.location, Location::Converged);
+        let before = d.before.as_ref().expect("the bracket's old end");
+        for q in [&d.point, before] {
+            assert!((q.u[0] - 0.8).abs() < 1e-9, "x = {}", q.u[0]);
+            assert!((q.lambda - lambda).abs() < 1e-9, "lambda = {}", q.lambda);
+            let exact = DVector::from_vec(vec![-q.lambda, q.u[0]]);
+            let off = (&q.tangent - &exact)
+                .norm()
+                .min((&q.tangent + &exact).norm());
+            assert!(off < 1e-12, "tangent {:?} at {}", q.tangent, q.lambda);
+        }
+    }
+}
+
+fn circle_run(control: &mut Control, max_steps: usize) -> Branch {
+    let s = Settings {
+        max_steps,
+        ..Settings::default()
+    };
+    let t0 = DVector::from_vec(vec![0.0, 1.0]);
+    continue_branch(
+        &Circle,
+        &DVector::from_element(1, 1.0),
+        0.0,
+        &t0,
+        &s,
+        control,
+    )
+}
+
+/// A `Control` shared by clones counts the points of every run it watches.
+#[test]
+fn a_control_counts_every_recorded_point_across_clones() {
+    let control = Control::new();
+    let a = circle_run(&mut control.clone(), 7);
+    let b = circle_run(&mut control.clone(), 5);
+    assert_eq!(a.stop, StopReason::MaxSteps);
+    assert_eq!(control.points(), a.points.len() + b.points.len());
+    assert_eq!(a.points.len(), 8, "the start and one point per step");
+}
+
+#[test]
+fn a_cancelled_control_stops_a_run_before_its_first_step() {
+    let control = Control::new();
+    control.cancel();
+    let b = circle_run(&mut control.clone(), 100);
+    assert_eq!(b.stop, StopReason::Cancelled);
+    assert_eq!(b.points.len(), 1, "only the corrected start");
+}

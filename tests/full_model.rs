@@ -95,3 +95,56 @@ fn stick_and_pure_rolling_at_once() {
     );
     assert!(first.before.pure_rolling(), "{:?}", first.before);
 }
+
+/// A shot of P4 near ω = 0.42654, where the branch past its section tangency ends: with Φ
+/// carried, the run reaches the friction limit of a rolling contact and only touches it, so
+/// the wall's stick limit and slip surface hand the state back and forth without time
+/// advancing. That is Zeno behaviour and fails at once with its reason; before it was
+/// recognised, each round counted as a step and the shot failed only after `max_steps`
+/// (200 000 here, seconds per shot and 40 s of Fig. 9).
+#[test]
+fn touching_the_friction_limit_of_rolling_fails_at_once_as_zeno() {
+    let omega = 0.4265379428025916;
+    let sys = Filippov::exact(FullPolar {
+        params: Params::leine2002(),
+        omega,
+    });
+    let z0 = SVector::from([
+        1.014514677531107,
+        1.8994224197012548e-8,
+        -0.8408708455666364,
+        -1.0115408715476826,
+        0.0,
+    ]);
+    let period = 1.167580171358018;
+    let opts = Options {
+        rtol: 1e-11,
+        atol: 1e-13,
+        max_steps: 200_000,
+        variational: true,
+        ..Options::default()
+    };
+    let mut rec = Recorder::new(Record::Nothing);
+    let err = integrate(&sys, 0.0, z0, period, &opts, &mut rec).expect_err("a Zeno loop");
+    let IntegrationError::Zeno { t, count } = err else {
+        panic!("expected Zeno, got {err}");
+    };
+    let at_once: Vec<_> = rec.events.iter().filter(|e| e.t == t).collect();
+    eprintln!(
+        "Zeno at t = {t} after {count} returns; {} events in all, {} at t: {:?}",
+        rec.events.len(),
+        at_once.len(),
+        at_once.iter().map(|e| e.kind).collect::<Vec<_>>()
+    );
+    assert!(count <= 9, "{count}");
+    assert!(at_once.len() <= 2 * count, "{}", at_once.len());
+    assert!(rec.events.len() < 100, "{}", rec.events.len());
+    // Without Φ the same shot steps past the limit (its steps differ: Φ's error is
+    // controlled as well) and completes the period.
+    let plain = Options {
+        variational: false,
+        ..opts
+    };
+    let out = integrate(&sys, 0.0, z0, period, &plain, &mut NoObserver).expect("plain shot");
+    assert_eq!(out.t, period);
+}

@@ -1097,16 +1097,36 @@ fn locate_with_before<P: Problem>(
         newton_max_iter: 2 * s.newton_max_iter,
         ..*s
     };
+    // A bisection point needs its (u, λ), spectrum, region and signature; its direction
+    // may be the secant. A discrete test reads the signature only, so there the direction
+    // (the ω column's two shots) is found only for the points returned (`finish`).
+    let direction = |x: &DVector<f64>| tangent_or_secant(p, x, &x_prev, &prev.tangent).ok();
     let at = |sigma: f64| -> Option<Point> {
         let x_pred = &x_prev + &prev.tangent * sigma;
         let (x, _) = correct(p, &x_pred, &prev.tangent, s, 2.0 * ds.abs().max(s.ds_min)).ok()?;
-        // A bisection point needs its (u, λ), spectrum, region and signature; its
-        // direction may be the secant.
-        let (t, _) = tangent_or_secant(p, &x, &x_prev, &prev.tangent).ok()?;
+        let t = if discrete {
+            prev.tangent.clone()
+        } else {
+            direction(&x)?.0
+        };
         make_point(p, x, t).ok()
+    };
+    // (`direction` fails only where the point is `prev` itself and has no tangent: then
+    // `prev`'s is its direction.)
+    let finish = |q: Point| -> Point {
+        if !discrete {
+            return q;
+        }
+        match direction(&join(&q.u, q.lambda)) {
+            Some((tangent, _)) => Point { tangent, ..q },
+            None => q,
+        }
     };
     let (mut a, mut fa) = (0.0, test(prev));
     let mut pa = prev.clone();
+    // Whether `pa` is a bisection point (`prev` has its tangent already).
+    let mut pa_moved = false;
+    let before = |pa: Point, moved: bool| Some(if moved { finish(pa) } else { pa });
     let Some(mut pb) = at(ds) else {
         return (prev.clone(), Location::Guess, None);
     };
@@ -1114,7 +1134,7 @@ fn locate_with_before<P: Problem>(
     if discrete && (fa > 0.0) == (fb > 0.0) {
         // The corrector from the step's end found a point on the old side (the branch is
         // steep there): no bracket.
-        return (pb, Location::Guess, None);
+        return (finish(pb), Location::Guess, None);
     }
     let mut side = 0i8;
     for _ in 0..100 {
@@ -1126,7 +1146,7 @@ fn locate_with_before<P: Problem>(
             } else {
                 Location::Guess
             };
-            return (pb, location, Some(pa));
+            return (finish(pb), location, before(pa, pa_moved));
         }
         let mut c = if !discrete && fa.is_finite() && fb.is_finite() && fa != fb {
             (a * fb - b * fa) / (fb - fa)
@@ -1137,14 +1157,14 @@ fn locate_with_before<P: Problem>(
             c = 0.5 * (a + b);
         }
         let Some(pc) = at(c) else {
-            return (pb, Location::Guess, Some(pa));
+            return (finish(pb), Location::Guess, before(pa, pa_moved));
         };
         let fc = test(&pc);
         if fc == 0.0 {
-            return (pc, Location::Converged, Some(pa));
+            return (finish(pc), Location::Converged, before(pa, pa_moved));
         }
         if (fc > 0.0) == (fa > 0.0) {
-            (a, fa, pa) = (c, fc, pc);
+            (a, fa, pa, pa_moved) = (c, fc, pc, true);
             if side == 1 {
                 fb *= 0.5;
             }
@@ -1157,5 +1177,5 @@ fn locate_with_before<P: Problem>(
             side = -1;
         }
     }
-    (pb, Location::Guess, Some(pa))
+    (finish(pb), Location::Guess, before(pa, pa_moved))
 }

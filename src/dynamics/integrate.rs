@@ -424,13 +424,16 @@ fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
             // rounding of the surface value), so it is over at once — the state returns to
             // the surface now and goes on in another mode.
             let back = theta == 0.0 && !watch.armed[i];
-            if back {
-                returns += 1;
-                if returns > 8 {
-                    return Err(IntegrationError::Zeno { t, count: returns });
-                }
-            } else {
-                returns = 0;
+            // An armed surface reached without time advancing (θh below the rounding of t)
+            // is a return at once as well: the modes on either side hand the state back
+            // and forth (a rolling contact at its friction limit that it only touches),
+            // and each round would count as a step until `max_steps`, seconds later.
+            let stalled = back || t + theta * h == t;
+            returns = if stalled { returns + 1 } else { 0 };
+            if returns > 8 {
+                return Err(IntegrationError::Zeno { t, count: returns });
+            }
+            if !back {
                 let te = t + theta * h;
                 run.stats.steps += 1;
                 run.obs.on_step(&StepView {
