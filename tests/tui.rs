@@ -254,6 +254,64 @@ fn a_note_is_attached_to_the_point_under_the_cursor_and_a_bookmark_jumps_back() 
     assert_eq!(a.cursor_ref(), Some(here));
 }
 
+/// A note typed while the figure is still computing (as in a notebook just opened): the
+/// user is told it was added beside the gauge, and the figure's arrival does not take that
+/// word back (it used to replace it with "Fig. 6 computed"; tests/pty.rs's two notebooks
+/// saw it when the second one's Fig. 6 was slower than the keys).
+#[test]
+fn a_note_added_while_a_figure_computes_is_kept_and_still_told_when_it_arrives() {
+    let mut a = App::with_session(Session::leine2002(), None, PLAIN);
+    let mut w = Worker::new();
+    dispatch(
+        &mut a,
+        &mut w,
+        Msg::Started(stickwhirl::tui::app::Job {
+            id: 1,
+            what: "computing Fig. 6".into(),
+            figure: 6,
+            points: 0,
+            expected: 350,
+            unit: "points",
+            seconds: 0.0,
+            branches: Vec::new(),
+        }),
+    );
+    press(&mut a, &mut w, "a");
+    press(&mut a, &mut w, "from B");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(a.dirty && a.session.notes.last().unwrap().text == "from B");
+    let sc = screen(&a, 80, 24);
+    assert!(
+        sc.contains("note added") && sc.contains("Esc cancels"),
+        "told beside the gauge:\n{sc}"
+    );
+    let computed = Msg::Computed {
+        id: 1,
+        figure: 6,
+        result: Ok(figure(6)),
+        points: 349,
+        seconds: 0.0,
+    };
+    dispatch(&mut a, &mut w, computed);
+    assert!(a.job.is_none() && a.session.figures.contains_key(&6));
+    assert_eq!(a.session.notes.last().unwrap().text, "from B");
+    assert!(a.dirty, "the note is still unsaved work");
+    let status = &a.status.1;
+    assert!(
+        status.starts_with("note added") && status.contains("Fig. 6 computed"),
+        "{status}"
+    );
+    assert!(screen(&a, 80, 24).contains("note added"));
+    // Nothing said while a job runs: its end says only its own word, as before.
+    press(&mut a, &mut w, "r");
+    let job = a.job.as_ref().unwrap().id;
+    let Some(done @ Msg::Computed { .. }) = w.wait(std::time::Duration::from_secs(30)) else {
+        panic!("Fig. 6 recomputed")
+    };
+    assert!(matches!(done, Msg::Computed { id, .. } if id == job));
+    dispatch(&mut a, &mut w, done);
+    assert!(a.status.1.starts_with("Fig. 6 computed"), "{}", a.status.1);
+}
 #[test]
 fn the_parameter_editor_refuses_bad_values_with_the_reason_and_applies_good_ones() {
     let (mut a, mut w) = (app(), Worker::new());

@@ -238,6 +238,11 @@ pub struct App {
     pub sweep_cursor: Option<SweepCursor>,
     pub mode: Mode,
     pub status: (Level, String),
+    /// Status messages said so far, and their count as of the running job's own last word
+    /// (its start, its cancelling): one said since (a note added, a save) is shown beside
+    /// the job's gauge and kept when the job ends.
+    pub said: u64,
+    pub said_by_job: u64,
     pub job: Option<Job>,
     /// The last simulation from the cursor, shown in the side pane until dismissed.
     pub simulation: Option<SimTrace>,
@@ -270,6 +275,8 @@ impl App {
             sweep_cursor: None,
             mode: Mode::Normal,
             status: (Level::Info, "? shows every key".into()),
+            said: 0,
+            said_by_job: 0,
             job: None,
             simulation: None,
             show_simulation: false,
@@ -293,16 +300,56 @@ impl App {
             "{message}\n\nThe file is left as it is. The paper's set-up is open instead; \
              s asks where to save it."
         ));
-        app.status = (Level::Error, message);
+        app.error(message);
         app
     }
 
     pub fn info(&mut self, s: impl Into<String>) {
-        self.status = (Level::Info, s.into());
+        self.say(Level::Info, s.into());
     }
 
     pub fn error(&mut self, s: impl Into<String>) {
-        self.status = (Level::Error, s.into());
+        self.say(Level::Error, s.into());
+    }
+
+    fn say(&mut self, level: Level, s: String) {
+        self.status = (level, s);
+        self.said += 1;
+    }
+
+    /// A word about the running job itself (it started, it is being cancelled): the job's
+    /// end replaces it.
+    pub fn job_info(&mut self, s: impl Into<String>) {
+        self.info(s);
+        self.said_by_job = self.said;
+    }
+
+    /// What the user was told while the running job ran, if anything.
+    pub fn said_during_job(&self) -> Option<&(Level, String)> {
+        (self.job.is_some() && self.said != self.said_by_job).then_some(&self.status)
+    }
+
+    /// The running job is over: gone from the state; returns what the user was told while
+    /// it ran, for [`App::say_after`].
+    pub fn end_job(&mut self) -> Option<(Level, String)> {
+        let told = self.said_during_job().cloned();
+        self.job = None;
+        told
+    }
+
+    /// A job's last word (done, failed), said after what the user was told while it ran (a
+    /// note added, a save): a result arriving in the background never takes that back.
+    pub fn say_after(&mut self, told: Option<(Level, String)>, level: Level, s: String) {
+        match told {
+            None => self.say(level, s),
+            Some((told_level, told)) => {
+                let level = match told_level {
+                    Level::Error => Level::Error,
+                    Level::Info => level,
+                };
+                self.say(level, format!("{told} · {s}"));
+            }
+        }
     }
 
     /// Record a change of the session (notes, parameters, …).

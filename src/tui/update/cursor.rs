@@ -1,7 +1,7 @@
 //! Cursor and view actions: along and across branches, to bifurcations, zoom and pan,
 //! and keeping the cursor in view.
 
-use super::super::app::{App, Cursor, Level};
+use super::super::app::{App, Cursor};
 use super::super::navigate;
 
 /// Keep the cursor in view: a window (a zoom, or the paper's window of Figs. 10–12) that
@@ -121,7 +121,7 @@ pub(super) fn jump_bifurcation(app: &mut App, forward: bool) {
         point,
         bifurcation: Some(bi),
     });
-    app.status = (Level::Info, msg);
+    app.info(msg);
 }
 
 /// The window shown now.

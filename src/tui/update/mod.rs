@@ -18,7 +18,7 @@ pub use cursor::{cursor_xy, window};
 pub use notebook::{jump_to_entry, notebook_len, notebook_point};
 
 use super::action::{Action, Effect, Msg, action_for};
-use super::app::{App, Mode, ParamEditor, Prompt, PromptKind};
+use super::app::{App, Level, Mode, ParamEditor, Prompt, PromptKind};
 use crate::session::{Bookmark, Projection};
 use cursor::{change_branch, follow, jump_bifurcation, pan, step, zoom};
 use editing::{default_save_path, params_key, prompt_key, save};
@@ -36,7 +36,7 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             vec![]
         }
         Msg::Started(job) => {
-            app.info(format!("{}… (Esc cancels)", job.what));
+            app.job_info(format!("{}… (Esc cancels)", job.what));
             app.job = Some(job);
             vec![]
         }
@@ -75,7 +75,7 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
             seconds,
             ..
         } => {
-            app.job = None;
+            let told = app.end_job();
             match result {
                 Ok(fig) => {
                     app.last_points.insert(figure, points);
@@ -84,23 +84,32 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Effect> {
                         sweep::rematch(app);
                     }
                     app.refresh_figure();
-                    app.info(format!(
-                        "Fig. {figure} computed: {points} continuation points in {seconds:.1} s"
-                    ));
+                    app.say_after(
+                        told,
+                        Level::Info,
+                        format!(
+                            "Fig. {figure} computed: {points} continuation points in {seconds:.1} s"
+                        ),
+                    );
                 }
-                Err(e) => app.error(format!("Fig. {figure}: {e}")),
+                Err(e) => app.say_after(told, Level::Error, format!("Fig. {figure}: {e}")),
             }
             vec![]
         }
         Msg::Simulated(_, r) => {
-            app.job = None;
+            let told = app.end_job();
             match r {
                 Ok(trace) => {
-                    app.info(format!("simulated: {} (Esc closes)", trace.trace.title));
+                    let title = &trace.trace.title;
+                    app.say_after(
+                        told,
+                        Level::Info,
+                        format!("simulated: {title} (Esc closes)"),
+                    );
                     app.simulation = Some(trace);
                     app.show_simulation = true;
                 }
-                Err(e) => app.error(format!("simulation: {e}")),
+                Err(e) => app.say_after(told, Level::Error, format!("simulation: {e}")),
             }
             vec![]
         }
@@ -387,7 +396,7 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
         }
         Action::Cancel => {
             if app.job.is_some() {
-                app.info("cancelling…");
+                app.job_info("cancelling…");
                 return vec![Effect::CancelJob];
             }
             app.show_simulation = false;

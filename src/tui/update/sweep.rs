@@ -2,7 +2,7 @@
 //! (`[`/`]`, to the step nearest in ω), to the next/previous jump (`n`/`N`), and what a
 //! finished sweep does to the session.
 
-use super::super::app::App;
+use super::super::app::{App, Level};
 use super::super::sweep::{self as sw, SweepCursor, direction_name};
 use crate::sweep::Sweep;
 
@@ -113,18 +113,17 @@ fn after_cursor(app: &App, sweep: &Sweep, order: &[usize], forward: bool) -> usi
 /// with the session; like a figure it does not by itself count as unsaved work), its jumps
 /// matched to Fig. 9 when the worker had it.
 pub(super) fn swept(app: &mut App, result: Result<Sweep, String>, seconds: f64) {
-    app.job = None;
+    let told = app.end_job();
     match result {
         Ok(sweep) => {
             let (steps, jumps) = (sweep.steps.len(), sweep.jumps.len());
             app.last_points.insert(sw::SWEEP_FIGURE, steps);
             app.session.sweep = Some(sweep);
             app.refresh_figure();
-            app.info(format!(
-                "swept: {steps} steps, {jumps} jumps in {seconds:.1} s"
-            ));
+            let done = format!("swept: {steps} steps, {jumps} jumps in {seconds:.1} s");
+            app.say_after(told, Level::Info, done);
         }
-        Err(e) => app.error(format!("sweep: {e}")),
+        Err(e) => app.say_after(told, Level::Error, format!("sweep: {e}")),
     }
 }
 

@@ -1,9 +1,10 @@
 //! The title bar (session, file, unsaved mark, figure, projection), the status line (the
-//! last message, or the progress gauge while the worker computes) and the key hints.
+//! last message, or the progress gauge while the worker computes, beside any message said
+//! since the job started) and the key hints.
 
 use crate::tui::app::{App, Level};
 use ratatui::Frame;
-use ratatui::layout::Rect;
+use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Gauge, Paragraph};
 
@@ -32,37 +33,51 @@ pub fn title(frame: &mut Frame, area: Rect, app: &App) {
 }
 
 pub fn status(frame: &mut Frame, area: Rect, app: &App) {
-    let th = app.theme;
-    if let Some(j) = &app.job {
-        let secs = j.seconds;
-        let ratio = if j.expected == 0 {
-            0.0
-        } else {
-            (j.points as f64 / j.expected as f64).min(0.99)
-        };
-        let label = if j.expected == 0 {
-            format!("{} {secs:.1} s — Esc cancels", j.what)
-        } else {
+    let Some(j) = &app.job else {
+        return message(frame, area, app, &app.status);
+    };
+    let ratio = if j.expected == 0 {
+        0.0
+    } else {
+        (j.points as f64 / j.expected as f64).min(0.99)
+    };
+    let secs = j.seconds;
+    // What the user was told while the job runs (a note added, a save) stays in view, the
+    // gauge beside it, shorter.
+    let (area, label) = match app.said_during_job() {
+        Some(told) => {
+            let [left, right] =
+                Layout::horizontal([Constraint::Min(0), Constraint::Length(area.width / 2)])
+                    .areas(area);
+            message(frame, left, app, told);
+            let label = match j.expected {
+                0 => format!("{secs:.1} s — Esc cancels"),
+                _ => format!("{} {}, {secs:.1} s — Esc cancels", j.points, j.unit),
+            };
+            (right, label)
+        }
+        None if j.expected == 0 => (area, format!("{} {secs:.1} s — Esc cancels", j.what)),
+        None => (
+            area,
             format!(
                 "{}: {} {}, {secs:.1} s — Esc cancels",
                 j.what, j.points, j.unit
-            )
-        };
-        let gauge = Gauge::default()
-            .gauge_style(th.highlight())
-            .ratio(ratio)
-            .label(label);
-        frame.render_widget(gauge, area);
-        return;
-    }
-    let style = match app.status.0 {
-        Level::Info => Default::default(),
-        Level::Error => th.error(),
+            ),
+        ),
     };
-    frame.render_widget(
-        Paragraph::new(Span::styled(app.status.1.clone(), style)),
-        area,
-    );
+    let gauge = Gauge::default()
+        .gauge_style(app.theme.highlight())
+        .ratio(ratio)
+        .label(label);
+    frame.render_widget(gauge, area);
+}
+
+fn message(frame: &mut Frame, area: Rect, app: &App, (level, text): &(Level, String)) {
+    let style = match level {
+        Level::Info => Default::default(),
+        Level::Error => app.theme.error(),
+    };
+    frame.render_widget(Paragraph::new(Span::styled(text.clone(), style)), area);
 }
 
 pub fn hints(frame: &mut Frame, area: Rect, app: &App) {
