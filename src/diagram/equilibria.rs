@@ -20,7 +20,9 @@ use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::hopf::first_lyapunov;
 use crate::continuation::spectrum::eigenvalues;
 use crate::continuation::switch::Start;
-use crate::continuation::{Branch, Change, Detection, Location, Point, Settings, SpectrumKind};
+use crate::continuation::{
+    Branch, Change, Detection, Location, Observer, Point, Settings, SpectrumKind,
+};
 use crate::dynamics::{Filippov, Mode};
 use crate::model::Form;
 use nalgebra::{DVector, SVector};
@@ -103,12 +105,32 @@ where
         polar_start,
         start_radius: s.start_radius,
     };
-    let mut t0 = DVector::zeros(NS + 1);
-    t0[NS] = 1.0;
+    let diagram = from_the_trivial_branch(&rules, trivial_mode, NS, &cont, &mut watch.observer());
+    let fig = rules.view(recipe, &diagram, s.omega_max).map_err(fail)?;
+    watch.computed(&fig.branches);
+    Ok(fig)
+}
+
+/// The whirl branch and the pieces it passes into at its boundary points (f, d, g): at
+/// most this many.
+const MAX_PIECES: usize = 4;
+
+/// The engine's diagram of an equilibrium figure: the trivial branch (state dimension `n`)
+/// in `mode` from ω = 0.05 at rest, and every piece the rules switch to from it, at most
+/// [`MAX_PIECES`] deep.
+fn from_the_trivial_branch<R: Rules<Kind = EquilibriumKind>>(
+    rules: &R,
+    mode: Mode,
+    n: usize,
+    cont: &Settings,
+    observer: &mut dyn Observer,
+) -> Diagram<EquilibriumKind> {
+    let mut t0 = DVector::zeros(n + 1);
+    t0[n] = 1.0;
     let seed = Seed {
-        kind: EquilibriumKind::Trivial(trivial_mode),
+        kind: EquilibriumKind::Trivial(mode),
         start: Start {
-            u: DVector::zeros(NS),
+            u: DVector::zeros(n),
             lambda: 0.05,
             tangent: t0,
         },
@@ -119,22 +141,9 @@ where
         depth: MAX_PIECES,
         ..Limits::default()
     };
-    let diagram = explore(
-        &rules,
-        vec![("the trivial branch at ω = 0.05".into(), seed)],
-        &cont,
-        &limits,
-        &mut watch.observer(),
-        &mut |_| {},
-    );
-    let fig = rules.view(recipe, &diagram, s.omega_max).map_err(fail)?;
-    watch.computed(&fig.branches);
-    Ok(fig)
+    let seeds = vec![("the trivial branch at ω = 0.05".into(), seed)];
+    explore(rules, seeds, cont, &limits, observer, &mut |_| {})
 }
-
-/// The whirl branch and the pieces it passes into at its boundary points (f, d, g): at
-/// most this many.
-const MAX_PIECES: usize = 4;
 
 /// What an equilibrium branch of Figs. 6 and 8 is posed in.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -543,30 +552,7 @@ mod tests {
             start_radius: 1e-3,
         };
         let s = EquilibriumSettings::default();
-        let mut t0 = DVector::zeros(5);
-        t0[4] = 1.0;
-        let seed = Seed {
-            kind: EquilibriumKind::Trivial(free),
-            start: Start {
-                u: DVector::zeros(4),
-                lambda: 0.05,
-                tangent: t0,
-            },
-            both_ways: false,
-            notes: vec![],
-        };
-        let limits = Limits {
-            depth: MAX_PIECES,
-            ..Limits::default()
-        };
-        let d = explore(
-            &rules,
-            vec![("e1".into(), seed)],
-            &s.continuation,
-            &limits,
-            &mut Quiet,
-            &mut |_| {},
-        );
+        let d = from_the_trivial_branch(&rules, free, 4, &s.continuation, &mut Quiet);
         let kinds: Vec<EquilibriumKind> = d.branches.iter().map(|b| b.kind).collect();
         let contact = |f| Mode {
             bit: None,
