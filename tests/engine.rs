@@ -495,7 +495,7 @@ fn pitchfork_diagram(ds: f64) -> Diagram<Kind> {
         vec![equilibrium_seed([0.0; 3], -1.0)],
         &settings(ds, -1.0, 2.0),
         &Limits::default(),
-        &mut Quiet,
+        &Quiet,
         &mut |_| {},
     )
 }
@@ -645,7 +645,7 @@ fn explore_hopf_flip(seeds: Vec<(String, Seed<Kind>)>, ds: f64, limits: &Limits)
         seeds,
         &settings(ds, -0.5, 2.0),
         limits,
-        &mut Quiet,
+        &Quiet,
         &mut |_| {},
     )
 }
@@ -866,4 +866,50 @@ fn a_branch_that_runs_onto_a_known_one_stops_there() {
     // count as on it as soon as that branch's problem, re-solved from its first point,
     // lands on them.
     assert!((1.25..1.65).contains(&end), "stopped at {end}");
+}
+
+#[test]
+fn a_seed_that_runs_onto_a_sibling_seed_taken_before_it_stops_there() {
+    // Two seeds of one depth on the doubled cycle, both followed upwards: from λ = 1.5 and
+    // from λ = 1.2. They are followed in parallel, each against the branches known before
+    // them (none); taken in order, the second runs up onto the first and is cut where a
+    // loop over one queue would have stopped it — the same points, then `Joined`.
+    let at = |lambda: f64| {
+        let c = simulate(&HopfFlip, [1.2, 0.0, 0.3, 0.1], lambda, 1, 300.0, 3);
+        Seed {
+            both_ways: false,
+            ..attractor_seed(&c, 0, 2, lambda)
+        }
+    };
+    let (high, low) = (at(1.5), at(1.2));
+    let only_seeds = Limits {
+        depth: 0,
+        ..Limits::default()
+    };
+    let d = explore_hopf_flip(
+        vec![("from 1.5".into(), high), ("from 1.2".into(), low.clone())],
+        0.05,
+        &only_seeds,
+    );
+    assert_eq!(d.branches.len(), 2, "{:?}", d.unfollowed);
+    let second = &d.branches[1];
+    assert_eq!(second.joins, [Some(0)]);
+    let half = &second.halves[0];
+    assert!(
+        matches!(half.stop, StopReason::Joined { .. }),
+        "{:?}",
+        half.stop
+    );
+    let end = half.points.last().unwrap().lambda;
+    assert!((1.45..1.65).contains(&end), "stopped at {end}");
+    // Alone, the same seed runs on to the window's end; the cut run is its beginning.
+    let alone = explore_hopf_flip(vec![("from 1.2".into(), low)], 0.05, &only_seeds);
+    let whole = &alone.branches[0].halves[0];
+    assert!(whole.points.len() > half.points.len() + 2);
+    assert_eq!(whole.points[..half.points.len()], half.points[..]);
+    assert!(
+        half.detections
+            .iter()
+            .all(|d| whole.detections.contains(d) && d.after_index < half.points.len() - 1)
+    );
 }

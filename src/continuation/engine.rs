@@ -19,7 +19,6 @@ use super::spectrum::SpectrumError;
 use super::switch::Start;
 use crate::dynamics::EventKind;
 use nalgebra::{DMatrix, DVector};
-use std::collections::VecDeque;
 
 /// Where a branch of the diagram came from.
 #[derive(Clone, Debug, PartialEq)]
@@ -167,73 +166,245 @@ const SAME_POINT: f64 = 1e-7;
 const PROBE_STEPS: usize = 2;
 
 /// Explore the diagram of `rules` from `seeds`: the loop described in the module docs.
-/// `observer` watches every branch run (progress, cancellation); `finished` sees each new
-/// branch as soon as it is computed (to stream it).
-pub fn explore<R: Rules>(
+/// `observer` watches every branch run (progress, cancellation; each run gets a clone);
+/// `finished` sees each new branch as soon as it is computed (to stream it).
+///
+/// The seeds of one depth are followed in parallel, each against the branches known when
+/// that depth began; their results are taken in seed order as they arrive (and streamed
+/// then), as a loop over one queue would take them: a seed whose first point lies on a branch taken before it (a sibling's
+/// included) is that branch reached again, and a run that went on along a sibling taken
+/// before it is cut where it reached it (see [`cut_at_sibling`]).
+pub fn explore<R, O>(
     rules: &R,
     seeds: Vec<(String, Seed<R::Kind>)>,
     settings: &Settings,
     limits: &Limits,
-    observer: &mut dyn Observer,
+    observer: &O,
     finished: &mut dyn FnMut(&DiagramBranch<R::Kind>),
-) -> Diagram<R::Kind> {
+) -> Diagram<R::Kind>
+where
+    R: Rules + Sync,
+    R::Kind: Send + Sync,
+    O: Observer + Clone + Send + Sync,
+{
     let mut diagram = Diagram {
         branches: Vec::new(),
         unfollowed: Vec::new(),
     };
-    let mut queue: VecDeque<(Seed<R::Kind>, Origin, usize)> = seeds
+    let mut level: Vec<(Seed<R::Kind>, Origin)> = seeds
         .into_iter()
-        .map(|(name, s)| (s, Origin::Seed(name), 0))
+        .map(|(name, s)| (s, Origin::Seed(name)))
         .collect();
-    while let Some((seed, origin, depth)) = queue.pop_front() {
-        if let Some(why) = over_limits(&diagram, depth, limits, &*observer) {
-            diagram.unfollowed.push((origin, why));
-            continue;
+    for depth in 0.. {
+        if level.is_empty() {
+            break;
         }
-        let problem = rules.problem(&seed.kind, &seed.start);
-        let settings = &rules.settings(&seed.kind, settings);
-        let probe = match probe(rules, &problem, &seed, settings) {
-            Ok(p) => p,
-            Err(why) => {
-                diagram.unfollowed.push((origin, Unfollowed::Failed(why)));
-                continue;
+        // The branches known when this depth began, which its seeds are followed against;
+        // nothing is computed for a depth past the limits (its seeds are listed as such).
+        let known = diagram.clone();
+        let skip = over_limits(&diagram, depth, limits, observer).is_some();
+        let first_new = diagram.branches.len();
+        let mut next = Vec::new();
+        let work = |(seed, _): &(Seed<R::Kind>, Origin)| {
+            if skip {
+                Followed::Skipped
+            } else {
+                followed(rules, seed, settings, &known, observer.clone())
             }
         };
-        let mut forms = vec![probe.u.clone()];
-        forms.extend(rules.representations(&seed.kind, &problem, &probe));
-        let known = forms
-            .iter()
-            .find_map(|u| known_branch(&diagram, &problem, &seed.kind, u, probe.lambda, settings));
-        if let Some(known) = known {
-            diagram.branches[known].origins.push(origin);
-            continue;
-        }
-        let (halves, joins) = follow(rules, &problem, &seed, settings, &diagram, &mut *observer);
-        let id = diagram.branches.len();
-        for (h, half) in halves.iter().enumerate() {
-            for (i, d) in half.detections.iter().enumerate() {
-                let at = Origin::Switch {
-                    branch: id,
-                    half: h,
-                    detection: i,
-                };
-                for born in rules.switch(&seed.kind, &problem, half, d) {
-                    queue.push_back((born, at.clone(), depth + 1));
+        in_order(&level, work, |i, done| {
+            let (seed, origin) = &level[i];
+            let origin = origin.clone();
+            // A run begun before a cancellation is kept, cut short where it stopped.
+            let over = over_limits(&diagram, depth, limits, observer)
+                .filter(|why| *why != Unfollowed::Cancelled || matches!(done, Followed::Skipped));
+            if let Some(why) = over {
+                diagram.unfollowed.push((origin, why));
+                return;
+            }
+            let (probe, mut halves, mut joins) = match done {
+                Followed::Skipped => {
+                    diagram.unfollowed.push((origin, Unfollowed::Cancelled));
+                    return;
+                }
+                Followed::Failed(why) => {
+                    diagram.unfollowed.push((origin, Unfollowed::Failed(why)));
+                    return;
+                }
+                Followed::Runs {
+                    probe,
+                    halves,
+                    joins,
+                } => (probe, halves, joins),
+            };
+            let problem = rules.problem(&seed.kind, &seed.start);
+            let settings = &rules.settings(&seed.kind, settings);
+            let mut forms = vec![probe.u.clone()];
+            forms.extend(rules.representations(&seed.kind, &problem, &probe));
+            let known = forms.iter().find_map(|u| {
+                known_branch(&diagram, &problem, &seed.kind, u, probe.lambda, settings)
+            });
+            if let Some(known) = known {
+                diagram.branches[known].origins.push(origin);
+                return;
+            }
+            for (half, join) in halves.iter_mut().zip(joins.iter_mut()) {
+                if join.is_none() {
+                    *join = cut_at_sibling(
+                        rules, &problem, &seed.kind, settings, &diagram, first_new, half,
+                    );
                 }
             }
-        }
-        let branch = DiagramBranch {
-            kind: seed.kind,
-            halves,
-            joins,
-            depth,
-            origins: vec![origin],
-            notes: seed.notes,
-        };
-        finished(&branch);
-        diagram.branches.push(branch);
+            let id = diagram.branches.len();
+            for (h, half) in halves.iter().enumerate() {
+                for (i, d) in half.detections.iter().enumerate() {
+                    let at = Origin::Switch {
+                        branch: id,
+                        half: h,
+                        detection: i,
+                    };
+                    for born in rules.switch(&seed.kind, &problem, half, d) {
+                        next.push((born, at.clone()));
+                    }
+                }
+            }
+            let branch = DiagramBranch {
+                kind: seed.kind.clone(),
+                halves,
+                joins,
+                depth,
+                origins: vec![origin],
+                notes: seed.notes.clone(),
+            };
+            finished(&branch);
+            diagram.branches.push(branch);
+        });
+        level = next;
     }
     diagram
+}
+
+/// `work` done on each of `items`, on up to as many threads as there are cores, and `take`
+/// given each result on the calling thread, in the items' order, as soon as it and every
+/// one before it are done (so that a branch is streamed while its siblings still run).
+fn in_order<T: Sync, U: Send>(
+    items: &[T],
+    work: impl Fn(&T) -> U + Sync,
+    mut take: impl FnMut(usize, U),
+) {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let (tx, rx) = std::sync::mpsc::channel();
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(items.len());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            let (tx, next, work) = (tx.clone(), &next, &work);
+            scope.spawn(move || {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(item) = items.get(i) else { break };
+                    if tx.send((i, work(item))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        let mut pending = std::collections::BTreeMap::new();
+        let mut taken = 0;
+        for (i, done) in rx {
+            pending.insert(i, done);
+            while let Some(done) = pending.remove(&taken) {
+                take(taken, done);
+                taken += 1;
+            }
+        }
+    });
+}
+
+/// What following a seed gave: its probe point and its runs, or why it has none.
+enum Followed {
+    Runs {
+        probe: Point,
+        halves: Vec<Branch>,
+        joins: Vec<Option<usize>>,
+    },
+    Failed(String),
+    /// Not followed: past the limits, or cancelled before it began.
+    Skipped,
+}
+
+/// A seed probed and followed against the branches `known` (no runs past the depth limit
+/// or after cancellation: those seeds are not followed, and say why when they are taken).
+fn followed<R: Rules, O: Observer>(
+    rules: &R,
+    seed: &Seed<R::Kind>,
+    settings: &Settings,
+    known: &Diagram<R::Kind>,
+    mut observer: O,
+) -> Followed {
+    if observer.cancelled() {
+        return Followed::Skipped;
+    }
+    let problem = rules.problem(&seed.kind, &seed.start);
+    let settings = &rules.settings(&seed.kind, settings);
+    match probe(rules, &problem, seed, settings) {
+        Ok(probe) => {
+            let (halves, joins) = follow(rules, &problem, seed, settings, known, &mut observer);
+            Followed::Runs {
+                probe,
+                halves,
+                joins,
+            }
+        }
+        Err(why) => Followed::Failed(why),
+    }
+}
+
+/// Where `half`, followed against the branches known before its depth began, runs onto a
+/// branch taken since (index `first_new` on): it is cut where the [`Overlap`] observer
+/// would have stopped it had that branch been known during the run — at the second of two
+/// consecutive points on it, past the probe's — and stopped as [`StopReason::Joined`]
+/// unless that point is its last. Returns the branch it joins.
+fn cut_at_sibling<R: Rules>(
+    rules: &R,
+    problem: &R::Problem,
+    kind: &R::Kind,
+    settings: &Settings,
+    diagram: &Diagram<R::Kind>,
+    first_new: usize,
+    half: &mut Branch,
+) -> Option<usize> {
+    if diagram.branches.len() == first_new {
+        return None;
+    }
+    let mut on: [Option<usize>; 2] = [None, None];
+    let mut cut = None;
+    for (k, p) in half.points.iter().enumerate().skip(PROBE_STEPS + 1) {
+        let mut forms = vec![p.u.clone()];
+        forms.extend(rules.representations(kind, problem, p));
+        let lies_on = forms
+            .iter()
+            .find_map(|u| known_branch(diagram, problem, kind, u, p.lambda, settings));
+        on = [on[1], lies_on];
+        if let [Some(a), Some(b)] = on
+            && a == b
+        {
+            cut = Some((k, a));
+            break;
+        }
+    }
+    let (k, joined) = cut?;
+    if k + 1 < half.points.len() {
+        half.points.truncate(k + 1);
+        half.detections.retain(|d| d.after_index < k);
+        half.stop = StopReason::Joined {
+            lambda: half.points[k].lambda,
+        };
+    }
+    Some(joined)
 }
 
 fn over_limits<K>(
@@ -462,5 +633,46 @@ impl<A: Problem, B: Problem> Problem for Either<A, B> {
     }
     fn stability_matrix(&self, u: &DVector<f64>, lambda: f64) -> Option<DMatrix<f64>> {
         either!(self, p => p.stability_matrix(u, lambda))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::in_order;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+
+    /// Results are taken in the items' order, and each as soon as it and those before it
+    /// are done: the last item waits (up to 10 s) until the first has been taken, which it
+    /// could not if results were taken only once all were done.
+    #[test]
+    fn results_are_taken_in_order_and_while_later_items_run() {
+        let first_taken = AtomicBool::new(false);
+        let items = [0u64, 30, 1, 2];
+        let mut taken = Vec::new();
+        in_order(
+            &items,
+            |&ms| {
+                if ms == 2 {
+                    let until = Instant::now() + Duration::from_secs(10);
+                    while !first_taken.load(Ordering::SeqCst) && Instant::now() < until {
+                        std::thread::sleep(Duration::from_millis(1));
+                    }
+                    return (ms, first_taken.load(Ordering::SeqCst));
+                }
+                std::thread::sleep(Duration::from_millis(ms));
+                (ms, true)
+            },
+            |i, (ms, saw_first)| {
+                if i == 0 {
+                    first_taken.store(true, Ordering::SeqCst);
+                }
+                taken.push((i, ms, saw_first));
+            },
+        );
+        assert_eq!(
+            taken,
+            [(0, 0, true), (1, 30, true), (2, 1, true), (3, 2, true)]
+        );
     }
 }

@@ -217,6 +217,7 @@ impl<O: Observer + ?Sized> Observer for &mut O {
 }
 
 /// No-op observer.
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Quiet;
 impl Observer for Quiet {}
 

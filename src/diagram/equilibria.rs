@@ -88,9 +88,9 @@ pub fn equilibria<FS, FP, MS, MP, St, const NS: usize, const NP: usize>(
 where
     FS: Form<NS>,
     FP: Form<NP>,
-    MS: Fn(f64) -> Filippov<FS, NS> + Copy,
-    MP: Fn(f64) -> Filippov<FP, NP> + Copy,
-    St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP>,
+    MS: Fn(f64) -> Filippov<FS, NS> + Copy + Sync,
+    MP: Fn(f64) -> Filippov<FP, NP> + Copy + Sync,
+    St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, NP> + Sync,
 {
     let fail = |message: String| DiagramError::Failed {
         figure: recipe.figure,
@@ -105,7 +105,7 @@ where
         polar_start,
         start_radius: s.start_radius,
     };
-    let diagram = from_the_trivial_branch(&rules, trivial_mode, NS, &cont, &mut watch.observer());
+    let diagram = from_the_trivial_branch(&rules, trivial_mode, NS, &cont, &watch.observer());
     let fig = rules.view(recipe, &diagram, s.omega_max).map_err(fail)?;
     watch.computed(&fig.branches);
     Ok(fig)
@@ -118,13 +118,17 @@ const MAX_PIECES: usize = 4;
 /// The engine's diagram of an equilibrium figure: the trivial branch (state dimension `n`)
 /// in `mode` from ω = 0.05 at rest, and every piece the rules switch to from it, at most
 /// [`MAX_PIECES`] deep.
-fn from_the_trivial_branch<R: Rules<Kind = EquilibriumKind>>(
+fn from_the_trivial_branch<R, O>(
     rules: &R,
     mode: Mode,
     n: usize,
     cont: &Settings,
-    observer: &mut dyn Observer,
-) -> Diagram<EquilibriumKind> {
+    observer: &O,
+) -> Diagram<EquilibriumKind>
+where
+    R: Rules<Kind = EquilibriumKind> + Sync,
+    O: Observer + Clone + Send + Sync,
+{
     let mut t0 = DVector::zeros(n + 1);
     t0[n] = 1.0;
     let seed = Seed {
@@ -552,7 +556,7 @@ mod tests {
             start_radius: 1e-3,
         };
         let s = EquilibriumSettings::default();
-        let d = from_the_trivial_branch(&rules, free, 4, &s.continuation, &mut Quiet);
+        let d = from_the_trivial_branch(&rules, free, 4, &s.continuation, &Quiet);
         let kinds: Vec<EquilibriumKind> = d.branches.iter().map(|b| b.kind).collect();
         let contact = |f| Mode {
             bit: None,

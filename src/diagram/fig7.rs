@@ -147,7 +147,7 @@ pub fn figure7(
         seeds,
         &cont,
         &limits,
-        &mut watch.observer(),
+        &watch.observer(),
         &mut stream,
     );
     view(&rules, &diagram, watch).map_err(fail)
