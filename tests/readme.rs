@@ -196,7 +196,7 @@ fn examples(text: &str) -> Vec<(Vec<String>, Vec<String>)> {
 /// (a line ending in `[…]` is shown cut: its start must match; a line `[…]` stands for lines
 /// left out). The sweep and Fig. 9 take too long to re-run here: the sweep's rows are
 /// re-measured by tests/doc_numbers (`sweep.rs`, with `--no-match`), Fig. 9's numbers by
-/// its ignored tests.
+/// its `fig9.rs`.
 #[test]
 fn readme_examples_print_what_readme_shows() {
     let dir = tempfile::tempdir().unwrap();

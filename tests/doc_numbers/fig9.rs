@@ -1,7 +1,6 @@
 //! The numbers docs/results.md and README take from Fig. 9 (`stickwhirl diagram --figure 9
-//! --yaml F`), computed once per test binary (a minute and a half of CPU), so every test
-//! here is ignored in CI and run by hand:
-//! `cargo test --release --test doc_numbers -- --ignored`.
+//! --yaml F`), computed once per test binary (about 35 s of CPU in release since the Zeno
+//! guard of the integrator, down from a minute and a half: so these run in CI again).
 
 use crate::support::{Section, fixed, read, run_str, sci, yaml};
 use crate::{row_and_output, sweep::default_sweep};
@@ -98,7 +97,6 @@ fn shows_points(s: &Section, points: &[(&str, usize)]) {
 }
 
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn readme_results_of_fig9_are_what_diagram_prints() {
     let readme = read("README.md");
     let nine = &fig9().0;
@@ -145,7 +143,6 @@ fn readme_results_of_fig9_are_what_diagram_prints() {
 
 /// "Figs. 9–12: P6, P5 and the junction f".
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_p6_p5_and_f_are_what_diagram_gives() {
     let s = Section::of("docs/results.md", "### Figs. 9–12");
     s.names("stickwhirl diagram --figure 9 --yaml");
@@ -249,7 +246,6 @@ fn results_p6_p5_and_f_are_what_diagram_gives() {
 
 /// docs/numerics.md's wall layer: the multiplier past P2's wall contact, at P3b's point.
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn numerics_wall_layer_is_what_diagram_gives() {
     let n = Section::of("docs/numerics.md", "## The wall layer");
     n.names("stickwhirl diagram --figure 9 --yaml F");
@@ -279,7 +275,6 @@ fn numerics_wall_layer_is_what_diagram_gives() {
 
 /// "P2–P4 from P1's Neimark–Sacker point".
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_p2_to_p4_chain_is_what_diagram_gives() {
     let s = Section::of("docs/results.md", "### P2–P4");
     s.names("stickwhirl diagram --figure 9");
@@ -318,7 +313,6 @@ fn results_p2_to_p4_chain_is_what_diagram_gives() {
 
 /// "Period-doubled branches".
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_period_doubled_branches_are_what_diagram_gives() {
     let s = Section::of("docs/results.md", "### Period-doubled branches");
     s.names("stickwhirl diagram --figure 9");
@@ -350,7 +344,6 @@ fn results_period_doubled_branches_are_what_diagram_gives() {
 
 /// "Located, or only bracketed".
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_located_points_are_what_diagram_gives() {
     let s = Section::of("docs/results.md", "### Located or only bracketed");
     s.names("stickwhirl diagram --figure 9 --yaml");
@@ -397,7 +390,6 @@ fn interpolated(label: &str, omega: f64, f: impl Fn(&PointData) -> f64) -> f64 {
 
 /// "The oscillatory whirl P4, and how the chain from P1 reaches it".
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_oscillatory_whirl_is_what_diagram_gives() {
     let s = Section::of("docs/results.md", "## The oscillatory whirl P4");
     s.names("stickwhirl diagram --figure 9 --yaml");
@@ -515,7 +507,6 @@ fn results_oscillatory_whirl_is_what_diagram_gives() {
 /// "Names of segments and points": the P4 family's table, and the jumps of the default
 /// sweep matched to this Fig. 9.
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_names_table_is_what_diagram_gives() {
     let s = Section::of("docs/results.md", "### Names of segments and points");
     s.names("stickwhirl diagram --figure 9");
@@ -586,7 +577,6 @@ fn matched_sweep() -> &'static Sweep {
 
 /// The Appendix C row of "Other parameter sets": the default sweep's steps on a branch.
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_default_sweep_steps_on_a_branch_are_what_sweep_gives() {
     let s = Section::of("docs/results.md", "### Other parameter sets");
     let out = matched_sweep();
@@ -620,7 +610,6 @@ fn results_default_sweep_steps_on_a_branch_are_what_sweep_gives() {
 
 /// The diagram column of "What the model does", and the loop against the rig.
 #[test]
-#[ignore = "Fig. 9: cargo test --release --test doc_numbers -- --ignored"]
 fn results_loop_against_the_diagram_is_what_diagram_gives() {
     let s = Section::of("docs/results.md", "### What the model does");
     s.shows(

@@ -11,10 +11,10 @@
 //!   to the digits the doc shows, must stand in the doc section that shows it
 //!   (`support::Section`).
 //!
-//! Fig. 9 takes a minute and a half of CPU and the sweeps at steps 0.01 and 0.02 most of
-//! another minute, so the tests that need them are ignored in CI and run by hand:
-//! `cargo test --release --test doc_numbers -- --ignored` (one Fig. 9 and one default sweep
-//! are shared by all of them).
+//! One Fig. 9 (about 35 s of CPU in release) and one default sweep are shared by all the
+//! tests that need them. The sweeps at steps 0.01 and 0.02 take most of another minute, so
+//! those two tests are ignored in CI and run by hand:
+//! `cargo test --release --test doc_numbers -- --ignored`.
 
 mod fig9;
 mod simulate;
