@@ -324,7 +324,7 @@ fn default_sweep() -> &'static Sweep {
 /// a torus and claims no branch: the first step down from rest at ω = 3 still spiralling
 /// onto E4 after 150 s, a step creeping onto a weakly attracting orbit, or (with the
 /// stable-e3 set) the slow growth of the torsional oscillation away from the unstable E1
-/// at ω = 1.95–2.0, which rule 4 of `classify` names `equilibrium`.
+/// at ω = 1.95–2.0, which rule 4 of `classify` names `growing_oscillation`.
 ///
 /// Beside P1's Neimark–Sacker point its lateral multipliers have modulus → 1, so the
 /// imperfection seeded at each step decays arbitrarily slowly: such a step is P1 by its
@@ -378,6 +378,18 @@ fn steps_on_no_branch(out: &Sweep, f9: &Figure) -> Vec<String> {
 #[test]
 fn every_periodic_step_of_the_default_sweep_lies_on_a_branch() {
     let out = default_sweep();
+    // Settled, each step's motion neither grows nor dies out over its window.
+    for p in &out.steps {
+        if p.class != MotionClass::QuasiPeriodicOrChaotic {
+            let g = p.measures.growth;
+            assert!(
+                (0.95..=1.05).contains(&g),
+                "{:?} {}: growth {g}",
+                p.direction,
+                p.omega
+            );
+        }
+    }
     let misses = steps_on_no_branch(out, fig9());
     let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
     assert!(named > 100, "{named} steps on a branch");
@@ -419,6 +431,27 @@ fn every_periodic_step_lies_on_a_branch_at_other_parameter_sets() {
         let misses = steps_on_no_branch(&out, &f9);
         let named = out.steps.iter().filter(|p| p.branch.is_some()).count();
         eprintln!("{name}: {named} of {} steps on a branch", out.steps.len());
+        let growing: Vec<(Direction, f64, f64)> = out
+            .steps
+            .iter()
+            .filter(|p| p.class == MotionClass::GrowingOscillation)
+            .map(|p| (p.direction, p.omega, p.measures.growth))
+            .collect();
+        eprintln!("{name}: growing {growing:?}");
+        if name == "stable-e3" {
+            // Leaving the unstable E1 on the way down: neither an equilibrium nor settled.
+            let at: Vec<(Direction, String)> = growing
+                .iter()
+                .map(|g| (g.0, format!("{:.2}", g.1)))
+                .collect();
+            let want = [(Direction::Down, "2.00"), (Direction::Down, "1.95")];
+            assert_eq!(at, want.map(|(d, w)| (d, w.to_string())));
+            let told = format!("growth {:.2} and {:.2}", growing[0].2, growing[1].2);
+            assert!(
+                doc.lines().any(|l| l.starts_with(row) && l.contains(&told)),
+                "docs/results.md's row of {name} does not say {told:?}"
+            );
+        }
         let shown = format!("{row} {named} of {} |", out.steps.len());
         assert!(
             doc.lines().any(|l| l.starts_with(&shown)),

@@ -26,11 +26,15 @@ pub enum MotionClass {
     QuasiPeriodicOrChaotic,
     /// Steady concentric rotation: r ≈ 0, constant rotor speed, no events (E1).
     Equilibrium,
+    /// An oscillation about the centre, no stick, that grows through the window (at least
+    /// [`GROWING`]-fold, last quarter to first): leaving an unstable equilibrium, not
+    /// settled yet.
+    GrowingOscillation,
 }
 
 impl MotionClass {
     /// Every class, in declaration order.
-    pub const ALL: [MotionClass; 7] = [
+    pub const ALL: [MotionClass; 8] = [
         MotionClass::StickSlip,
         MotionClass::ForwardWhirl,
         MotionClass::BackwardRollingWhirl,
@@ -38,6 +42,7 @@ impl MotionClass {
         MotionClass::StickSlipWhirl,
         MotionClass::QuasiPeriodicOrChaotic,
         MotionClass::Equilibrium,
+        MotionClass::GrowingOscillation,
     ];
 
     /// The snake_case name used in YAML files and summaries.
@@ -50,6 +55,7 @@ impl MotionClass {
             MotionClass::StickSlipWhirl => "stick_slip_whirl",
             MotionClass::QuasiPeriodicOrChaotic => "quasi_periodic_or_chaotic",
             MotionClass::Equilibrium => "equilibrium",
+            MotionClass::GrowingOscillation => "growing_oscillation",
         }
     }
 }
@@ -110,6 +116,12 @@ pub struct Measures {
     /// at the end of the window (absent unless the recurrence is periodic).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<f64>,
+    /// How much the motion grew over the window: the larger of the ratios, last quarter to
+    /// first, of the spread of w and of the largest r (each at least the steady test's
+    /// tolerance). About 1 for a settled motion, below 1 for a transient dying out; 0
+    /// where not measured (files written before it).
+    #[serde(default)]
+    pub growth: f64,
 }
 
 /// The thresholds of the rules, in the model's units.
@@ -136,8 +148,9 @@ impl Thresholds {
 ///    `quasi_periodic_or_chaotic`;
 /// 3. any stick, or a reversal of the rotor through w = 0 in a window without wall contact
 ///    → `stick_slip` if the rotor stays below the whirl threshold, else `stick_slip_whirl`;
-/// 4. no stick and below the whirl threshold → `equilibrium` (concentric rotation, a
-///    torsional transient dying out);
+/// 4. no stick and below the whirl threshold: growing at least [`GROWING`]-fold over the
+///    window → `growing_oscillation` (leaving an unstable equilibrium); else `equilibrium`
+///    (concentric rotation, a torsional transient dying out);
 /// 5. no stick, whirling, in contact: rolling for all of the contact time and whirling
 ///    backward → `backward_rolling_whirl`, else `whirl_with_slip`;
 /// 6. no stick, whirling, never in contact → `forward_whirl`.
@@ -168,12 +181,21 @@ pub fn classify(m: &Measures, th: &Thresholds) -> MotionClass {
     match (stick, whirling, contact) {
         (true, false, _) => StickSlip,
         (true, true, _) => StickSlipWhirl,
+        (false, false, _) if m.growth >= GROWING => GrowingOscillation,
         (false, false, _) => Equilibrium,
         (false, true, true) if rolling_only && m.whirl_mean < 0.0 => BackwardRollingWhirl,
         (false, true, true) => WhirlWithSlip,
         (false, true, false) => ForwardWhirl,
     }
 }
+
+/// The growth ([`Measures::growth`]) from which a motion about the centre without stick is
+/// `growing_oscillation`: doubling over the three quarters of a window between its first
+/// and last quarter (over the default 100 s, an e-folding time under ~110 s). A settled
+/// motion has about 1 (the default sweep: 0.99–1.00 on every step not quasi-periodic), a
+/// transient dying out less; the torsional growth away from the unstable E1 of `stable-e3`
+/// at ω = 1.95 and 2.0 (sweep down) 2.4–2.5.
+pub const GROWING: f64 = 2.0;
 
 /// The recurrence of a sequence of section points (each a vector of rotation-invariant
 /// coordinates, already scaled so that `tol` is an absolute tolerance on each component).
@@ -337,6 +359,17 @@ mod tests {
             ..base()
         };
         assert_eq!(classify(&torsional_transient, &TH), Equilibrium);
+        let dying_out = Measures {
+            recurrence: Recurrence::Aperiodic,
+            growth: 0.4,
+            ..torsional_transient.clone()
+        };
+        assert_eq!(classify(&dying_out, &TH), Equilibrium);
+        let growing = Measures {
+            growth: GROWING,
+            ..dying_out.clone()
+        };
+        assert_eq!(classify(&growing, &TH), GrowingOscillation);
     }
 
     #[test]

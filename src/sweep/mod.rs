@@ -36,7 +36,9 @@
 //!    phase left, only a backward slip; with contact, reversals are driven by the wall's
 //!    friction torque, P4's oscillatory whirl) — `stick_slip` when not whirling, else
 //!    `stick_slip_whirl`;
-//! 4. no stick, not whirling → `equilibrium`;
+//! 4. no stick, not whirling: growing at least twofold over the window (the spread of w or
+//!    the largest r, last quarter against first) → `growing_oscillation`, else
+//!    `equilibrium`;
 //! 5. no stick, whirling, in contact: rolling all the contact time and whirling backward
 //!    (mean x ẏ − y ẋ < 0) → `backward_rolling_whirl`, else `whirl_with_slip`;
 //! 6. no stick, whirling, never in contact → `forward_whirl`.

@@ -149,7 +149,7 @@ pub fn measure(
     opts: &Options,
     cancel: &AtomicBool,
 ) -> Result<(Measures, State), IntegrationError> {
-    let mut w = Window::new(sys, cancel);
+    let mut w = Window::new(sys, cancel, (t0, dwell));
     let out = integrate(sys, t0, z0, t0 + dwell, opts, &mut w)?;
     Ok((w.finish(dwell), out.z))
 }
@@ -176,12 +176,18 @@ struct Window<'a> {
     section: Vec<[f64; 4]>,
     /// The times of the section points.
     section_times: Vec<f64>,
+    /// The window's start and length, and the extremes of w and the largest r in its
+    /// first and its last quarter (for [`Measures::growth`]).
+    span: (f64, f64),
+    w_quarters: [(f64, f64); 2],
+    r_quarters: [f64; 2],
 }
 
 impl<'a> Window<'a> {
-    fn new(sys: &'a Filippov<FullStationary, 6>, cancel: &'a AtomicBool) -> Self {
+    fn new(sys: &'a Filippov<FullStationary, 6>, cancel: &'a AtomicBool, span: (f64, f64)) -> Self {
         Window {
             sys: Some(sys),
+            span,
             ..Window::idle(cancel)
         }
     }
@@ -206,7 +212,22 @@ impl<'a> Window<'a> {
             events: 0,
             section: Vec::new(),
             section_times: Vec::new(),
+            span: (0.0, 0.0),
+            w_quarters: [(f64::INFINITY, f64::NEG_INFINITY); 2],
+            r_quarters: [0.0; 2],
         }
+    }
+
+    /// How much the motion grew over the window: the larger of the ratios, last quarter
+    /// to first, of the spread of w and of the largest r. A spread or an r below the steady
+    /// test's tolerance counts as that tolerance, so that rounding-sized motions give no
+    /// ratio.
+    fn growth(&self, p: &Params, ws: f64) -> f64 {
+        let spread = |(lo, hi): (f64, f64)| (hi - lo).max(STEADY_TOL * ws);
+        let r = |r: f64| r.max(STEADY_TOL * p.clearance());
+        let [w0, w1] = self.w_quarters.map(spread);
+        let [r0, r1] = self.r_quarters.map(r);
+        (w1 / w0).max(r1 / r0)
     }
 
     /// The rotation-invariant coordinates of a state on the section φ̇ = 0, scaled: r and
@@ -240,6 +261,9 @@ impl<'a> Window<'a> {
                 self.r.1 - self.r.0 <= STEADY_TOL * p.clearance()
                     && self.w.1 - self.w.0 <= STEADY_TOL * ws
             });
+        let growth = self.sys.map_or(0.0, |sys| {
+            self.growth(&sys.form.params, sys.form.omega.max(1.0))
+        });
         let recurrence = if steady {
             Recurrence::Steady
         } else {
@@ -272,6 +296,7 @@ impl<'a> Window<'a> {
             events: self.events,
             recurrence,
             period,
+            growth,
         }
     }
 }
@@ -291,10 +316,24 @@ impl Observer<6> for Window<'_> {
         self.r_int += simpson(&|z| f.radius(z));
         self.torque_int += simpson(&|z| sys.closure(step.mode, z).t_f);
         self.whirl_int += simpson(&|z| z[0] * z[3] - z[1] * z[2]);
-        for z in nodes {
+        let (start, dwell) = self.span;
+        let times = [step.t0, 0.5 * (step.t0 + step.t1), step.t1];
+        for (z, t) in nodes.into_iter().zip(times) {
             let (r, w) = (f.radius(z), f.rotor_speed(z));
             self.r = (self.r.0.min(r), self.r.1.max(r));
             self.w = (self.w.0.min(w), self.w.1.max(w));
+            let quarter = if t <= start + 0.25 * dwell {
+                Some(0)
+            } else if t >= start + 0.75 * dwell {
+                Some(1)
+            } else {
+                None
+            };
+            if let Some(q) = quarter {
+                let (lo, hi) = self.w_quarters[q];
+                self.w_quarters[q] = (lo.min(w), hi.max(w));
+                self.r_quarters[q] = self.r_quarters[q].max(r);
+            }
         }
         if step.mode.stick() {
             self.stick += h;

@@ -169,7 +169,13 @@ pub(super) fn continue_here(app: &mut App) -> Vec<super::super::action::Effect> 
         _ => None,
     };
     match step {
-        Some(s) if s.class == crate::sweep::MotionClass::QuasiPeriodicOrChaotic => {
+        Some(s)
+            if matches!(
+                s.class,
+                crate::sweep::MotionClass::QuasiPeriodicOrChaotic
+                    | crate::sweep::MotionClass::GrowingOscillation
+            ) =>
+        {
             app.error("this step's motion is not periodic: nothing to continue");
             vec![]
         }

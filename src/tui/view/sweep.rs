@@ -128,6 +128,7 @@ fn class_short(c: MotionClass) -> &'static str {
         MotionClass::StickSlipWhirl => "ss whirl",
         MotionClass::QuasiPeriodicOrChaotic => "qp/chaos",
         MotionClass::Equilibrium => "equilibrium",
+        MotionClass::GrowingOscillation => "growing",
     }
 }
 
