@@ -171,9 +171,10 @@ const PROBE_STEPS: usize = 2;
 ///
 /// The seeds of one depth are followed in parallel, each against the branches known when
 /// that depth began; their results are taken in seed order as they arrive (and streamed
-/// then), as a loop over one queue would take them: a seed whose first point lies on a branch taken before it (a sibling's
-/// included) is that branch reached again, and a run that went on along a sibling taken
-/// before it is cut where it reached it (see [`cut_at_sibling`]).
+/// then), as a loop over one queue would take them: a seed whose first point lies on a
+/// branch taken before it (a sibling's included) is that branch reached again, and a run
+/// that went on along a sibling taken before it is cut where it reached it (see
+/// [`cut_at_sibling`]).
 pub fn explore<R, O>(
     rules: &R,
     seeds: Vec<(String, Seed<R::Kind>)>,
@@ -239,12 +240,7 @@ where
             };
             let problem = rules.problem(&seed.kind, &seed.start);
             let settings = &rules.settings(&seed.kind, settings);
-            let mut forms = vec![probe.u.clone()];
-            forms.extend(rules.representations(&seed.kind, &problem, &probe));
-            let known = forms.iter().find_map(|u| {
-                known_branch(&diagram, &problem, &seed.kind, u, probe.lambda, settings)
-            });
-            if let Some(known) = known {
+            if let Some(known) = lies_on(rules, &problem, &seed.kind, &probe, &diagram, settings) {
                 diagram.branches[known].origins.push(origin);
                 return;
             }
@@ -383,12 +379,7 @@ fn cut_at_sibling<R: Rules>(
     let mut on: [Option<usize>; 2] = [None, None];
     let mut cut = None;
     for (k, p) in half.points.iter().enumerate().skip(PROBE_STEPS + 1) {
-        let mut forms = vec![p.u.clone()];
-        forms.extend(rules.representations(kind, problem, p));
-        let lies_on = forms
-            .iter()
-            .find_map(|u| known_branch(diagram, problem, kind, u, p.lambda, settings));
-        on = [on[1], lies_on];
+        on = [on[1], lies_on(rules, problem, kind, p, diagram, settings)];
         if let [Some(a), Some(b)] = on
             && a == b
         {
@@ -451,6 +442,23 @@ fn probe<R: Rules>(
         .ok_or_else(|| format!("no first point: {:?}", b.stop))?;
     rules.admits(&seed.kind, problem, &p)?;
     Ok(p)
+}
+
+/// The branch of `d` that `p` lies on, in any of its representations (see
+/// [`Rules::representations`] and [`known_branch`]).
+fn lies_on<R: Rules>(
+    rules: &R,
+    problem: &R::Problem,
+    kind: &R::Kind,
+    p: &Point,
+    d: &Diagram<R::Kind>,
+    settings: &Settings,
+) -> Option<usize> {
+    let mut forms = vec![p.u.clone()];
+    forms.extend(rules.representations(kind, problem, p));
+    forms
+        .iter()
+        .find_map(|u| known_branch(d, problem, kind, u, p.lambda, settings))
 }
 
 /// The branch of the same kind that the solution (u, λ) lies on, if any: one with a point
@@ -559,18 +567,14 @@ impl<R: Rules> Overlap<'_, R> {
     }
 
     fn lies_on(&self, p: &Point) -> Option<usize> {
-        let mut forms = vec![p.u.clone()];
-        forms.extend(self.rules.representations(self.kind, self.problem, p));
-        forms.iter().find_map(|u| {
-            known_branch(
-                self.known,
-                self.problem,
-                self.kind,
-                u,
-                p.lambda,
-                self.settings,
-            )
-        })
+        lies_on(
+            self.rules,
+            self.problem,
+            self.kind,
+            p,
+            self.known,
+            self.settings,
+        )
     }
 }
 

@@ -1125,9 +1125,8 @@ fn locate_with_before<P: Problem>(
     };
     let (mut a, mut fa) = (0.0, test(prev));
     let mut pa = prev.clone();
-    // Whether `pa` is a bisection point (`prev` has its tangent already).
-    let mut pa_moved = false;
-    let before = |pa: Point, moved: bool| Some(if moved { finish(pa) } else { pa });
+    // `pa` at a ≠ 0 is a bisection point (`prev`, at 0, has its tangent already).
+    let before = |pa: Point, a: f64| Some(if a != 0.0 { finish(pa) } else { pa });
     let Some(mut pb) = at(ds) else {
         return (prev.clone(), Location::Guess, None);
     };
@@ -1147,7 +1146,7 @@ fn locate_with_before<P: Problem>(
             } else {
                 Location::Guess
             };
-            return (finish(pb), location, before(pa, pa_moved));
+            return (finish(pb), location, before(pa, a));
         }
         let mut c = if !discrete && fa.is_finite() && fb.is_finite() && fa != fb {
             (a * fb - b * fa) / (fb - fa)
@@ -1158,14 +1157,14 @@ fn locate_with_before<P: Problem>(
             c = 0.5 * (a + b);
         }
         let Some(pc) = at(c) else {
-            return (finish(pb), Location::Guess, before(pa, pa_moved));
+            return (finish(pb), Location::Guess, before(pa, a));
         };
         let fc = test(&pc);
         if fc == 0.0 {
-            return (finish(pc), Location::Converged, before(pa, pa_moved));
+            return (finish(pc), Location::Converged, before(pa, a));
         }
         if (fc > 0.0) == (fa > 0.0) {
-            (a, fa, pa, pa_moved) = (c, fc, pc, true);
+            (a, fa, pa) = (c, fc, pc);
             if side == 1 {
                 fb *= 0.5;
             }
@@ -1178,5 +1177,5 @@ fn locate_with_before<P: Problem>(
             side = -1;
         }
     }
-    (finish(pb), Location::Guess, before(pa, pa_moved))
+    (finish(pb), Location::Guess, before(pa, a))
 }

@@ -428,7 +428,8 @@ fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
             // is a return at once as well: the modes on either side hand the state back
             // and forth (a rolling contact at its friction limit that it only touches),
             // and each round would count as a step until `max_steps`, seconds later.
-            let stalled = back || t + theta * h == t;
+            // (`back` is one such: θ = 0.)
+            let stalled = t + theta * h == t;
             returns = if stalled { returns + 1 } else { 0 };
             if returns > 8 {
                 return Err(IntegrationError::Zeno { t, count: returns });
