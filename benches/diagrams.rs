@@ -14,12 +14,13 @@ use cpu_time::ProcessCpu;
 use criterion::measurement::Measurement;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use stickwhirl::continuation::periodic::Periodic;
+use stickwhirl::continuation::{Quiet, continue_branch};
+use stickwhirl::diagram::Watch;
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig6::figure6;
-use stickwhirl::diagram::fig8::figure8;
-use stickwhirl::diagram::fig9::{branch_p6, figure9};
+use stickwhirl::diagram::fig9::{branch_p6, figure9, p6_start};
 use stickwhirl::diagram::periodic_branches::PeriodicSettings;
-use stickwhirl::diagram::{Figure, Watch};
 use stickwhirl::dynamics::OmegaColumn;
 use stickwhirl::model::Params;
 
@@ -37,7 +38,6 @@ fn bench(c: &mut Criterion) {
             .unwrap()
         })
     });
-    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     // The exact column beside the default (central differences), in the same binary.
     let mut exact = PeriodicSettings::default();
     exact.integration.omega_column = OmegaColumn::Sensitivity;
@@ -45,9 +45,7 @@ fn bench(c: &mut Criterion) {
     // Points and shots of one P6 run with each column: the cost per continuation point is
     // the time per run over the points.
     for (name, s) in [("exact", exact), ("central differences", fd)] {
-        let (p6, b6) = branch_p6(&p, &s, &f8, true, &Watch::default())
-            .unwrap()
-            .unwrap();
+        let (p6, b6) = branch_p6(&p, &s, true, &Watch::default()).unwrap();
         eprintln!(
             "P6 ({name} ω column): {} points, {} shots, stop {:?}",
             b6.points.len(),
@@ -55,7 +53,7 @@ fn bench(c: &mut Criterion) {
             b6.stop
         );
     }
-    p6_benches(&mut g, &p, &f8);
+    p6_benches(&mut g, &p);
     g.bench_function("figure9", |b| {
         b.iter(|| {
             figure9(
@@ -70,16 +68,31 @@ fn bench(c: &mut Criterion) {
 }
 
 /// Branch P6 to the wall with the default (central-difference) ω column and with the
-/// exact one, in `g`'s measurement.
-fn p6_benches<M: Measurement>(g: &mut BenchmarkGroup<'_, M>, p: &Params, f8: &Figure) {
+/// exact one, in `g`'s measurement: the continuation from the start at the Hopf point (the
+/// equilibria it is started from are computed once, outside the measurement).
+fn p6_benches<M: Measurement>(g: &mut BenchmarkGroup<'_, M>, p: &Params) {
     let mut exact = PeriodicSettings::default();
     exact.integration.omega_column = OmegaColumn::Sensitivity;
     for (name, s) in [
         ("branch_p6", PeriodicSettings::default()),
         ("branch_p6_exact", exact),
     ] {
+        let (p6, start) = p6_start(p, &s).unwrap();
+        let mut cont = s.continuation;
+        (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
         g.bench_function(name, |b| {
-            b.iter(|| branch_p6(black_box(p), &s, f8, true, &Watch::default()).unwrap())
+            b.iter(|| {
+                let mut fresh = Periodic::new(p6.make, p6.section, p6.opts);
+                fresh.stop_at_grazing = true;
+                continue_branch(
+                    &fresh,
+                    black_box(&start.u),
+                    start.lambda,
+                    &start.tangent,
+                    &cont,
+                    &mut Quiet,
+                )
+            })
         });
     }
 }
@@ -87,10 +100,9 @@ fn p6_benches<M: Measurement>(g: &mut BenchmarkGroup<'_, M>, p: &Params, f8: &Fi
 /// P6 with each ω column, in CPU time.
 fn cpu(c: &mut Criterion<ProcessCpu>) {
     let p = Params::leine2002();
-    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     let mut g = c.benchmark_group("diagrams_cpu");
     g.sample_size(10);
-    p6_benches(&mut g, &p, &f8);
+    p6_benches(&mut g, &p);
     g.finish();
 }
 

@@ -323,11 +323,8 @@ fn p6_multipliers_are_converged_to_nine_digits() {
     use stickwhirl::continuation::{Problem, Settings, solve_at};
     use stickwhirl::diagram::fig9::branch_p6;
     let p = Params::leine2002();
-    let f8 = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
     let s = PeriodicSettings::default();
-    let (p6, b6) = branch_p6(&p, &s, &f8, true, &Watch::default())
-        .unwrap()
-        .unwrap();
+    let (p6, b6) = branch_p6(&p, &s, true, &Watch::default()).unwrap();
     let mut fine = stickwhirl::continuation::periodic::Periodic::new(
         p6.make,
         p6.section,
@@ -707,16 +704,31 @@ fn a_cancelled_figure_stops_with_cancelled_and_a_watched_one_counts_its_points()
 /// backward there and P1 got two extra boundary points.
 #[test]
 fn p1_and_p2_chains_do_not_depend_on_the_step_length() {
-    use stickwhirl::diagram::fig9::{add_p1, add_p2};
+    use stickwhirl::diagram::fig9::engine_figure;
     let p = Params::leine2002();
-    let base = figure8(&p, &EquilibriumSettings::default(), &Watch::default()).unwrap();
+    // The located points of P1 and of the chain from its Neimark–Sacker point (P2–P4 and
+    // their doubled branches), as the engine finds them.
+    let on_chain = |f: &stickwhirl::diagram::Figure, b: &Bifurcation| {
+        ["P1", "P2", "P3", "P4", "P4x2"]
+            .iter()
+            .any(|family| f.on_family(b, family))
+    };
     let chains = |ds: f64| {
         let mut s = PeriodicSettings::default();
         s.continuation.ds = ds;
-        let mut f = base.clone();
-        add_p1(&p, &s, &mut f, &Watch::default()).unwrap();
-        add_p2(&p, &s, &mut f, &Watch::default()).unwrap();
-        f.bifurcations.split_off(base.bifurcations.len())
+        let f = engine_figure(&p, &s, &Watch::default()).unwrap();
+        let located: Vec<Bifurcation> = f
+            .bifurcations
+            .iter()
+            .filter(|b| on_chain(&f, b))
+            .cloned()
+            .collect();
+        assert!(
+            located.len() > 10,
+            "ds = {ds}: {} located points",
+            located.len()
+        );
+        located
     };
     let reference = chains(PeriodicSettings::default().continuation.ds);
     for ds in [0.04, 0.07] {
@@ -784,6 +796,37 @@ fn at_stable_e3_p2_and_p6_are_one_branch_joined_where_the_stick_phase_appears() 
         j.after
     );
     stable_e3_numbers_are_those_docs_show(&f9, j);
+    the_hopf_point_of_e3_gives_birth_to_p7_which_ends_at_d(&f9);
+}
+
+/// At `stable-e3` E3 has a Hopf point (H2), and the engine's Hopf rule starts a periodic
+/// branch there, P7 (the recipe before the engine started one at E2's only). It is
+/// unstable, turns at a discontinuous fold and ends where its orbit shrinks onto d, the
+/// junction of E3 and E4, whose jump path has a complex pair crossing: its last point lies
+/// 9.0e-6 from d in ω (measured), within the last continuation step before the corrector
+/// fails on the collapsing orbit.
+fn the_hopf_point_of_e3_gives_birth_to_p7_which_ends_at_d(f9: &Figure) {
+    let (h2, d) = (bif(f9, "H2"), bif(f9, "d"));
+    let p7: Vec<&stickwhirl::diagram::BranchData> = f9.family("P7").collect();
+    assert_eq!(p7.len(), 1, "one P7 segment");
+    let (first, last) = (&p7[0].points[0], p7[0].points.last().unwrap());
+    // Started at amplitude 1e-3 on the critical eigenvector: the cycle's ω lies O(ε²) from
+    // the Hopf point's (1.5e-6 measured).
+    assert!(
+        (first.omega - h2.omega).abs() < 1e-5,
+        "P7 starts at {} , H2 at {}",
+        first.omega,
+        h2.omega
+    );
+    assert!(p7[0].points.iter().all(|q| !q.stable), "P7 is unstable");
+    assert!(
+        (last.omega - d.omega).abs() < 1e-4 && (last.r_max.unwrap() - d.y).abs() < 1e-3,
+        "P7 ends at omega {} r {:?}, d at {} r {}",
+        last.omega,
+        last.r_max,
+        d.omega,
+        d.y
+    );
 }
 
 /// docs/results.md's paragraph on `stable-e3` shows the junction, the points the two

@@ -155,6 +155,60 @@ pub struct Diagram<K> {
     pub unfollowed: Vec<(Origin, Unfollowed)>,
 }
 
+impl<K> Diagram<K> {
+    /// The part of the diagram whose kinds `keep` maps to `Some` (e.g. the equilibria of a
+    /// diagram that also holds periodic orbits), as a diagram of those kinds: the origins
+    /// and joins are renumbered, and those that point at a dropped branch are dropped
+    /// (a branch born on one of them is then a seed of the part, named by its origin).
+    pub fn restrict<J>(&self, keep: impl Fn(&K) -> Option<J>) -> Diagram<J> {
+        let kinds: Vec<Option<J>> = self.branches.iter().map(|b| keep(&b.kind)).collect();
+        let mut index = vec![None; kinds.len()];
+        let mut n = 0;
+        for (i, k) in kinds.iter().enumerate() {
+            if k.is_some() {
+                index[i] = Some(n);
+                n += 1;
+            }
+        }
+        let renumber = |o: &Origin| match *o {
+            Origin::Switch {
+                branch,
+                half,
+                detection,
+            } => index[branch].map(|branch| Origin::Switch {
+                branch,
+                half,
+                detection,
+            }),
+            Origin::Seed(_) => Some(o.clone()),
+        };
+        let branches = self
+            .branches
+            .iter()
+            .zip(kinds)
+            .filter_map(|(b, kind)| {
+                Some(DiagramBranch {
+                    kind: kind?,
+                    halves: b.halves.clone(),
+                    joins: b.joins.iter().map(|j| j.and_then(|j| index[j])).collect(),
+                    depth: b.depth,
+                    origins: b.origins.iter().filter_map(renumber).collect(),
+                    notes: b.notes.clone(),
+                })
+            })
+            .collect();
+        let unfollowed = self
+            .unfollowed
+            .iter()
+            .filter_map(|(o, why)| Some((renumber(o)?, why.clone())))
+            .collect();
+        Diagram {
+            branches,
+            unfollowed,
+        }
+    }
+}
+
 /// A seed's first point is on a known branch when re-solving that branch's problem at the
 /// point's parameter, from the branch's nearest point, lands on it to this (relative)
 /// tolerance: far above the corrector's 1e-11, far below the distance between distinct

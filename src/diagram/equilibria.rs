@@ -113,12 +113,12 @@ where
 
 /// The whirl branch and the pieces it passes into at its boundary points (f, d, g): at
 /// most this many.
-const MAX_PIECES: usize = 4;
+pub(super) const MAX_PIECES: usize = 4;
 
 /// The engine's diagram of an equilibrium figure: the trivial branch (state dimension `n`)
 /// in `mode` from ω = 0.05 at rest, and every piece the rules switch to from it, at most
 /// [`MAX_PIECES`] deep.
-fn from_the_trivial_branch<R, O>(
+pub(super) fn from_the_trivial_branch<R, O>(
     rules: &R,
     mode: Mode,
     n: usize,
@@ -129,6 +129,17 @@ where
     R: Rules<Kind = EquilibriumKind> + Sync,
     O: Observer + Clone + Send + Sync,
 {
+    let limits = Limits {
+        depth: MAX_PIECES,
+        ..Limits::default()
+    };
+    let seeds = vec![trivial_seed(mode, n)];
+    explore(rules, seeds, cont, &limits, observer, &mut |_| {})
+}
+
+/// The seed of an equilibrium diagram: the trivial branch (state dimension `n`) in `mode`
+/// at rest at ω = 0.05, followed up in ω.
+pub(super) fn trivial_seed(mode: Mode, n: usize) -> (String, Seed<EquilibriumKind>) {
     let mut t0 = DVector::zeros(n + 1);
     t0[n] = 1.0;
     let seed = Seed {
@@ -141,12 +152,7 @@ where
         both_ways: false,
         notes: vec![],
     };
-    let limits = Limits {
-        depth: MAX_PIECES,
-        ..Limits::default()
-    };
-    let seeds = vec![("the trivial branch at ω = 0.05".into(), seed)];
-    explore(rules, seeds, cont, &limits, observer, &mut |_| {})
+    ("the trivial branch at ω = 0.05".into(), seed)
 }
 
 /// What an equilibrium branch of Figs. 6 and 8 is posed in.
@@ -272,7 +278,7 @@ where
     /// The view: the trivial branch (label `{prefix}1`, with c and its other bifurcations),
     /// then the chain of whirl pieces (`{prefix}2` …) with their smooth bifurcations and the
     /// junctions f, d, g, h between them.
-    fn view(
+    pub(super) fn view(
         &self,
         recipe: &Recipe,
         diagram: &Diagram<EquilibriumKind>,

@@ -2,11 +2,49 @@
 //! Whirl Model's e1–e4 with the twist φ of (9.2) added; the torsional eigenvalues change
 //! their stability (E1 totally unstable, a Hopf point on E2).
 
-use super::equilibria::{DiagramError, EquilibriumSettings, Recipe, equilibria};
+use super::equilibria::{DiagramError, EquilibriumRules, EquilibriumSettings, Recipe, equilibria};
 use super::{Figure, Watch};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
 use crate::model::{FullPolar, FullStationary, Params, Sign};
-use nalgebra::SVector;
+use nalgebra::{DVector, SVector};
+
+/// The mode the trivial branch and the whirl branch start in: forward slip of the bit, no
+/// wall contact.
+pub const MODE: Mode = Mode {
+    bit: Some(Friction::Slipping(Sign::Pos)),
+    wall: Some(Wall::Free),
+};
+
+/// The full model's equilibrium rules (see [`EquilibriumRules`]): the trivial branch in
+/// stationary coordinates (9.1), the whirl branches in polar coordinates (9.2), started
+/// from c at radius `start_radius` with the crossing frequency as whirl speed.
+#[allow(clippy::type_complexity)]
+pub fn rules(
+    params: &Params,
+    start_radius: f64,
+) -> EquilibriumRules<
+    impl Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync + use<>,
+    impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>,
+    impl Fn(&DVector<f64>, f64, f64) -> SVector<f64, 5> + Copy + Sync + use<>,
+> {
+    let p = *params;
+    EquilibriumRules {
+        trivial: move |omega| Filippov::exact(FullStationary { params: p, omega }),
+        polar: move |omega| Filippov::exact(FullPolar { params: p, omega }),
+        polar_mode: MODE,
+        polar_start: |u_c: &DVector<f64>, whirl_speed, eps| {
+            SVector::from([eps, 0.0, whirl_speed, u_c[4], 0.0])
+        },
+        start_radius,
+    }
+}
+
+/// The labels and title of Fig. 8 (and of the equilibria of Fig. 9).
+pub const RECIPE: Recipe = Recipe {
+    figure: 8,
+    title: "Stick-slip Whirl Model, equilibrium branches",
+    prefix: "E",
+};
 
 /// Compute Fig. 8.
 pub fn figure8(
@@ -14,22 +52,14 @@ pub fn figure8(
     s: &EquilibriumSettings,
     watch: &Watch,
 ) -> Result<Figure, DiagramError> {
-    let p = *params;
-    let mode = Mode {
-        bit: Some(Friction::Slipping(Sign::Pos)),
-        wall: Some(Wall::Free),
-    };
+    let r = rules(params, s.start_radius);
     equilibria(
-        &Recipe {
-            figure: 8,
-            title: "Stick-slip Whirl Model, equilibrium branches",
-            prefix: "E",
-        },
-        move |omega| Filippov::exact(FullStationary { params: p, omega }),
-        mode,
-        move |omega| Filippov::exact(FullPolar { params: p, omega }),
-        mode,
-        |u_c, whirl_speed, eps| SVector::from([eps, 0.0, whirl_speed, u_c[4], 0.0]),
+        &RECIPE,
+        r.trivial,
+        MODE,
+        r.polar,
+        r.polar_mode,
+        r.polar_start,
         s,
         watch,
     )

@@ -1,36 +1,35 @@
 //! Figs. 9–12 of the paper: the full model's periodic branches, over its equilibria.
 //!
-//! Recipe:
-//! * E1–E4: Fig. 8.
-//! * P1, the pure stick-slip cycle at r = 0, in stationary coordinates: the Stick-slip
-//!   Model's cycle embedded with x = y = 0, continued by shooting both ways in ω; its
-//!   lateral multipliers give the Neimark–Sacker point from which P2 starts.
-//! * The chain P2 → P3 → P4 → … from that point, in polar coordinates, named by event
-//!   structure (see `by_event_structure`).
-//! * P6 from the Hopf point on E2: the equilibrium re-solved at the located ω, the cycle
-//!   started on its critical eigenvector at amplitude ε, continued through the wall
-//!   (P6 → P5) until P5 shrinks onto the junction f.
-//! * The period-doubled branches from the flips of both chains (`add_period_doubled`).
+//! A view of the diagram engine with the full model's switching rules
+//! ([`super::full_rules`]), seeded with the trivial branch at ω = 0.05 and with the
+//! stick-slip cycle that simulation finds at ω_start (it attracts), followed both ways:
+//! * E1–E4 as in Fig. 8;
+//! * P1, the stick-slip cycle at r = 0 in stationary coordinates, whose Neimark–Sacker
+//!   point gives birth to the chain P2 → P3 → P4 → … in polar coordinates, named by event
+//!   structure (see [`stick_slip_whirl_piece`]);
+//! * P6 from the Hopf point on E2, through the wall into P5, until P5 shrinks onto the
+//!   junction f (named [`hopf_cycle_piece`]);
+//! * the period-doubled branches of the flips of both (`{piece}x2`).
 //!
-//! The two chains need only Fig. 8 and are computed in parallel.
+//! Then the branches through the attractors the jumps land on ([`super::seed`]) and the
+//! junctions of branches met from two sides ([`super::junction`]) complete the figure.
 
-use super::equilibria::{DiagramError, EquilibriumSettings};
-use super::fig8::figure8;
+use super::doubled::{add_doubled, piece_at, truly_doubled};
+use super::equilibria::{DiagramError, EquilibriumKind, EquilibriumSettings, trivial_seed};
+use super::fig8::{MODE, RECIPE, rules};
+use super::full_rules::{Coordinates, FullRules, Kind, STICK_SLIP};
 use super::periodic_branches::{
-    PeriodicSettings, SECTION_SPEED, both_ways_branch, measured, periodic_points, r_max,
-    settle_on_section,
+    PeriodicSettings, SECTION_SPEED, measured, r_max, settle_on_section,
 };
 use super::segments::{Runs, add_periodic, name_segments};
-use super::{Figure, PointData, Watch};
-use crate::continuation::Problem;
-use crate::continuation::equilibrium::Equilibrium;
-use crate::continuation::hopf::{cycle_start, eigenvector};
-use crate::continuation::periodic::Periodic;
-use crate::continuation::spectrum::eigenvalues;
-use crate::continuation::switch::flip_start;
-use crate::continuation::{Point, Settings, continue_branch, solve_at};
-use crate::dynamics::{Filippov, Friction, Mode, Wall};
-use crate::model::{Form, FullPolar, FullStationary, Params, Sign, StickSlip};
+use super::{Bifurcation, BranchData, Figure, PointData, Watch, equilibrium_point};
+use crate::continuation::engine::{
+    Diagram, DiagramBranch, Either, Limits, Origin, Rules, Seed, explore,
+};
+use crate::continuation::switch::Start;
+use crate::continuation::{Branch, Change, Quiet, Settings, continue_branch};
+use crate::dynamics::Filippov;
+use crate::model::{Form, FullPolar, FullStationary, Params};
 use nalgebra::{DVector, SVector};
 
 /// Compute Fig. 9 (with the zooms of Figs. 10–12 being views of the same data).
@@ -39,39 +38,7 @@ pub fn figure9(
     s: &PeriodicSettings,
     watch: &Watch,
 ) -> Result<Figure, DiagramError> {
-    let eq = EquilibriumSettings {
-        omega_max: s.omega_max,
-        ..EquilibriumSettings::default()
-    };
-    let mut fig = figure8(params, &eq, watch)?;
-    fig.figure = 9;
-    fig.title = "Stick-slip Whirl Model, periodic branches".into();
-    fig.y_label = "r (equilibria), max r (periodic) [m]".into();
-
-    // The chain from P1's Neimark–Sacker point and the one from E2's Hopf point need only
-    // Fig. 8: they are computed in parallel.
-    let base = fig.bifurcations.len();
-    let base_branches = fig.branches.len();
-    let (from_p1, from_e2) = rayon::join(
-        || {
-            let mut f = fig.clone();
-            add_p1(params, s, &mut f, watch)?;
-            add_p2(params, s, &mut f, watch)?;
-            Ok::<_, DiagramError>(f)
-        },
-        || {
-            let mut f = fig.clone();
-            add_p6(params, s, &mut f, watch)?;
-            Ok::<_, DiagramError>(f)
-        },
-    );
-    let (mut fig, from_e2) = (from_p1?, from_e2?);
-    super::segments::merge(
-        &mut fig,
-        from_e2.branches.into_iter().skip(base_branches).collect(),
-        from_e2.bifurcations.into_iter().skip(base).collect(),
-    );
-    fig.y_axis = super::y_axis(9);
+    let mut fig = engine_figure(params, s, watch)?;
     // The motions the losses of stability jump to, where no branch above reaches them.
     super::seed::add_jump_branches(params, s, &window(s), &mut fig, watch);
     // Branches that are one, met from two sides at a corner neither continuation passes.
@@ -80,24 +47,90 @@ pub fn figure9(
     Ok(fig)
 }
 
+/// Fig. 9 as the engine computes it from its two seeds, before the branches seeded from
+/// the jumps' attractors and the junctions are added.
+pub fn engine_figure(
+    params: &Params,
+    s: &PeriodicSettings,
+    watch: &Watch,
+) -> Result<Figure, DiagramError> {
+    let fail = |message: String| DiagramError::Failed { figure: 9, message };
+    let rules = full_rules(params, s);
+    let seeds = vec![
+        equilibrium_seed(trivial_seed(MODE, 6)),
+        (
+            "simulated stick-slip cycle".into(),
+            stick_slip_seed(&rules, s)?,
+        ),
+    ];
+    let mut taken = Taken::new(&rules, watch);
+    let diagram = explore(
+        &rules,
+        seeds,
+        &window(s),
+        &Limits::default(),
+        &watch.observer(),
+        &mut |b| taken.take(b),
+    );
+    let mut fig = taken.view(&diagram, s.omega_max).map_err(fail)?;
+    fig.y_axis = super::y_axis(9);
+    name_segments(&mut fig);
+    Ok(fig)
+}
+
+fn equilibrium_seed((name, s): (String, Seed<EquilibriumKind>)) -> (String, Seed<Kind>) {
+    let seed = Seed {
+        kind: Kind::Equilibrium(s.kind),
+        start: s.start,
+        both_ways: s.both_ways,
+        notes: s.notes,
+    };
+    (name, seed)
+}
+
+/// The full model's rules with the equilibria's settings of Fig. 8 up to ω_max.
+#[allow(clippy::type_complexity)]
+fn full_rules(
+    params: &Params,
+    s: &PeriodicSettings,
+) -> FullRules<
+    impl Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync + use<>,
+    impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>,
+    impl Fn(&DVector<f64>, f64, f64) -> SVector<f64, 5> + Copy + Sync + use<>,
+> {
+    let eq = EquilibriumSettings {
+        omega_max: s.omega_max,
+        ..EquilibriumSettings::default()
+    };
+    let mut equilibrium_settings = eq.continuation;
+    equilibrium_settings.lambda_max = eq.omega_max;
+    FullRules {
+        equilibria: rules(params, eq.start_radius),
+        equilibrium_settings,
+        periodic_settings: window(s),
+        integration: s.integration,
+    }
+}
+
 fn window(s: &PeriodicSettings) -> Settings {
     let mut cont = s.continuation;
     (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
     cont
 }
 
-/// P1 (both ways from `omega_start`), added to `fig`.
-pub fn add_p1(
-    params: &Params,
+/// The seed P1: the stick-slip cycle of the Stick-slip Model that simulation settles on at
+/// ω_start, embedded at r = 0 (x = y = ẋ = ẏ = 0) on the section φ̇ = [`SECTION_SPEED`],
+/// followed both ways in ω.
+fn stick_slip_seed<MS, MP, St>(
+    rules: &FullRules<MS, MP, St>,
     s: &PeriodicSettings,
-    fig: &mut Figure,
-    watch: &Watch,
-) -> Result<(), DiagramError> {
-    let fail = |message: String| DiagramError::Failed { figure: 9, message };
-    let p = *params;
-    let cont = window(s);
-    // P1: the stick-slip cycle at r = 0.
-    let ss = Filippov::exact(StickSlip {
+) -> Result<Seed<Kind>, DiagramError>
+where
+    MS: Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync,
+    MP: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync,
+{
+    let p = (rules.equilibria.trivial)(s.omega_start).form.params;
+    let ss = Filippov::exact(crate::model::StickSlip {
         params: p,
         omega: s.omega_start,
     });
@@ -108,203 +141,338 @@ pub fn add_p1(
         (1, SECTION_SPEED),
         &s.integration,
     )
-    .ok_or_else(|| fail("no stick-slip cycle found by simulation".into()))?;
-    let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
-    let p1 = Periodic::new(stationary, (5, SECTION_SPEED), s.integration);
-    let u0 = DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]);
-    let y = measured(&p1, r_max);
-    both_ways_branch(
-        &p1,
-        &u0,
-        s.omega_start,
-        &cont,
-        "P1",
-        "periodic, r = 0 (stationary coordinates)",
-        y,
-        fig,
-        watch,
-    );
-    Ok(())
+    .ok_or_else(|| DiagramError::Failed {
+        figure: 9,
+        message: "no stick-slip cycle found by simulation".into(),
+    })?;
+    let mut tangent = DVector::zeros(8);
+    tangent[7] = 1.0;
+    Ok(Seed {
+        kind: STICK_SLIP,
+        start: Start {
+            u: DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]),
+            lambda: s.omega_start,
+            tangent,
+        },
+        both_ways: true,
+        notes: vec![],
+    })
 }
 
-/// P6 from the Hopf point on E2 of `fig` (a Fig. 8), through the wall into P5 and on to
-/// where P5 shrinks onto the junction f; with the period-doubled branches of its flips.
-pub fn add_p6(
-    params: &Params,
-    s: &PeriodicSettings,
-    fig: &mut Figure,
-    watch: &Watch,
-) -> Result<(), DiagramError> {
-    let Some((p6, b6)) = branch_p6(params, s, fig, false, watch)? else {
-        return Ok(());
-    };
-    let y6 = measured(&p6, r_max);
-    let class = |p: &PointData| {
-        if p.events.iter().any(|e| e == "contact_start") {
-            "P5"
+/// How a periodic branch's points are named: by the structure of the chain it belongs to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Naming {
+    /// P1, the stick-slip cycle at r = 0.
+    StickSlip,
+    /// The chain from P1's Neimark–Sacker point: [`stick_slip_whirl_piece`].
+    StickSlipWhirl,
+    /// The cycles born at the Hopf point of E2: [`hopf_cycle_piece`].
+    HopfCycle,
+    /// The cycles born at a Hopf point of a later whirl piece: P7.
+    LaterHopfCycle,
+}
+
+impl Naming {
+    fn class(self) -> fn(&PointData) -> &'static str {
+        match self {
+            Naming::StickSlip => |_| "P1",
+            Naming::StickSlipWhirl => stick_slip_whirl_piece,
+            Naming::HopfCycle => hopf_cycle_piece,
+            Naming::LaterHopfCycle => |_| "P7",
+        }
+    }
+}
+
+/// A periodic branch drawn: its segments and located points, labelled as if it were
+/// alone in a figure (the view renames on merging), with how it is named.
+struct Drawn {
+    naming: Naming,
+    branches: Vec<BranchData>,
+    bifurcations: Vec<Bifurcation>,
+}
+
+/// The branches as the engine takes them: each periodic one drawn at once (and streamed to
+/// the notebook), each equilibrium piece streamed as a provisional drawing (the view
+/// names the pieces and their junctions once all are known).
+struct Taken<'a, R> {
+    rules: &'a R,
+    watch: &'a Watch,
+    branches: Vec<DiagramBranch<Kind>>,
+    drawn: Vec<Option<Drawn>>,
+}
+
+impl<'a, MS, MP, St> Taken<'a, FullRules<MS, MP, St>>
+where
+    MS: Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync,
+    MP: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync,
+{
+    fn new(rules: &'a FullRules<MS, MP, St>, watch: &'a Watch) -> Self {
+        Taken {
+            rules,
+            watch,
+            branches: Vec::new(),
+            drawn: Vec::new(),
+        }
+    }
+
+    fn take(&mut self, b: &DiagramBranch<Kind>) {
+        let drawn = match b.kind {
+            Kind::Equilibrium(kind) => {
+                self.watch.computed(&provisional(kind, b));
+                None
+            }
+            Kind::Periodic {
+                coordinates,
+                section,
+                doubled,
+            } => {
+                let problem = self.rules.periodic(coordinates, section);
+                match &problem {
+                    Either::A(p) => self.draw(p, b, doubled),
+                    Either::B(p) => self.draw(p, b, doubled),
+                }
+            }
+        };
+        self.branches.push(b.clone());
+        self.drawn.push(drawn);
+    }
+
+    /// Fig. 9 from the engine's diagram: the equilibria as in Fig. 8, then P1, then each
+    /// chain born on a bifurcation (from P1's Neimark–Sacker point, then from Hopf points),
+    /// each followed by its doubled branches.
+    fn view(self, diagram: &Diagram<Kind>, omega_max: f64) -> Result<Figure, String>
+    where
+        St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, 5>,
+    {
+        let equilibria = diagram.restrict(|k| match k {
+            Kind::Equilibrium(e) => Some(*e),
+            Kind::Periodic { .. } => None,
+        });
+        let mut fig = self
+            .rules
+            .equilibria
+            .view(&RECIPE, &equilibria, omega_max)?;
+        fig.figure = 9;
+        fig.title = "Stick-slip Whirl Model, periodic branches".into();
+        fig.y_label = "r (equilibria), max r (periodic) [m]".into();
+        let order = self.drawing_order();
+        let mut drawn = self.drawn;
+        for i in order {
+            if let Some(d) = drawn[i].take() {
+                super::segments::merge(&mut fig, d.branches, d.bifurcations);
+            }
+        }
+        Ok(fig)
+    }
+
+    /// The periodic branches drawn, in the figure's order: P1, then the roots of each
+    /// chain (born at P1's Neimark–Sacker point, then at Hopf points) in the engine's
+    /// order, each followed by the doubled branches born on it.
+    fn drawing_order(&self) -> Vec<usize> {
+        let n = self.branches.len();
+        let doubled =
+            |i: usize| matches!(self.branches[i].kind, Kind::Periodic { doubled: true, .. });
+        let parent = |i: usize| match self.branches[i].origins.first() {
+            Some(Origin::Switch { branch, .. }) => Some(*branch),
+            _ => None,
+        };
+        let naming = |i: usize| self.drawn[i].as_ref().map(|d| d.naming);
+        let mut order = Vec::new();
+        for chain in [
+            Naming::StickSlip,
+            Naming::StickSlipWhirl,
+            Naming::HopfCycle,
+            Naming::LaterHopfCycle,
+        ] {
+            for root in (0..n).filter(|&i| naming(i) == Some(chain) && !doubled(i)) {
+                order.push(root);
+                order.extend(
+                    (0..n)
+                        .filter(|&j| doubled(j) && parent(j) == Some(root) && naming(j).is_some()),
+                );
+            }
+        }
+        order
+    }
+
+    /// How the branch born at `origin` is named: after the branch it was born on.
+    fn naming(&self, origin: Option<&Origin>) -> Option<Naming> {
+        let Some(&Origin::Switch { branch, .. }) = origin else {
+            return Some(Naming::StickSlip);
+        };
+        match self.branches.get(branch)?.kind {
+            Kind::Equilibrium(EquilibriumKind::Whirl(_)) => Some(self.hopf_naming(branch)),
+            Kind::Periodic {
+                doubled: false,
+                coordinates: Coordinates::Stationary,
+                ..
+            } => Some(Naming::StickSlipWhirl),
+            _ => self.drawn.get(branch)?.as_ref().map(|d| d.naming),
+        }
+    }
+
+    /// The naming of a cycle born at a Hopf point of whirl piece `piece`: the paper's P6
+    /// (P5 in contact) on the piece born at c (E2); P7 on a later piece, which the paper
+    /// has none of (at `stable-e3` one is born on E3).
+    fn hopf_naming(&self, piece: usize) -> Naming {
+        let on_e2 = matches!(
+            self.branches[piece].origins.first(),
+            Some(&Origin::Switch { branch, .. })
+                if matches!(self.branches[branch].kind, Kind::Equilibrium(EquilibriumKind::Trivial(_)))
+        );
+        if on_e2 {
+            Naming::HopfCycle
         } else {
-            "P6"
+            Naming::LaterHopfCycle
+        }
+    }
+
+    fn draw<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+        &self,
+        problem: &crate::continuation::periodic::Periodic<F, N, M>,
+        b: &DiagramBranch<Kind>,
+        doubled: bool,
+    ) -> Option<Drawn> {
+        let origin = b.origins.first();
+        let naming = self.naming(origin)?;
+        let mut part = Figure::empty(9);
+        if doubled {
+            let Some(&Origin::Switch {
+                branch,
+                half,
+                detection,
+            }) = origin
+            else {
+                return None;
+            };
+            let flip = &self.branches[branch].halves[half].detections[detection];
+            let half = &b.halves[0];
+            if !truly_doubled(problem, half) {
+                return None;
+            }
+            let piece = piece_at(problem, &flip.point, naming.class());
+            add_doubled(problem, half, &piece, &mut part, self.watch);
+        } else {
+            let runs = match &b.halves[..] {
+                [up, down] => Runs::BothWays { down, up },
+                [one] => Runs::One(one),
+                _ => return None,
+            };
+            let class = naming.class();
+            let mode = match naming {
+                Naming::StickSlip => "periodic, r = 0 (stationary coordinates)",
+                _ => POLAR,
+            };
+            let y = measured(problem, r_max);
+            let family = |p: &PointData| class(p).to_string();
+            add_periodic(problem, runs, family, mode, y, &mut part, self.watch);
+        }
+        Some(Drawn {
+            naming,
+            branches: part.branches,
+            bifurcations: part.bifurcations,
+        })
+    }
+}
+
+/// An equilibrium piece drawn before the figure is named: split by stability, labelled
+/// E1 (the trivial branch) or E (a whirl piece).
+fn provisional(kind: EquilibriumKind, b: &DiagramBranch<Kind>) -> Vec<BranchData> {
+    let half = &b.halves[0];
+    // The trivial branch in stationary coordinates at r = 0; a whirl piece in polar ones,
+    // whose first component is r.
+    let (label, mode, points) = match kind {
+        EquilibriumKind::Trivial(m) => {
+            let at = |q: &crate::continuation::Point| {
+                equilibrium_point(q, &FullStationary::NAMES, 0.0, q.lambda)
+            };
+            ("E1", m, half.points.iter().map(at).collect())
+        }
+        EquilibriumKind::Whirl(m) => {
+            let at = |q: &crate::continuation::Point| {
+                equilibrium_point(q, &FullPolar::NAMES, q.u[0], q.lambda)
+            };
+            ("E", m, half.points.iter().map(at).collect())
         }
     };
-    let family = |p: &PointData| class(p).to_string();
-    add_periodic(&p6, Runs::One(&b6), family, POLAR, y6, fig, watch);
-    add_period_doubled(p6.make, &p6, &b6, class, &window(s), fig, watch);
-    Ok(())
+    super::split_by_stability(label, &mode.describe(), half, points)
 }
 
-/// The shooting problem of P6 and its branch from the Hopf point on E2 of `fig` (a Fig. 8;
-/// `None` if E2 has no Hopf point), through the wall or, with `stop_at_wall`, until it
-/// reaches it.
+/// The mode of the periodic branches in polar coordinates.
+const POLAR: &str = "periodic, polar coordinates";
+
+/// The shooting problem of P6 and its start: the full model's Hopf rule
+/// ([`super::full_rules::hopf_cycle`]) at the first Hopf point of a whirl equilibrium in
+/// the equilibria's diagram (E2's); `None` if no whirl equilibrium has one.
+#[allow(clippy::type_complexity)]
+pub fn p6_start(
+    params: &Params,
+    s: &PeriodicSettings,
+) -> Option<(
+    crate::continuation::periodic::Periodic<
+        FullPolar,
+        5,
+        impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>,
+    >,
+    Start,
+)> {
+    let rules = full_rules(params, s);
+    let eq = &rules.equilibria;
+    let cont = rules.equilibrium_settings;
+    let diagram = super::equilibria::from_the_trivial_branch(eq, MODE, 6, &cont, &Quiet);
+    diagram.branches.iter().find_map(|b| {
+        let EquilibriumKind::Whirl(_) = b.kind else {
+            return None;
+        };
+        let first = b.halves[0].points.first()?;
+        let near = Start {
+            u: first.u.clone(),
+            lambda: first.lambda,
+            tangent: first.tangent.clone(),
+        };
+        let Either::B(whirl) = eq.problem(&b.kind, &near) else {
+            return None;
+        };
+        let seed = b
+            .detections()
+            .filter(|d| d.change == Change::Hopf)
+            .find_map(|d| super::full_rules::hopf_cycle(&whirl, d))?;
+        let Kind::Periodic { section, .. } = seed.kind else {
+            return None;
+        };
+        let problem =
+            crate::continuation::periodic::Periodic::new(eq.polar, section, s.integration);
+        Some((problem, seed.start))
+    })
+}
+
+/// P6 from its start ([`p6_start`]) through the wall or, with `stop_at_wall`, until it
+/// reaches it; `None` if there is no Hopf point to start from.
 #[allow(clippy::type_complexity)]
 pub fn branch_p6(
     params: &Params,
     s: &PeriodicSettings,
-    fig: &Figure,
     stop_at_wall: bool,
     watch: &Watch,
-) -> Result<
-    Option<(
-        Periodic<FullPolar, 5, impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>>,
-        crate::continuation::Branch,
-    )>,
-    DiagramError,
-> {
-    let fail = |message: String| DiagramError::Failed { figure: 9, message };
-    let p = *params;
-    let cont = window(s);
-    let Some(h) = fig
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == super::BifurcationType::Hopf && fig.on_family(b, "E2"))
-    else {
-        return Ok(None);
-    };
-    let e2 = fig
-        .family("E2")
-        .flat_map(|b| b.points.iter())
-        .min_by(|a, b| {
-            (a.omega - h.omega)
-                .abs()
-                .total_cmp(&(b.omega - h.omega).abs())
-        });
-    let frequency = h
-        .details
-        .0
-        .iter()
-        .find(|(k, _)| k == "frequency")
-        .map(|(_, v)| *v)
-        .unwrap_or(0.0);
-    let Some(e2) = e2 else {
-        return Ok(None);
-    };
-    {
-        let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
-        let mode = Mode {
-            bit: Some(Friction::Slipping(Sign::Pos)),
-            wall: Some(Wall::Free),
-        };
-        let z_guess = SVector::<f64, 5>::from_iterator(e2.state.0.iter().map(|(_, v)| *v));
-        let problem = Equilibrium::new(polar, mode, &z_guess, h.omega);
-        let x_h = solve_at(
-            &problem,
-            &DVector::from_column_slice(z_guess.as_slice()),
-            h.omega,
-            &Settings::default(),
-        )
-        .map_err(|e| {
-            fail(format!(
-                "E2 could not be re-solved at the Hopf point: {e:?}"
-            ))
-        })?
-        .u;
-        let zh = SVector::<f64, 5>::from_iterator(x_h.iter().copied());
-        let a = nalgebra::DMatrix::from_column_slice(
-            5,
-            5,
-            problem.field_jacobian(&zh, h.omega).as_slice(),
-        );
-        let (x0, k, t_period, dir) = cycle_start(&a, &x_h, frequency, 1e-3)
-            .ok_or_else(|| fail("no critical eigenvector at the Hopf point".into()))?;
-        let mut p6 = Periodic::new(polar, (k, x_h[k]), s.integration);
-        p6.stop_at_grazing = stop_at_wall;
-        let u0 = DVector::from_iterator(6, x0.iter().copied().chain([t_period]));
-        let mut t0 = DVector::zeros(7);
-        t0.rows_mut(0, 5).copy_from(&dir);
-        let b6 = continue_branch(&p6, &u0, h.omega, &t0, &cont, &mut watch.observer());
-        Ok(Some((p6, b6)))
-    }
-}
-
-/// P2 from the Neimark–Sacker point of P1 (in `fig`), in polar coordinates.
-///
-/// At the Neimark–Sacker point a lateral Floquet mode of P1 has modulus 1. The model is
-/// isotropic, so that mode is a circular whirl: in polar coordinates its ṙ/r and Ω do not
-/// depend on its amplitude or phase, and the torus born there is a periodic orbit with
-/// P1's period. The start is that mode at radius ε on P1's section φ̇ = [`SECTION_SPEED`].
-pub fn add_p2(
-    params: &Params,
-    s: &PeriodicSettings,
-    fig: &mut Figure,
-    watch: &Watch,
-) -> Result<(), DiagramError> {
-    let fail = |message: String| DiagramError::Failed { figure: 9, message };
-    let p = *params;
-    let cont = window(s);
-    let Some(ns) = fig
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == super::BifurcationType::NeimarkSacker && fig.on_family(b, "P1"))
-        .cloned()
-    else {
-        return Ok(());
-    };
-    let p1_points = fig.family("P1").flat_map(|b| b.points.iter());
-    let near = p1_points
-        .min_by(|a, b| {
-            (a.omega - ns.omega)
-                .abs()
-                .total_cmp(&(b.omega - ns.omega).abs())
-        })
-        .ok_or_else(|| fail("no P1 point".into()))?;
-    let stationary = move |omega| Filippov::exact(FullStationary { params: p, omega });
-    let p1 = Periodic::new(stationary, (5, SECTION_SPEED), s.integration);
-    let u = DVector::from_iterator(7, near.state.0.iter().map(|(_, v)| *v));
-    let x = solve_at(&p1, &u, ns.omega, &cont)
-        .map_err(|e| {
-            fail(format!(
-                "P1 could not be re-solved at the Neimark-Sacker point: {e:?}"
-            ))
-        })?
-        .u;
-    let phi = p1
-        .stability_matrix(&x, ns.omega)
-        .ok_or_else(|| fail("no monodromy matrix at the Neimark-Sacker point".into()))?;
-    let mu = eigenvalues(&phi)
-        .map_err(|e| fail(e.to_string()))?
-        .into_iter()
-        .filter(|m| m.im > 1e-8)
-        .min_by(|a, b| (a.norm() - 1.0).abs().total_cmp(&(b.norm() - 1.0).abs()))
-        .ok_or_else(|| fail("no critical pair at the Neimark-Sacker point".into()))?;
-    let v = eigenvector(&phi, mu).ok_or_else(|| fail("no critical eigenvector".into()))?;
-    let (xl, yl, xd, yd) = (v[0].re, v[1].re, v[2].re, v[3].re);
-    let r2 = xl * xl + yl * yl;
-    if r2 < 1e-20 {
-        return Err(fail("the critical mode has no lateral displacement".into()));
-    }
-    let (rate, whirl) = ((xl * xd + yl * yd) / r2, (xl * yd - yl * xd) / r2);
-    let eps = 1e-3;
-    let polar = move |omega| Filippov::exact(FullPolar { params: p, omega });
-    let p2 = Periodic::new(polar, (4, SECTION_SPEED), s.integration);
-    let u0 = DVector::from_vec(vec![eps, eps * rate, whirl, x[4], x[5], x[6]]);
-    let mut t0 = DVector::zeros(7);
-    t0[0] = 1.0;
-    let b2 = continue_branch(&p2, &u0, ns.omega, &t0, &cont, &mut watch.observer());
-    let y2 = measured(&p2, r_max);
-    let class = stick_slip_whirl_piece;
-    let family = |p: &PointData| class(p).to_string();
-    add_periodic(&p2, Runs::One(&b2), family, POLAR, y2, fig, watch);
-    add_period_doubled(polar, &p2, &b2, class, &cont, fig, watch);
-    Ok(())
+) -> Option<(
+    crate::continuation::periodic::Periodic<
+        FullPolar,
+        5,
+        impl Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync + use<>,
+    >,
+    Branch,
+)> {
+    let (mut p6, start) = p6_start(params, s)?;
+    p6.stop_at_grazing = stop_at_wall;
+    let b6 = continue_branch(
+        &p6,
+        &start.u,
+        start.lambda,
+        &start.tangent,
+        &window(s),
+        &mut watch.observer(),
+    );
+    Some((p6, b6))
 }
 
 /// The paper's name for a piece of the chain from P1's Neimark–Sacker point by its event
@@ -321,108 +489,15 @@ pub fn stick_slip_whirl_piece(p: &PointData) -> &'static str {
     }
 }
 
-/// Branch switching at the period doublings of `b`: at a flip point the monodromy matrix
-/// has the multiplier −1 with eigenvector v, and the doubled orbit is born there with
-/// period 2T, through z* + εv. The start is z* + εv′, with v′ = v moved along the flow
-/// direction f(z*) until it lies in the section (v′[k] = 0), period 2T; the initial
-/// tangent is v′, so the corrector fixes the new orbit's amplitude and ω follows. Each
-/// doubled branch is named after the piece it starts from: P4×2, P5×2, …, primed when a
-/// piece has several.
-pub(super) fn add_period_doubled<
-    F: Form<N>,
-    M: Fn(f64) -> Filippov<F, N> + Copy + Sync,
-    const N: usize,
->(
-    make: M,
-    base: &Periodic<F, N, M>,
-    b: &crate::continuation::Branch,
-    class: impl Fn(&PointData) -> &'static str + Copy,
-    cont: &Settings,
-    fig: &mut Figure,
-    watch: &Watch,
-) {
-    let flips = b
-        .detections
-        .iter()
-        .enumerate()
-        .filter(|(_, d)| d.change == crate::continuation::Change::PeriodDoubling);
-    // A flip inside a grazing layer is the stiff-wall limit's discontinuous flip: its
-    // doubled branch is not one this smooth branch switch can start.
-    let layers = super::periodic_branches::boundary_layers(b);
-    for (_, d) in flips.filter(|(i, _)| !layers.iter().any(|&(_, j)| j == *i)) {
-        let Some(start) = doubled_start(base, &d.point) else {
-            continue;
-        };
-        let Some(here) = periodic_points(base, std::slice::from_ref(&d.point)).pop() else {
-            continue;
-        };
-        let piece = class(&here);
-        let doubled = Periodic::new(make, base.section, base.opts);
-        let settings = Settings {
-            max_steps: cont.max_steps.min(DOUBLED_STEPS),
-            ..*cont
-        };
-        let (u0, t0) = start;
-        let omega0 = d.point.lambda + DOUBLED_START * t0[N + 1];
-        let branch = continue_branch(&doubled, &u0, omega0, &t0, &settings, &mut watch.observer());
-        if !truly_doubled(base, &branch) {
-            continue;
-        }
-        let family = format!("{piece}x2");
-        let y = measured(&doubled, r_max);
-        add_periodic(
-            &doubled,
-            Runs::One(&branch),
-            |_| family.clone(),
-            "periodic, polar coordinates, period doubled",
-            y,
-            fig,
-            watch,
-        );
+/// The paper's name for a piece of the chain born at E2's Hopf point: P6 free of the wall,
+/// P5 once it has contact (Section 9.3).
+pub fn hopf_cycle_piece(p: &PointData) -> &'static str {
+    if p.events.iter().any(|e| e == "contact_start") {
+        "P5"
+    } else {
+        "P6"
     }
 }
-
-/// At most this many continuation steps of a doubled branch: enough to show where it goes
-/// (and its own bifurcations near the flip), not the whole cascade.
-const DOUBLED_STEPS: usize = 40;
-
-/// Whether a branch of the doubled problem is not just the period-1 orbit run twice: half
-/// way along it, the orbit must not close after half its period.
-fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
-    base: &Periodic<F, N, M>,
-    b: &crate::continuation::Branch,
-) -> bool {
-    let Some(q) = b.points.get(b.points.len() / 2) else {
-        return false;
-    };
-    let mut half = q.u.clone();
-    half[N] *= 0.5;
-    // A half-period shot that fails tells nothing about closing: not counted as doubled.
-    base.residual(&half, q.lambda)
-        .is_ok_and(|gap| gap.amax().is_finite() && gap.amax() > 1e-6)
-}
-
-/// How far from the flip point the doubled orbit is started (in the state's units): small,
-/// because flips here sit close to folds and grazing points, where the period-1 branch
-/// curves within 1e-3 of the flip point and the corrector would fall back onto it.
-const DOUBLED_START: f64 = 1e-5;
-
-/// The start (u0, tangent) of the doubled orbit at a located flip point (see
-/// [`add_period_doubled`] and [`flip_start`]); `None` without a real multiplier near −1.
-fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
-    base: &Periodic<F, N, M>,
-    at: &Point,
-) -> Option<(DVector<f64>, DVector<f64>)> {
-    let phi = base.stability_matrix(&at.u, at.lambda)?;
-    let z = SVector::<f64, N>::from_iterator(at.u.iter().take(N).copied());
-    let sys = (base.make)(at.lambda);
-    let f = sys.field(sys.initial_mode(&z), &z);
-    let f = DVector::from_column_slice(f.as_slice());
-    flip_start(&phi, &f, base.section.0, at, DOUBLED_START).map(|s| (s.u, s.tangent))
-}
-
-/// The mode of the periodic branches in polar coordinates.
-const POLAR: &str = "periodic, polar coordinates";
 
 /// Figs. 10–12: zooms of Fig. 9 (the paper's figures are lost, so the windows are chosen
 /// from the data and the paper's text): Fig. 10 frames the periodic branches P2–P6; Fig. 11

@@ -3,11 +3,13 @@
 //! stability per point, bifurcations with their spectra on both sides and the set-valued
 //! jump between them — that the YAML writer, the SVG writer and the TUI all draw.
 
+pub mod doubled;
 pub mod equilibria;
 pub mod fig6;
 pub mod fig7;
 pub mod fig8;
 pub mod fig9;
+pub mod full_rules;
 pub mod jump;
 pub mod junction;
 pub mod periodic_branches;
@@ -98,6 +100,20 @@ impl Figure {
 
     /// Whether a located point lies on a segment of `family` (the equilibria's points
     /// name the family itself: `E2`, `E2 → E3`).
+    /// A figure with no branches yet (a part drawn to be merged into figure `figure`).
+    pub fn empty(figure: u32) -> Figure {
+        Figure {
+            figure,
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            y_axis: y_axis(figure),
+            window: None,
+            branches: Vec::new(),
+            bifurcations: Vec::new(),
+        }
+    }
+
     pub fn on_family(&self, b: &Bifurcation, family: &str) -> bool {
         b.branch.split(" → ").any(|l| l == family)
             || self.segments_of(b).any(|s| s.family == family)

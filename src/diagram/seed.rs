@@ -324,7 +324,7 @@ pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
         fig.bifurcations.push(j);
     }
     for b in [&down, &up] {
-        super::fig9::add_period_doubled(problem.make, problem, b, class, cont, fig, watch);
+        super::doubled::add_period_doubled(problem, b, class, cont, fig, watch);
     }
     let halves = [(&down, labels.first()), (&up, labels.last())];
     for (half, end) in halves {
@@ -411,7 +411,7 @@ fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
             x.branch = format!("{end} → {next}");
         }
     }
-    super::fig9::add_period_doubled(switched.make, &switched, &b, class, cont, fig, watch);
+    super::doubled::add_period_doubled(&switched, &b, class, cont, fig, watch);
 }
 
 /// The mode of the seeded branches.

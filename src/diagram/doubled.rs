@@ -1,0 +1,150 @@
+//! The period-doubled branches: where a periodic branch has a flip, the orbit of twice its
+//! period born there (a switching rule of the full model's diagram, and of the seeded
+//! branches).
+//!
+//! At a flip point the monodromy matrix has the multiplier −1 with eigenvector v, and the
+//! doubled orbit is born there with period 2T, through z* + εv. The start is z* + εv′,
+//! with v′ = v moved along the flow direction f(z*) until it lies in the section
+//! (v′\[k\] = 0), period 2T; the initial tangent is v′, so the corrector fixes the new
+//! orbit's amplitude and ω follows (see [`flip_start`]).
+
+use super::periodic_branches::{boundary_layers, measured, periodic_points, r_max};
+use super::segments::{Runs, add_periodic};
+use super::{Figure, PointData, Watch};
+use crate::continuation::periodic::Periodic;
+use crate::continuation::switch::{Start, flip_start};
+use crate::continuation::{Branch, Change, Detection, Point, Problem, Settings, continue_branch};
+use crate::dynamics::Filippov;
+use crate::model::Form;
+use nalgebra::{DVector, SVector};
+
+/// At most this many continuation steps of a doubled branch: enough to show where it goes
+/// (and its own bifurcations near the flip), not the whole cascade.
+pub const DOUBLED_STEPS: usize = 40;
+
+/// How far from the flip point the doubled orbit is started (in the state's units): small,
+/// because flips here sit close to folds and grazing points, where the period-1 branch
+/// curves within 1e-3 of the flip point and the corrector would fall back onto it.
+const DOUBLED_START: f64 = 1e-5;
+
+/// The mode of a doubled branch in polar coordinates.
+pub const DOUBLED_MODE: &str = "periodic, polar coordinates, period doubled";
+
+/// Whether detection `d` of `b` is a flip from which a doubled branch is started: not one
+/// inside a grazing layer, which is the stiff-wall limit's discontinuous flip, whose
+/// doubled branch this smooth branch switch cannot start.
+pub fn switches_at_flip(b: &Branch, d: &Detection) -> bool {
+    let Some(i) = b.detections.iter().position(|x| std::ptr::eq(x, d)) else {
+        return false;
+    };
+    d.change == Change::PeriodDoubling && !boundary_layers(b).iter().any(|&(_, j)| j == i)
+}
+
+/// The doubled branches of the flips of `b`, a branch of `base`, added to `fig`: each named
+/// after the piece it starts from (`class` of the flip point) as `{piece}x2`, and kept only
+/// if it is not the period-1 orbit run twice (see [`truly_doubled`]).
+pub fn add_period_doubled<
+    F: Form<N>,
+    M: Fn(f64) -> Filippov<F, N> + Copy + Sync,
+    const N: usize,
+>(
+    base: &Periodic<F, N, M>,
+    b: &Branch,
+    class: impl Fn(&PointData) -> &'static str + Copy,
+    cont: &Settings,
+    fig: &mut Figure,
+    watch: &Watch,
+) {
+    for d in b.detections.iter().filter(|d| switches_at_flip(b, d)) {
+        let Some(start) = doubled_start(base, &d.point) else {
+            continue;
+        };
+        let settings = Settings {
+            max_steps: cont.max_steps.min(DOUBLED_STEPS),
+            ..*cont
+        };
+        // A problem of its own, with the defaults' flags (e.g. no upward-section rule).
+        let doubled = Periodic::new(base.make, base.section, base.opts);
+        let branch = continue_branch(
+            &doubled,
+            &start.u,
+            start.lambda,
+            &start.tangent,
+            &settings,
+            &mut watch.observer(),
+        );
+        if truly_doubled(base, &branch) {
+            add_doubled(
+                &doubled,
+                &branch,
+                &piece_at(base, &d.point, class),
+                fig,
+                watch,
+            );
+        }
+    }
+}
+
+/// The piece (`class`) of the period-1 orbit at the flip point `at`.
+pub fn piece_at<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    base: &Periodic<F, N, M>,
+    at: &Point,
+    class: impl Fn(&PointData) -> &'static str,
+) -> String {
+    periodic_points(base, std::slice::from_ref(at))
+        .pop()
+        .map_or_else(String::new, |p| class(&p).to_string())
+}
+
+/// A doubled branch of `problem` (the period-1 problem: the doubled orbit solves it with
+/// period 2T), added to `fig` as family `{piece}x2`.
+pub fn add_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    problem: &Periodic<F, N, M>,
+    branch: &Branch,
+    piece: &str,
+    fig: &mut Figure,
+    watch: &Watch,
+) {
+    let family = format!("{piece}x2");
+    let y = measured(problem, r_max);
+    let runs = Runs::One(branch);
+    add_periodic(
+        problem,
+        runs,
+        |_| family.clone(),
+        DOUBLED_MODE,
+        y,
+        fig,
+        watch,
+    );
+}
+
+/// Whether a branch of the doubled problem is not just the period-1 orbit run twice: half
+/// way along it, the orbit must not close after half its period.
+pub fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    base: &Periodic<F, N, M>,
+    b: &Branch,
+) -> bool {
+    let Some(q) = b.points.get(b.points.len() / 2) else {
+        return false;
+    };
+    let mut half = q.u.clone();
+    half[N] *= 0.5;
+    // A half-period shot that fails tells nothing about closing: not counted as doubled.
+    base.residual(&half, q.lambda)
+        .is_ok_and(|gap| gap.amax().is_finite() && gap.amax() > 1e-6)
+}
+
+/// The start of the doubled orbit at a located flip point (see the module docs and
+/// [`flip_start`]); `None` without a real multiplier near −1.
+pub fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+    base: &Periodic<F, N, M>,
+    at: &Point,
+) -> Option<Start> {
+    let phi = base.stability_matrix(&at.u, at.lambda)?;
+    let z = SVector::<f64, N>::from_iterator(at.u.iter().take(N).copied());
+    let sys = (base.make)(at.lambda);
+    let f = sys.field(sys.initial_mode(&z), &z);
+    let f = DVector::from_column_slice(f.as_slice());
+    flip_start(&phi, &f, base.section.0, at, DOUBLED_START)
+}
