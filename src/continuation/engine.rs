@@ -223,12 +223,12 @@ const PROBE_STEPS: usize = 2;
 /// `observer` watches every branch run (progress, cancellation; each run gets a clone);
 /// `finished` sees each new branch as soon as it is computed (to stream it).
 ///
-/// The seeds of one depth are followed in parallel, each against the branches known when
-/// that depth began; their results are taken in seed order as they arrive (and streamed
-/// then), as a loop over one queue would take them: a seed whose first point lies on a
-/// branch taken before it (a sibling's included) is that branch reached again, and a run
-/// that went on along a sibling taken before it is cut where it reached it (see
-/// [`cut_at_sibling`]).
+/// The seeds are followed in parallel, each as soon as it is born (its parent taken) and a
+/// thread is free, against the branches taken when it began; their results are taken in
+/// queue order (breadth first, each seed after those born before it) as they arrive, and
+/// streamed then, as a loop over one queue would take them: a seed whose first point lies
+/// on a branch taken before it is that branch reached again, and a run that went on along
+/// a branch taken after it began is cut where it reached it (see [`cut_at_sibling`]).
 pub fn explore<R, O>(
     rules: &R,
     seeds: Vec<(String, Seed<R::Kind>)>,
@@ -246,117 +246,184 @@ where
         branches: Vec::new(),
         unfollowed: Vec::new(),
     };
-    let mut level: Vec<(Seed<R::Kind>, Origin)> = seeds
+    // The branches taken so far, as the seeds begun next see them.
+    let taken = std::sync::Mutex::new(std::sync::Arc::new(diagram.clone()));
+    let first = seeds
         .into_iter()
-        .map(|(name, s)| (s, Origin::Seed(name)))
+        .map(|(name, seed)| Queued {
+            seed,
+            origin: Origin::Seed(name),
+            depth: 0,
+        })
         .collect();
-    for depth in 0.. {
-        if level.is_empty() {
-            break;
-        }
-        // The branches known when this depth began, which its seeds are followed against;
-        // nothing is computed for a depth past the limits (its seeds are listed as such).
-        let known = diagram.clone();
-        let skip = over_limits(&diagram, depth, limits, observer).is_some();
-        let first_new = diagram.branches.len();
-        let mut next = Vec::new();
-        let work = |(seed, _): &(Seed<R::Kind>, Origin)| {
-            if skip {
-                Followed::Skipped
-            } else {
-                followed(rules, seed, settings, &known, observer.clone())
-            }
+    let work = |q: &Queued<R::Kind>| {
+        let known = taken.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        let done = if over_limits(&known, q.depth, limits, observer).is_some() {
+            Followed::Skipped
+        } else {
+            followed(rules, &q.seed, settings, &known, observer.clone())
         };
-        in_order(&level, work, |i, done| {
-            let (seed, origin) = &level[i];
-            let origin = origin.clone();
-            // A run begun before a cancellation is kept, cut short where it stopped.
-            let over = over_limits(&diagram, depth, limits, observer)
-                .filter(|why| *why != Unfollowed::Cancelled || matches!(done, Followed::Skipped));
-            if let Some(why) = over {
-                diagram.unfollowed.push((origin, why));
-                return;
-            }
-            let (probe, mut halves, mut joins) = match done {
-                Followed::Skipped => {
-                    diagram.unfollowed.push((origin, Unfollowed::Cancelled));
-                    return;
-                }
-                Followed::Failed(why) => {
-                    diagram.unfollowed.push((origin, Unfollowed::Failed(why)));
-                    return;
-                }
-                Followed::Runs {
-                    probe,
-                    halves,
-                    joins,
-                } => (probe, halves, joins),
-            };
-            let problem = rules.problem(&seed.kind, &seed.start);
-            let settings = &rules.settings(&seed.kind, settings);
-            if let Some(known) = lies_on(rules, &problem, &seed.kind, &probe, &diagram, settings) {
-                diagram.branches[known].origins.push(origin);
-                return;
-            }
-            for (half, join) in halves.iter_mut().zip(joins.iter_mut()) {
-                if join.is_none() {
-                    *join = cut_at_sibling(
-                        rules, &problem, &seed.kind, settings, &diagram, first_new, half,
-                    );
-                }
-            }
-            let id = diagram.branches.len();
-            for (h, half) in halves.iter().enumerate() {
-                for (i, d) in half.detections.iter().enumerate() {
-                    let at = Origin::Switch {
-                        branch: id,
-                        half: h,
-                        detection: i,
-                    };
-                    for born in rules.switch(&seed.kind, &problem, half, d) {
-                        next.push((born, at.clone()));
-                    }
-                }
-            }
-            let branch = DiagramBranch {
-                kind: seed.kind.clone(),
-                halves,
-                joins,
-                depth,
-                origins: vec![origin],
-                notes: seed.notes.clone(),
-            };
-            finished(&branch);
-            diagram.branches.push(branch);
-        });
-        level = next;
-    }
+        (known.branches.len(), done)
+    };
+    in_order(first, work, |q, (first_new, done)| {
+        let born = take(
+            rules,
+            settings,
+            limits,
+            observer,
+            &mut diagram,
+            q,
+            first_new,
+            done,
+        );
+        if let Some(branch) = born.as_ref().and_then(|_| diagram.branches.last()) {
+            finished(branch);
+            *taken.lock().unwrap_or_else(|e| e.into_inner()) = std::sync::Arc::new(diagram.clone());
+        }
+        born.unwrap_or_default()
+    });
     diagram
 }
 
-/// `work` done on each of `items`, on up to as many threads as there are cores, and `take`
-/// given each result on the calling thread, in the items' order, as soon as it and every
-/// one before it are done (so that a branch is streamed while its siblings still run).
-fn in_order<T: Sync, U: Send>(
-    items: &[T],
+/// A seed in the engine's queue: where it was born, how deep.
+struct Queued<K> {
+    seed: Seed<K>,
+    origin: Origin,
+    depth: usize,
+}
+
+/// Take the result `done` of seed `q`, followed against the first `first_new` branches of
+/// `diagram`: list it as not followed, record its branch as reached again, or add its
+/// branch (cut where it runs onto a branch taken since it began). Returns the seeds its
+/// branch gives birth to when a branch was added.
+#[allow(clippy::too_many_arguments)]
+fn take<R: Rules>(
+    rules: &R,
+    settings: &Settings,
+    limits: &Limits,
+    observer: &dyn Observer,
+    diagram: &mut Diagram<R::Kind>,
+    q: &Queued<R::Kind>,
+    first_new: usize,
+    done: Followed,
+) -> Option<Vec<Queued<R::Kind>>> {
+    let origin = q.origin.clone();
+    // A run begun before a cancellation is kept, cut short where it stopped.
+    let over = over_limits(diagram, q.depth, limits, observer)
+        .filter(|why| *why != Unfollowed::Cancelled || matches!(done, Followed::Skipped));
+    if let Some(why) = over {
+        diagram.unfollowed.push((origin, why));
+        return None;
+    }
+    let (probe, mut halves, mut joins) = match done {
+        Followed::Skipped => {
+            diagram.unfollowed.push((origin, Unfollowed::Cancelled));
+            return None;
+        }
+        Followed::Failed(why) => {
+            diagram.unfollowed.push((origin, Unfollowed::Failed(why)));
+            return None;
+        }
+        Followed::Runs {
+            probe,
+            halves,
+            joins,
+        } => (probe, halves, joins),
+    };
+    let seed = &q.seed;
+    let problem = rules.problem(&seed.kind, &seed.start);
+    let settings = &rules.settings(&seed.kind, settings);
+    if let Some(known) = lies_on(rules, &problem, &seed.kind, &probe, diagram, settings) {
+        diagram.branches[known].origins.push(origin);
+        return None;
+    }
+    for (half, join) in halves.iter_mut().zip(joins.iter_mut()) {
+        if join.is_none() {
+            *join = cut_at_sibling(
+                rules, &problem, &seed.kind, settings, diagram, first_new, half,
+            );
+        }
+    }
+    let id = diagram.branches.len();
+    let mut born = Vec::new();
+    for (h, half) in halves.iter().enumerate() {
+        for (i, d) in half.detections.iter().enumerate() {
+            let at = Origin::Switch {
+                branch: id,
+                half: h,
+                detection: i,
+            };
+            for seed in rules.switch(&seed.kind, &problem, half, d) {
+                born.push(Queued {
+                    seed,
+                    origin: at.clone(),
+                    depth: q.depth + 1,
+                });
+            }
+        }
+    }
+    diagram.branches.push(DiagramBranch {
+        kind: seed.kind.clone(),
+        halves,
+        joins,
+        depth: q.depth,
+        origins: vec![origin],
+        notes: seed.notes.clone(),
+    });
+    Some(born)
+}
+
+/// `work` done on each item of a queue that starts as `first` and grows by what `take`
+/// returns, on as many threads as there are cores; `take` is given each item's result on
+/// the calling thread, in queue order, as soon as it and every one before it are done (so
+/// that a branch is streamed while others still run, and an item born of it can start
+/// while earlier ones run). Ends when every item is taken.
+fn in_order<T: Send + Sync, U: Send>(
+    first: Vec<T>,
     work: impl Fn(&T) -> U + Sync,
-    mut take: impl FnMut(usize, U),
+    mut take: impl FnMut(&T, U) -> Vec<T>,
 ) {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let next = AtomicUsize::new(0);
+    use std::sync::{Arc, Condvar, Mutex};
+    struct Queue<T> {
+        items: Vec<Arc<T>>,
+        next: usize,
+        closed: bool,
+    }
+    let queue = Mutex::new(Queue {
+        closed: first.is_empty(),
+        items: first.into_iter().map(Arc::new).collect(),
+        next: 0,
+    });
+    let more = Condvar::new();
+    let lock = || queue.lock().unwrap_or_else(|e| e.into_inner());
+    let close = || {
+        lock().closed = true;
+        more.notify_all();
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let (tx, rx) = std::sync::mpsc::channel();
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(items.len());
     std::thread::scope(|scope| {
         for _ in 0..threads {
-            let (tx, next, work) = (tx.clone(), &next, &work);
+            let (tx, work, lock, more) = (tx.clone(), &work, &lock, &more);
             scope.spawn(move || {
+                // A panicking item must not leave the others waiting for more work.
+                let _close = OnPanic(&close);
                 loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(item) = items.get(i) else { break };
-                    if tx.send((i, work(item))).is_err() {
-                        break;
+                    let (i, item) = {
+                        let mut q = lock();
+                        loop {
+                            if q.next < q.items.len() {
+                                q.next += 1;
+                                break (q.next - 1, q.items[q.next - 1].clone());
+                            }
+                            if q.closed {
+                                return;
+                            }
+                            q = more.wait(q).unwrap_or_else(|e| e.into_inner());
+                        }
+                    };
+                    if tx.send((i, work(&item))).is_err() {
+                        return;
                     }
                 }
             });
@@ -367,11 +434,28 @@ fn in_order<T: Sync, U: Send>(
         for (i, done) in rx {
             pending.insert(i, done);
             while let Some(done) = pending.remove(&taken) {
-                take(taken, done);
+                let item = lock().items[taken].clone();
+                let born = take(&item, done);
                 taken += 1;
+                let mut q = lock();
+                q.items.extend(born.into_iter().map(Arc::new));
+                q.closed = taken == q.items.len();
+                drop(q);
+                more.notify_all();
             }
         }
     });
+}
+
+/// Runs the closure when dropped during a panic.
+struct OnPanic<'a>(&'a dyn Fn());
+
+impl Drop for OnPanic<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            (self.0)();
+        }
+    }
 }
 
 /// What following a seed gave: its probe point and its runs, or why it has none.
@@ -388,13 +472,18 @@ enum Followed {
 
 /// A seed probed and followed against the branches `known` (no runs past the depth limit
 /// or after cancellation: those seeds are not followed, and say why when they are taken).
-fn followed<R: Rules, O: Observer>(
+fn followed<R, O>(
     rules: &R,
     seed: &Seed<R::Kind>,
     settings: &Settings,
     known: &Diagram<R::Kind>,
-    mut observer: O,
-) -> Followed {
+    observer: O,
+) -> Followed
+where
+    R: Rules + Sync,
+    R::Kind: Sync,
+    O: Observer + Clone + Send,
+{
     if observer.cancelled() {
         return Followed::Skipped;
     }
@@ -402,7 +491,7 @@ fn followed<R: Rules, O: Observer>(
     let settings = &rules.settings(&seed.kind, settings);
     match probe(rules, &problem, seed, settings) {
         Ok(probe) => {
-            let (halves, joins) = follow(rules, &problem, seed, settings, known, &mut observer);
+            let (halves, joins) = follow(rules, seed, settings, known, observer);
             Followed::Runs {
                 probe,
                 halves,
@@ -545,55 +634,65 @@ fn known_branch<K: PartialEq, P: Problem>(
     })
 }
 
-/// The seed followed along its direction, and back along the opposite one if asked; each
-/// run stopped where it runs onto a branch of `known` (see [`Overlap`]).
-fn follow<R: Rules>(
+/// The seed followed along its direction, and back along the opposite one if asked (the
+/// two at once, each in a problem of its own); each run stopped where it runs onto a
+/// branch of `known` (see [`Overlap`]).
+fn follow<R, O>(
     rules: &R,
-    problem: &R::Problem,
     seed: &Seed<R::Kind>,
     settings: &Settings,
     known: &Diagram<R::Kind>,
-    observer: &mut dyn Observer,
-) -> (Vec<Branch>, Vec<Option<usize>>) {
-    let directions = if seed.both_ways {
-        vec![1.0, -1.0]
-    } else {
-        vec![1.0]
-    };
-    directions
-        .into_iter()
-        .map(|sign| {
-            let t = &seed.start.tangent * sign;
-            let mut watch = Overlap {
-                inner: &mut *observer,
-                rules,
-                problem,
-                kind: &seed.kind,
-                known,
-                settings,
-                seen: 0,
-                on: [None, None],
+    observer: O,
+) -> (Vec<Branch>, Vec<Option<usize>>)
+where
+    R: Rules + Sync,
+    R::Kind: Sync,
+    O: Observer + Clone + Send,
+{
+    let run = |sign: f64, mut observer: O| {
+        let problem = rules.problem(&seed.kind, &seed.start);
+        let t = &seed.start.tangent * sign;
+        let mut watch = Overlap {
+            inner: &mut observer,
+            rules,
+            problem: &problem,
+            kind: &seed.kind,
+            known,
+            settings,
+            seen: 0,
+            on: [None, None],
+        };
+        let mut b = continue_branch(
+            &problem,
+            &seed.start.u,
+            seed.start.lambda,
+            &t,
+            settings,
+            &mut watch,
+        );
+        let joined = watch.joined();
+        if joined.is_some()
+            && b.stop == StopReason::Cancelled
+            && let Some(last) = b.points.last()
+        {
+            b.stop = StopReason::Joined {
+                lambda: last.lambda,
             };
-            let mut b = continue_branch(
-                problem,
-                &seed.start.u,
-                seed.start.lambda,
-                &t,
-                settings,
-                &mut watch,
-            );
-            let joined = watch.joined();
-            if joined.is_some()
-                && b.stop == StopReason::Cancelled
-                && let Some(last) = b.points.last()
-            {
-                b.stop = StopReason::Joined {
-                    lambda: last.lambda,
-                };
-            }
-            (b, joined)
-        })
-        .unzip()
+        }
+        (b, joined)
+    };
+    if !seed.both_ways {
+        let (b, joined) = run(1.0, observer);
+        return (vec![b], vec![joined]);
+    }
+    let back = observer.clone();
+    let (up, down) = std::thread::scope(|scope| {
+        let down = scope.spawn(|| run(-1.0, back));
+        let up = run(1.0, observer);
+        (up, down.join())
+    });
+    let down = down.unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+    [up, down].into_iter().unzip()
 }
 
 /// Watches a branch run for where it runs onto a branch computed before: two consecutive
@@ -700,37 +799,73 @@ mod tests {
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::time::{Duration, Instant};
 
+    /// Waits up to 10 s for `flag`, and says whether it was set.
+    fn waited_for(flag: &AtomicBool) -> bool {
+        let until = Instant::now() + Duration::from_secs(10);
+        while !flag.load(Ordering::SeqCst) && Instant::now() < until {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        flag.load(Ordering::SeqCst)
+    }
+
     /// Results are taken in the items' order, and each as soon as it and those before it
     /// are done: the last item waits (up to 10 s) until the first has been taken, which it
     /// could not if results were taken only once all were done.
     #[test]
     fn results_are_taken_in_order_and_while_later_items_run() {
         let first_taken = AtomicBool::new(false);
-        let items = [0u64, 30, 1, 2];
+        let items = vec![(0, 0u64), (1, 30), (2, 1), (3, 2)];
         let mut taken = Vec::new();
         in_order(
-            &items,
-            |&ms| {
+            items,
+            |&(_, ms)| {
                 if ms == 2 {
-                    let until = Instant::now() + Duration::from_secs(10);
-                    while !first_taken.load(Ordering::SeqCst) && Instant::now() < until {
-                        std::thread::sleep(Duration::from_millis(1));
-                    }
-                    return (ms, first_taken.load(Ordering::SeqCst));
+                    return (ms, waited_for(&first_taken));
                 }
                 std::thread::sleep(Duration::from_millis(ms));
                 (ms, true)
             },
-            |i, (ms, saw_first)| {
+            |&(i, _), (ms, saw_first)| {
                 if i == 0 {
                     first_taken.store(true, Ordering::SeqCst);
                 }
                 taken.push((i, ms, saw_first));
+                Vec::new()
             },
         );
         assert_eq!(
             taken,
             [(0, 0, true), (1, 30, true), (2, 1, true), (3, 2, true)]
         );
+    }
+
+    /// An item born when an earlier one is taken is worked on while the items before it
+    /// still run, and taken after them: item 1 waits (up to 10 s) for item 2, born of item
+    /// 0, to be done, which it could not if the queue waited for all of 0 and 1 (a level)
+    /// before it began 2.
+    #[test]
+    fn an_item_born_of_a_taken_one_runs_while_earlier_ones_do() {
+        if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+            eprintln!("skipped: needs two threads, this machine has one core");
+            return;
+        }
+        let born_done = AtomicBool::new(false);
+        let mut taken = Vec::new();
+        in_order(
+            vec![0, 1],
+            |&i| match i {
+                1 => waited_for(&born_done),
+                2 => {
+                    born_done.store(true, Ordering::SeqCst);
+                    true
+                }
+                _ => true,
+            },
+            |&i, saw| {
+                taken.push((i, saw));
+                if i == 0 { vec![2] } else { Vec::new() }
+            },
+        );
+        assert_eq!(taken, [(0, true), (1, true), (2, true)]);
     }
 }
