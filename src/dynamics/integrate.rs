@@ -3,15 +3,16 @@
 //! transitions between modes with their saltation matrices, and the fundamental matrix
 //! Φ(t, t0) carried across all of it, with the parameter sensitivities ∂z/∂p on request.
 //!
-//! The loop reads top to bottom: take a step; reject it if its error is too large; look for
-//! the first surface of the mode that the step crossed; if one was crossed, shorten the
-//! step to the crossing, switch the mode and apply the saltation matrix; otherwise accept.
+//! The loop reads top to bottom: take a step; reject it if its error is too large; ask the
+//! event locator ([`super::locate`]) for the first surface of the mode that the step
+//! crossed; if one was crossed, shorten the step to the crossing, switch the mode and apply
+//! the saltation matrix; otherwise accept.
 //! An [`Observer`] sees each accepted piece of trajectory (with its dense output) and each
 //! event, and may cancel the run; the driver itself stores nothing, so a long run with a
 //! no-op observer does not allocate.
 
 use super::filippov::Filippov;
-use super::locate::{bracket_root, refine};
+use super::locate::{Located, Watch};
 use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
 use super::rk::{DenseStages, Dp5, Tangent};
 use super::saltation::{SaltationError, saltation_matrix, sensitivity_jump};
@@ -214,66 +215,6 @@ pub struct Outcome<const N: usize> {
     pub stats: Stats,
 }
 
-/// Per-surface bookkeeping: the value at the step start, and whether the surface has been
-/// seen strictly inside the mode (a surface just crossed starts at ≈0 and is not armed
-/// until the trajectory has moved off it, so it is not found again at once).
-///
-/// An unarmed surface that the trajectory leaves (`rate` = dh/dt > 0 at the start) is
-/// still watched in the step that leaves it, through (h(θ) − h(0))/θ, which divides out
-/// the root at θ = 0: a short excursion that returns within that one step — a
-/// backward slip of 10⁻⁵ rad/s lasting 0.02 s right after a crossing near the edge of the
-/// stick region — would otherwise go unseen, and the integration would go on in a mode
-/// whose friction has the wrong sign.
-#[derive(Clone, Copy, Debug)]
-struct Watch {
-    surfaces: [Option<Surface>; 6],
-    start: [f64; 6],
-    armed: [bool; 6],
-    rate: [f64; 6],
-}
-
-impl Watch {
-    fn new<F: Form<N>, const N: usize>(
-        sys: &Filippov<F, N>,
-        mode: Mode,
-        z: &SVector<f64, N>,
-    ) -> Watch {
-        let mut w = Watch {
-            surfaces: [None; 6],
-            start: [0.0; 6],
-            armed: [false; 6],
-            rate: [0.0; 6],
-        };
-        for (i, &s) in sys.surfaces(mode).as_slice().iter().enumerate() {
-            w.surfaces[i] = Some(s);
-            w.start[i] = sys.surface_value(mode, s, z);
-            w.armed[i] = w.start[i] > 0.0;
-            if !w.armed[i] {
-                let rate = sys.surface_gradient(mode, s, z).dot(&sys.field(mode, z));
-                if rate > 0.0 {
-                    w.rate[i] = rate;
-                }
-            }
-        }
-        w
-    }
-
-    fn advance<F: Form<N>, const N: usize>(
-        &mut self,
-        sys: &Filippov<F, N>,
-        mode: Mode,
-        z: &SVector<f64, N>,
-    ) {
-        for i in 0..6 {
-            if let Some(s) = self.surfaces[i] {
-                self.start[i] = sys.surface_value(mode, s, z);
-                self.armed[i] |= self.start[i] > 0.0;
-                self.rate[i] = 0.0;
-            }
-        }
-    }
-}
-
 /// Columns of ∂z/∂p padded with zeros to [`MAX_PARAMS`].
 fn padded<const N: usize>(columns: &[SVector<f64, N>]) -> Columns<N> {
     let mut out = [SVector::zeros(); MAX_PARAMS];
@@ -407,28 +348,19 @@ fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
             continue;
         }
 
-        if let Some((i, theta)) = first_crossing(sys, mode, &watch, &rk, (&z, &z1), h) {
-            let surface = watch.surfaces[i].expect("watched surface");
-            let (theta, ze, tane) = refine(
-                sys,
-                mode,
+        if let Some(event) = watch.locate(sys, mode, &mut rk, (&z, &z1), var.then_some(&tan), h) {
+            let Located {
                 surface,
-                &mut rk,
-                (&z, &z1),
-                var.then_some(&tan),
-                h,
                 theta,
-            );
-            // `back`: the root found is the start itself, so the excursion that the surface
-            // was left for is too shallow to resolve (its depth, ∝ its initial rate², is below the
-            // rounding of the surface value), so it is over at once — the state returns to
-            // the surface now and goes on in another mode.
-            let back = theta == 0.0 && !watch.armed[i];
-            // An armed surface reached without time advancing (θh below the rounding of t)
-            // is a return at once as well: the modes on either side hand the state back
-            // and forth (a rolling contact at its friction limit that it only touches),
-            // and each round would count as a step until `max_steps`, seconds later.
-            // (`back` is one such: θ = 0.)
+                z: ze,
+                tan: tane,
+                back,
+            } = event;
+            // A surface reached without time advancing (θh below the rounding of t) is a
+            // return at once: the modes on either side hand the state back and forth (a
+            // rolling contact at its friction limit that it only touches), and each round
+            // would count as a step until `max_steps`, seconds later. (`back`, a return at
+            // once to the surface just left, θ = 0, is one such.)
             let stalled = t + theta * h == t;
             returns = if stalled { returns + 1 } else { 0 };
             if returns > 8 {
@@ -517,118 +449,6 @@ fn initial_step<F: Form<N>, const N: usize>(
         0.01 * d0 / d1
     };
     h.min(opts.h_max).min(span.abs()).max(1e-12)
-}
-
-/// The earliest surface crossed within the step, as (index, θ of the bracketing interval's
-/// root on the dense output). Interior points θ = 1/3, 2/3 catch a surface that is
-/// crossed and re-crossed within one step; [`hidden_dip`] one touched between them.
-fn first_crossing<F: Form<N>, const N: usize, const K: usize>(
-    sys: &Filippov<F, N>,
-    mode: Mode,
-    watch: &Watch,
-    rk: &Dp5<N, K>,
-    (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
-    h: f64,
-) -> Option<(usize, f64)> {
-    const NODES: [f64; 3] = [1.0 / 3.0, 2.0 / 3.0, 1.0];
-    let mut best: Option<(usize, f64)> = None;
-    for i in 0..6 {
-        let Some(s) = watch.surfaces[i] else {
-            continue;
-        };
-        // Leaving an unarmed surface: watch (h(θ) − h(0))/θ, whose value at θ = 0 is
-        // h·dh/dt (h(0) is zero to rounding: the state was put on the surface).
-        let leaving = !watch.armed[i] && watch.rate[i] > 0.0;
-        if !watch.armed[i] && !leaving {
-            continue;
-        }
-        let value = |theta: f64| {
-            let z = if theta == 1.0 {
-                *z1
-            } else {
-                rk.dense(z0, z1, h, theta)
-            };
-            let v = sys.surface_value(mode, s, &z);
-            if leaving {
-                (v - watch.start[i]) / theta
-            } else {
-                v
-            }
-        };
-        let start = if leaving {
-            h * watch.rate[i]
-        } else {
-            watch.start[i]
-        };
-        let mut samples = [(0.0, start); 4];
-        let (mut crossed, mut sampled) = (None, 0);
-        let (mut a, mut va) = samples[0];
-        for (j, &b) in NODES.iter().enumerate() {
-            if best.is_some_and(|(_, tb)| tb <= a) {
-                break;
-            }
-            sampled += 1;
-            let vb = value(b);
-            samples[j + 1] = (b, vb);
-            if va > 0.0 && vb <= 0.0 {
-                crossed = Some(bracket_root(&value, (a, va), (b, vb)));
-                break;
-            }
-            (a, va) = (b, vb);
-        }
-        if crossed.is_none() && sampled == NODES.len() && samples[0].1 > 0.0 {
-            crossed = hidden_dip(&value, &samples);
-        }
-        if let Some(root) = crossed
-            && best.is_none_or(|(_, tb)| root < tb)
-        {
-            best = Some((i, root));
-        }
-    }
-    best
-}
-
-/// A surface touched between the samples: the trajectory dips below it and comes back
-/// within a third of a step (a grazing contact, where the penetration lasts a time of order
-/// √depth). Where the smallest sample is not the step's end and is small against the
-/// variation around it, the minimum of the surface value on the dense output is found by
-/// golden-section search; if it is ≤ 0, the root before it is returned.
-///
-/// Missing such a dip is not a small error: the orbit then has no contact at all, and a
-/// periodic branch that grazes the wall would never see its event structure change.
-fn hidden_dip(value: &impl Fn(f64) -> f64, samples: &[(f64, f64); 4]) -> Option<f64> {
-    let j = (0..3).min_by(|&a, &b| samples[a].1.total_cmp(&samples[b].1))?;
-    if samples[3].1 <= samples[j].1 {
-        return None; // still falling at the end of the step: the next step sees it
-    }
-    let (lo, hi) = (samples[j.saturating_sub(1)], samples[j + 1]);
-    let spread = lo.1.max(hi.1) - samples[j].1;
-    if samples[j].1 > spread {
-        return None; // far from the surface for this step's curvature
-    }
-    if j == 0 && value(samples[1].0 / 64.0) >= samples[0].1 {
-        return None; // moving away from the surface from the start (e.g. just after an event on it)
-    }
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo.0, hi.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut vc, mut vd) = (value(c), value(d));
-    for _ in 0..60 {
-        if vc.min(vd) <= 0.0 || b - a < 1e-13 {
-            break;
-        }
-        if vc < vd {
-            (b, d, vd) = (d, c, vc);
-            c = b - g * (b - a);
-            vc = value(c);
-        } else {
-            (a, c, vc) = (c, d, vd);
-            d = a + g * (b - a);
-            vd = value(d);
-        }
-    }
-    let (tm, vm) = if vc <= vd { (c, vc) } else { (d, vd) };
-    (vm <= 0.0).then(|| bracket_root(value, lo, (tm, vm)))
 }
 
 /// A surface reached by the trajectory; `back` if it is returned to at once (see
@@ -735,40 +555,4 @@ fn leaving<F: Form<N>, const N: usize>(
         let (n, f) = (sys.surface_gradient(mode, s, z), sys.field(mode, z));
         n.dot(&f) < -1e-9 * n.norm() * f.norm()
     })
-}
-
-#[cfg(test)]
-mod hidden_dip_tests {
-    use super::hidden_dip;
-
-    fn samples(v: impl Fn(f64) -> f64) -> [(f64, f64); 4] {
-        [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0].map(|t| (t, v(t)))
-    }
-
-    #[test]
-    fn a_shallow_dip_between_the_samples_is_found_at_its_first_root() {
-        // (θ − 1/2)² − 1e-6: positive at every sample, below zero on 1/2 ± 1e-3.
-        let v = |t: f64| (t - 0.5) * (t - 0.5) - 1e-6;
-        let root = hidden_dip(&v, &samples(v)).expect("the dip");
-        assert!((root - (0.5 - 1e-3)).abs() < 1e-12, "{root}");
-    }
-
-    #[test]
-    fn a_dip_right_after_the_start_is_found() {
-        let v = |t: f64| (t - 0.1) * (t - 0.1) - 1e-4;
-        let root = hidden_dip(&v, &samples(v)).expect("the dip");
-        assert!((root - 0.09).abs() < 1e-12, "{root}");
-    }
-
-    #[test]
-    fn no_dip_when_the_minimum_stays_positive_or_the_start_is_left() {
-        let above = |t: f64| (t - 0.5) * (t - 0.5) + 1e-6;
-        assert_eq!(hidden_dip(&above, &samples(above)), None);
-        // Just after an event on the surface: the value starts at rounding level and grows.
-        let leaving = |t: f64| 1e-16 + t * t;
-        assert_eq!(hidden_dip(&leaving, &samples(leaving)), None);
-        // Still falling at the end of the step: the next step's business.
-        let falling = |t: f64| 1.0 - t;
-        assert_eq!(hidden_dip(&falling, &samples(falling)), None);
-    }
 }

@@ -4,10 +4,11 @@
 //! No ODE crate handles sliding modes and saltation matrices, so this module is written
 //! here: [`mode`] names the discrete states and boundaries, [`filippov`] gives each mode its
 //! vector field and switching surfaces and decides the transitions (exactly, or by the
-//! switch model), [`rk`] is the Dormand–Prince stepper with dense output, [`locate`] finds a
-//! surface within a step, [`saltation`] gives the jump of the fundamental matrix (and of
-//! the parameter sensitivities of [`sensitivity`]), and
-//! [`integrate`] is the loop that ties them together.
+//! switch model), [`rk`] is the Dormand–Prince stepper with dense output, [`locate`] is the
+//! event locator (the watch list of surfaces, the first crossing within a step, the hidden
+//! dip, the refinement of the event time), [`saltation`] gives the jump of the fundamental
+//! matrix (and of the parameter sensitivities of [`sensitivity`]), and [`integrate`] is the
+//! loop that ties them together.
 
 pub mod filippov;
 pub mod integrate;
