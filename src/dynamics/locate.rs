@@ -222,14 +222,14 @@ impl Watch {
             let (mut crossed, mut sampled) = (None, 0);
             let (mut a, mut va) = samples[0];
             for (j, &b) in NODES.iter().enumerate() {
-                if best.is_some_and(|(_, tb)| tb <= a) {
-                    break;
-                }
                 sampled += 1;
                 let vb = value(b);
                 samples[j + 1] = (b, vb);
                 if va > 0.0 && vb <= 0.0 {
-                    crossed = Some(bracket_root(&value, (a, va), (b, vb)));
+                    // A root past the earliest so far need not be found.
+                    if best.is_none_or(|(_, tb)| a < tb) {
+                        crossed = Some(bracket_root(&value, (a, va), (b, vb)));
+                    }
                     break;
                 }
                 (a, va) = (b, vb);
