@@ -34,6 +34,8 @@
 //! Φ (Φ is part of the error norm), each in the max norm, must be below 100 tol: a constant
 //! of tolerance proportionality of at most 100 over one period.
 
+mod common;
+use common::dp5_stability;
 use nalgebra::{Complex, SMatrix, SVector};
 use std::f64::consts::PI;
 use stickwhirl::dynamics::rk::{Dp5, Tangent};
@@ -95,20 +97,7 @@ fn rotation(t: f64) -> SMatrix<f64, 2, 2> {
 /// z' = A z with A² = −I, per unit of |z(0) − z*|, from the stability polynomial
 /// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600.
 fn closed_form_error(n: usize) -> f64 {
-    let z = Complex::new(0.0, 2.0 * PI / n as f64);
-    let coeffs = [
-        1.0,
-        1.0,
-        0.5,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 600.0,
-    ];
-    let r = coeffs
-        .iter()
-        .rev()
-        .fold(Complex::new(0.0, 0.0), |acc, &c| acc * z + c);
+    let r = dp5_stability(Complex::new(0.0, 2.0 * PI / n as f64));
     (r.powu(n as u32) - 1.0).norm()
 }
 

@@ -1,7 +1,7 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Complex, SMatrix, SVector};
 use stickwhirl::dynamics::*;
 use stickwhirl::model::*;
 
@@ -201,4 +201,23 @@ pub fn check_sensitivity<F: Form<N>, const N: usize>(
         worst = worst.max(d);
     }
     worst
+}
+
+/// The stability polynomial of the Dormand–Prince 5(4) pair's 5th-order solution,
+/// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 + z⁵/120 + z⁶/600: one step of size h on z' = A z is
+/// multiplication by R(hA).
+pub fn dp5_stability(z: Complex<f64>) -> Complex<f64> {
+    let coeffs = [
+        1.0,
+        1.0,
+        0.5,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 600.0,
+    ];
+    coeffs
+        .iter()
+        .rev()
+        .fold(Complex::new(0.0, 0.0), |acc, &c| acc * z + c)
 }
