@@ -248,3 +248,76 @@ fn the_seeded_branch_does_not_depend_on_the_step_length() {
         }
     }
 }
+
+/// The doubled branch at the seeded branch's flip beside its fold (P4b.3, ω ≈ 2.0663)
+/// starts whatever the rounding of the flip point. The flip is a branch point of the
+/// doubled problem, so 1e-5 from it (the first start distance) the bordered Jacobian is
+/// nearly singular and Newton may give up with a residual of 1e-12 (it did, for a flip
+/// point moved by ~1e-15: Fig. 9 then lost that doubled branch); the start is moved twice
+/// as far until its first correction converges. Here the flip point is moved by a few
+/// ulps in eight ways, and each must give a start whose branch is truly doubled.
+#[test]
+fn the_doubled_start_beside_a_fold_survives_rounding_of_the_flip_point() {
+    use stickwhirl::continuation::{Change, Quiet, Settings, continue_branch};
+    use stickwhirl::diagram::doubled::{
+        DOUBLED_STEPS, doubled_start, switches_at_flip, truly_doubled,
+    };
+    let p = Params::leine2002();
+    let s = PeriodicSettings::default();
+    let seeded = seed::converge(
+        &p,
+        whirl_at_2_4(800.0).unwrap(),
+        s.integration,
+        &s.continuation,
+        PERIOD_AGREEMENT,
+    )
+    .expect("shooting converges");
+    let mut cont = s.continuation;
+    (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
+    let n = seeded.point.u.len();
+    let down = nalgebra::DVector::from_fn(n + 1, |i, _| if i == n { -1.0 } else { 0.0 });
+    let b = continue_branch(
+        &seeded.problem,
+        &seeded.point.u,
+        seeded.point.lambda,
+        &down,
+        &cont,
+        &mut Quiet,
+    );
+    let flip = b
+        .detections
+        .iter()
+        .find(|d| d.change == Change::PeriodDoubling && (d.point.lambda - 2.0663).abs() < 1e-3)
+        .expect("the flip P4b.3 on the seeded branch's lower half");
+    assert!(switches_at_flip(&b, flip), "a flip the rules switch at");
+    let settings = Settings {
+        max_steps: DOUBLED_STEPS,
+        ..cont
+    };
+    for k in 0..8 {
+        let mut at = flip.point.clone();
+        let i = k % at.u.len();
+        at.u[i] *=
+            1.0 + f64::EPSILON * (1 + k / at.u.len()) as f64 * if k % 2 == 0 { 1.0 } else { -1.0 };
+        let start = doubled_start(&seeded.problem, &at, &settings)
+            .unwrap_or_else(|| panic!("perturbation {k}: no doubled start"));
+        let doubled = stickwhirl::continuation::periodic::Periodic::new(
+            seeded.problem.make,
+            seeded.problem.section,
+            seeded.problem.opts,
+        );
+        let branch = continue_branch(
+            &doubled,
+            &start.u,
+            start.lambda,
+            &start.tangent,
+            &settings,
+            &mut Quiet,
+        );
+        assert!(
+            truly_doubled(&seeded.problem, &branch),
+            "perturbation {k}: {:?}",
+            branch.stop
+        );
+    }
+}

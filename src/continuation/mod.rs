@@ -19,6 +19,6 @@ pub mod switch;
 pub use control::Control;
 pub use palc::{
     Branch, Change, Detection, Location, Observer, Point, Quiet, Settings, StopReason,
-    continue_branch, solve_at, step_from,
+    continue_branch, solve_at, start, step_from,
 };
 pub use problem::{Problem, ProblemError, Spectrum, SpectrumKind};

@@ -585,8 +585,9 @@ pub fn continue_branch<P: Problem, O: Observer>(
     }
 }
 
-/// The first point: the start corrected on the hyperplane through it normal to `t0`.
-fn start<P: Problem>(
+/// The first point: the start corrected on the hyperplane through it normal to `t0` (what
+/// [`continue_branch`] begins with; a switching rule may try a start with it first).
+pub fn start<P: Problem>(
     p: &P,
     u0: &DVector<f64>,
     lambda0: f64,

@@ -13,7 +13,9 @@ use super::segments::{Runs, add_periodic};
 use super::{Figure, PointData, Watch};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::switch::{Start, flip_start};
-use crate::continuation::{Branch, Change, Detection, Point, Problem, Settings, continue_branch};
+use crate::continuation::{
+    Branch, Change, Detection, Point, Problem, Settings, continue_branch, start,
+};
 use crate::dynamics::Filippov;
 use crate::model::Form;
 use nalgebra::{DVector, SVector};
@@ -22,10 +24,18 @@ use nalgebra::{DVector, SVector};
 /// (and its own bifurcations near the flip), not the whole cascade.
 pub const DOUBLED_STEPS: usize = 40;
 
-/// How far from the flip point the doubled orbit is started (in the state's units): small,
-/// because flips here sit close to folds and grazing points, where the period-1 branch
-/// curves within 1e-3 of the flip point and the corrector would fall back onto it.
+/// How far from the flip point the doubled orbit is started (in the state's units), first:
+/// small, because flips here sit close to folds and grazing points, where the period-1
+/// branch curves within 1e-3 of the flip point and the corrector would fall back onto it.
 const DOUBLED_START: f64 = 1e-5;
+
+/// Times the start is moved twice as far when its first correction fails. The flip is a
+/// branch point of the doubled problem (the period-1 orbit run twice solves it too), so
+/// next to it the bordered Jacobian is nearly singular: Newton's updates wander along the
+/// near-kernel while the residual stays at 1e-12, and the corrector, which asks for small
+/// updates, gives up. At P4b.3 that happened at 1e-5 for a flip point moved by 1e-15
+/// (docs/numerics.md, "Sensitive to 1e-15"); a start further out converges (tested).
+const DOUBLED_RETRIES: usize = 4;
 
 /// The mode of a doubled branch in polar coordinates.
 pub const DOUBLED_MODE: &str = "periodic, polar coordinates, period doubled";
@@ -56,20 +66,20 @@ pub fn add_period_doubled<
     watch: &Watch,
 ) {
     for d in b.detections.iter().filter(|d| switches_at_flip(b, d)) {
-        let Some(start) = doubled_start(base, &d.point) else {
-            continue;
-        };
         let settings = Settings {
             max_steps: cont.max_steps.min(DOUBLED_STEPS),
             ..*cont
+        };
+        let Some(begin) = doubled_start(base, &d.point, &settings) else {
+            continue;
         };
         // A problem of its own, with the defaults' flags (e.g. no upward-section rule).
         let doubled = Periodic::new(base.make, base.section, base.opts);
         let branch = continue_branch(
             &doubled,
-            &start.u,
-            start.lambda,
-            &start.tangent,
+            &begin.u,
+            begin.lambda,
+            &begin.tangent,
             &settings,
             &mut watch.observer(),
         );
@@ -136,15 +146,22 @@ pub fn truly_doubled<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: u
 }
 
 /// The start of the doubled orbit at a located flip point (see the module docs and
-/// [`flip_start`]); `None` without a real multiplier near −1.
-pub fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>(
+/// [`flip_start`]), at the first distance from [`DOUBLED_START`] on, doubling it up to
+/// [`DOUBLED_RETRIES`] times, whose first correction converges with `settings`; `None`
+/// without a real multiplier near −1, or if none converges.
+pub fn doubled_start<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy + Sync, const N: usize>(
     base: &Periodic<F, N, M>,
     at: &Point,
+    settings: &Settings,
 ) -> Option<Start> {
     let phi = base.stability_matrix(&at.u, at.lambda)?;
     let z = SVector::<f64, N>::from_iterator(at.u.iter().take(N).copied());
     let sys = (base.make)(at.lambda);
     let f = sys.field(sys.initial_mode(&z), &z);
     let f = DVector::from_column_slice(f.as_slice());
-    flip_start(&phi, &f, base.section.0, at, DOUBLED_START)
+    let doubled = Periodic::new(base.make, base.section, base.opts);
+    (0..=DOUBLED_RETRIES)
+        .map(|k| DOUBLED_START * f64::from(1u32 << k))
+        .filter_map(|h| flip_start(&phi, &f, base.section.0, at, h))
+        .find(|s| start(&doubled, &s.u, s.lambda, &s.tangent, settings).is_ok())
 }

@@ -141,9 +141,17 @@ where
                 Either::B(periodic),
             ) => match (d.change, periodic) {
                 (Change::PeriodDoubling, _) if switches_at_flip(branch, d) => {
+                    let settings = self.settings(
+                        &Kind::Periodic {
+                            coordinates: *coordinates,
+                            section: *section,
+                            doubled: true,
+                        },
+                        &self.periodic_settings,
+                    );
                     let start = match periodic {
-                        Either::A(p) => doubled_start(p, &d.point),
-                        Either::B(p) => doubled_start(p, &d.point),
+                        Either::A(p) => doubled_start(p, &d.point, &settings),
+                        Either::B(p) => doubled_start(p, &d.point, &settings),
                     };
                     start
                         .map(|start| Seed {
@@ -254,8 +262,8 @@ pub fn circular_whirl<M: Fn(f64) -> Filippov<FullStationary, 6> + Sync>(
 ) -> Option<Seed<Kind>> {
     use crate::continuation::Problem;
     // P1 polished at the located point first (as the recipe before the engine did): the
-    // start moves by ~1e-15 with it, and two results of Fig. 9 are that sensitive (see
-    // docs/numerics.md, "Fig. 9 from the engine").
+    // start moves by ~1e-15 with it, and the end of P4f is that sensitive at the 1e-8
+    // level (see docs/numerics.md, "Sensitive to 1e-15").
     let x = &solve_at(p1, &d.point.u, d.point.lambda, settings).ok()?.u;
     let phi = p1.stability_matrix(x, d.point.lambda)?;
     let mu = eigenvalues(&phi)
