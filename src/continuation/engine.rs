@@ -429,6 +429,8 @@ fn in_order<T: Send + Sync, U: Send>(
             });
         }
         drop(tx);
+        // Nor a panicking `take` (the scope waits for the threads before it goes on).
+        let _close = OnPanic(&close);
         let mut pending = std::collections::BTreeMap::new();
         let mut taken = 0;
         for (i, done) in rx {
@@ -837,6 +839,33 @@ mod tests {
             taken,
             [(0, 0, true), (1, 30, true), (2, 1, true), (3, 2, true)]
         );
+    }
+
+    /// A panic in `work` or in `take` is a panic of `in_order`, not a hang of the threads
+    /// that wait for more items.
+    #[test]
+    fn a_panic_in_an_item_or_its_taking_does_not_hang() {
+        for panic_in_take in [false, true] {
+            let outcome = std::panic::catch_unwind(|| {
+                in_order(
+                    vec![0, 1, 2],
+                    |&i| {
+                        if i == 1 && !panic_in_take {
+                            panic!("work");
+                        }
+                        std::thread::sleep(Duration::from_millis(20));
+                        i
+                    },
+                    |_, i| {
+                        if i == 1 && panic_in_take {
+                            panic!("take");
+                        }
+                        Vec::new()
+                    },
+                )
+            });
+            assert!(outcome.is_err(), "panic in take: {panic_in_take}");
+        }
     }
 
     /// An item born when an earlier one is taken is worked on while the items before it
