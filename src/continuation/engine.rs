@@ -265,7 +265,39 @@ where
         };
         (known.branches.len(), done)
     };
-    in_order(first, work, |q, (first_new, done)| {
+    // The children a run will have if it is taken as it is (not cut, not a branch reached
+    // again), started early by idle threads; kept only if born the same.
+    let foresee = |q: &Queued<R::Kind>, (_, done): &(usize, Followed)| {
+        let Followed::Runs { halves, .. } = done else {
+            return Vec::new();
+        };
+        if q.depth + 1 > limits.depth {
+            return Vec::new();
+        }
+        let problem = rules.problem(&q.seed.kind, &q.seed.start);
+        let mut children = Vec::new();
+        for half in halves {
+            for d in &half.detections {
+                for seed in rules.switch(&q.seed.kind, &problem, half, d) {
+                    children.push(Queued {
+                        seed,
+                        origin: Origin::Seed(String::new()),
+                        depth: q.depth + 1,
+                    });
+                }
+            }
+        }
+        children
+    };
+    let same = |a: &Queued<R::Kind>, b: &Queued<R::Kind>| {
+        let (a, b) = (&a.seed, &b.seed);
+        a.kind == b.kind
+            && a.both_ways == b.both_ways
+            && a.start.lambda == b.start.lambda
+            && a.start.u == b.start.u
+            && a.start.tangent == b.start.tangent
+    };
+    in_order(first, work, foresee, same, |q, (first_new, done)| {
         let born = take(
             rules,
             settings,
@@ -378,21 +410,25 @@ fn take<R: Rules>(
 /// the calling thread, in queue order, as soon as it and every one before it are done (so
 /// that a branch is streamed while others still run, and an item born of it can start
 /// while earlier ones run). Ends when every item is taken.
+///
+/// Items are born only when their parent is taken, which may wait for a slow item before
+/// it. So as soon as an item is done, `foresee` says which children it will have; idle
+/// threads work on those, and a child that `take` then returns and `same` finds among them
+/// keeps that work (the others are dropped). The results are those of the plain queue.
 fn in_order<T: Send + Sync, U: Send>(
     first: Vec<T>,
     work: impl Fn(&T) -> U + Sync,
+    foresee: impl Fn(&T, &U) -> Vec<T> + Sync,
+    same: impl Fn(&T, &T) -> bool,
     mut take: impl FnMut(&T, U) -> Vec<T>,
 ) {
     use std::sync::{Arc, Condvar, Mutex};
-    struct Queue<T> {
-        items: Vec<Arc<T>>,
-        next: usize,
-        closed: bool,
-    }
     let queue = Mutex::new(Queue {
         closed: first.is_empty(),
+        started: vec![false; first.len()],
         items: first.into_iter().map(Arc::new).collect(),
-        next: 0,
+        foreseen: Vec::new(),
+        ids: 0,
     });
     let more = Condvar::new();
     let lock = || queue.lock().unwrap_or_else(|e| e.into_inner());
@@ -401,20 +437,19 @@ fn in_order<T: Send + Sync, U: Send>(
         more.notify_all();
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let (tx, rx) = std::sync::mpsc::channel();
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, U)>();
     std::thread::scope(|scope| {
         for _ in 0..threads {
-            let (tx, work, lock, more) = (tx.clone(), &work, &lock, &more);
+            let (tx, work, foresee, lock, more) = (tx.clone(), &work, &foresee, &lock, &more);
             scope.spawn(move || {
                 // A panicking item must not leave the others waiting for more work.
                 let _close = OnPanic(&close);
                 loop {
-                    let (i, item) = {
+                    let next = {
                         let mut q = lock();
                         loop {
-                            if q.next < q.items.len() {
-                                q.next += 1;
-                                break (q.next - 1, q.items[q.next - 1].clone());
+                            if let Some(next) = q.next() {
+                                break next;
                             }
                             if q.closed {
                                 return;
@@ -422,7 +457,37 @@ fn in_order<T: Send + Sync, U: Send>(
                             q = more.wait(q).unwrap_or_else(|e| e.into_inner());
                         }
                     };
-                    if tx.send((i, work(&item))).is_err() {
+                    let (slot, item) = next;
+                    let done = work(&item);
+                    let to = match slot {
+                        Slot::Item(i) => {
+                            // Foreseen before the result is sent, so before it is taken.
+                            let children = foresee(&item, &done);
+                            lock().foresee(i, children);
+                            more.notify_all();
+                            Some(i)
+                        }
+                        Slot::Foreseen(id) => {
+                            let mut q = lock();
+                            match q.foreseen.iter().position(|f| f.id == id) {
+                                Some(k) => match q.foreseen[k].belongs {
+                                    Some(j) => {
+                                        q.foreseen.remove(k);
+                                        Some(j)
+                                    }
+                                    None => {
+                                        q.foreseen[k].state = Foreseen::Done(done);
+                                        continue;
+                                    }
+                                },
+                                // Not among the children its parent had: dropped.
+                                None => continue,
+                            }
+                        }
+                    };
+                    if let Some(j) = to
+                        && tx.send((j, done)).is_err()
+                    {
                         return;
                     }
                 }
@@ -438,15 +503,119 @@ fn in_order<T: Send + Sync, U: Send>(
             while let Some(done) = pending.remove(&taken) {
                 let item = lock().items[taken].clone();
                 let born = take(&item, done);
-                taken += 1;
                 let mut q = lock();
-                q.items.extend(born.into_iter().map(Arc::new));
+                for (j, u) in q.born(taken, born, &same) {
+                    pending.insert(j, u);
+                }
+                taken += 1;
                 q.closed = taken == q.items.len();
                 drop(q);
                 more.notify_all();
             }
         }
     });
+}
+
+/// What a thread works on next: an item of the queue, or a foreseen child (by its id).
+enum Slot {
+    Item(usize),
+    Foreseen(usize),
+}
+
+/// A child foreseen from its parent's result, before the parent is taken.
+struct Child<T, U> {
+    id: usize,
+    parent: usize,
+    child: std::sync::Arc<T>,
+    state: Foreseen<U>,
+    /// The queue index it was born as, while it still runs.
+    belongs: Option<usize>,
+}
+
+enum Foreseen<U> {
+    Waiting,
+    Running,
+    Done(U),
+}
+
+/// The state of [`in_order`]'s queue.
+struct Queue<T, U> {
+    items: Vec<std::sync::Arc<T>>,
+    started: Vec<bool>,
+    foreseen: Vec<Child<T, U>>,
+    ids: usize,
+    closed: bool,
+}
+
+impl<T, U> Queue<T, U> {
+    /// The next work: the first item not started, else the first foreseen child waiting.
+    fn next(&mut self) -> Option<(Slot, std::sync::Arc<T>)> {
+        if let Some(i) = self.started.iter().position(|s| !s) {
+            self.started[i] = true;
+            return Some((Slot::Item(i), self.items[i].clone()));
+        }
+        let f = self
+            .foreseen
+            .iter_mut()
+            .find(|f| matches!(f.state, Foreseen::Waiting))?;
+        f.state = Foreseen::Running;
+        Some((Slot::Foreseen(f.id), f.child.clone()))
+    }
+
+    fn foresee(&mut self, parent: usize, children: Vec<T>) {
+        for child in children {
+            self.foreseen.push(Child {
+                id: self.ids,
+                parent,
+                child: std::sync::Arc::new(child),
+                state: Foreseen::Waiting,
+                belongs: None,
+            });
+            self.ids += 1;
+        }
+    }
+
+    /// The children `born` of item `parent`, queued: each one `same` as a foreseen child
+    /// keeps its work (started, with the result if done, which is returned with its
+    /// index); the foreseen children not born are dropped.
+    fn born(
+        &mut self,
+        parent: usize,
+        born: Vec<T>,
+        same: &impl Fn(&T, &T) -> bool,
+    ) -> Vec<(usize, U)> {
+        let mut done = Vec::new();
+        for child in born {
+            let j = self.items.len();
+            let found = self
+                .foreseen
+                .iter()
+                .position(|f| f.parent == parent && f.belongs.is_none() && same(&f.child, &child));
+            let mut started = false;
+            if let Some(k) = found {
+                match self.foreseen[k].state {
+                    Foreseen::Waiting => {
+                        self.foreseen.remove(k);
+                    }
+                    Foreseen::Running => {
+                        self.foreseen[k].belongs = Some(j);
+                        started = true;
+                    }
+                    Foreseen::Done(_) => {
+                        if let Foreseen::Done(u) = self.foreseen.remove(k).state {
+                            done.push((j, u));
+                        }
+                        started = true;
+                    }
+                }
+            }
+            self.items.push(std::sync::Arc::new(child));
+            self.started.push(started);
+        }
+        self.foreseen
+            .retain(|f| f.parent != parent || f.belongs.is_some());
+        done
+    }
 }
 
 /// Runs the closure when dropped during a panic.
@@ -827,6 +996,8 @@ mod tests {
                 std::thread::sleep(Duration::from_millis(ms));
                 (ms, true)
             },
+            |_, _| Vec::new(),
+            |a, b| a == b,
             |&(i, _), (ms, saw_first)| {
                 if i == 0 {
                     first_taken.store(true, Ordering::SeqCst);
@@ -856,6 +1027,8 @@ mod tests {
                         std::thread::sleep(Duration::from_millis(20));
                         i
                     },
+                    |_, _| Vec::new(),
+                    |a, b| a == b,
                     |_, i| {
                         if i == 1 && panic_in_take {
                             panic!("take");
@@ -866,6 +1039,42 @@ mod tests {
             });
             assert!(outcome.is_err(), "panic in take: {panic_in_take}");
         }
+    }
+
+    /// A child foreseen from an item's result runs before the item is taken, and keeps
+    /// its result when the item is taken and gives birth to it: item 0 waits (up to 10 s)
+    /// for child 2 of item 1, which the queue alone would begin only after taking item 0.
+    /// A foreseen child that is not born (3) is never taken, and a born child that was not
+    /// foreseen (4) runs as in the queue alone.
+    #[test]
+    fn a_foreseen_child_runs_before_its_parent_is_taken_and_keeps_its_result() {
+        if std::thread::available_parallelism().map_or(1, |n| n.get()) < 2 {
+            eprintln!("skipped: needs two threads, this machine has one core");
+            return;
+        }
+        let child_done = AtomicBool::new(false);
+        let runs = std::sync::atomic::AtomicUsize::new(0);
+        let mut taken = Vec::new();
+        in_order(
+            vec![0, 1],
+            |&i| match i {
+                0 => waited_for(&child_done),
+                2 => {
+                    runs.fetch_add(1, Ordering::SeqCst);
+                    child_done.store(true, Ordering::SeqCst);
+                    true
+                }
+                _ => true,
+            },
+            |&i, _| if i == 1 { vec![2, 3] } else { Vec::new() },
+            |a, b| a == b,
+            |&i, saw| {
+                taken.push((i, saw));
+                if i == 1 { vec![2, 4] } else { Vec::new() }
+            },
+        );
+        assert_eq!(taken, [(0, true), (1, true), (2, true), (4, true)]);
+        assert_eq!(runs.load(Ordering::SeqCst), 1, "the child ran once");
     }
 
     /// An item born when an earlier one is taken is worked on while the items before it
@@ -890,6 +1099,8 @@ mod tests {
                 }
                 _ => true,
             },
+            |_, _| Vec::new(),
+            |a, b| a == b,
             |&i, saw| {
                 taken.push((i, saw));
                 if i == 0 { vec![2] } else { Vec::new() }
