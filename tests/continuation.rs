@@ -362,3 +362,46 @@ fn a_cancelled_control_stops_a_run_before_its_first_step() {
     assert_eq!(b.stop, StopReason::Cancelled);
     assert_eq!(b.points.len(), 1, "only the corrected start");
 }
+
+/// The corrector on its own counts its Newton iterations: at fixed λ (t = e_λ) on
+/// u² − λ = 0 from u = 3, λ = 4, as many as a scalar Newton with the same stopping rule
+/// (|Δx| ≤ tol·max(|x|∞, 1) and |F| ≤ 10 tol before the step): its last step is 100
+/// times below both bounds and the one before far above, so the central-difference
+/// Jacobian's 1e-9 relative error cannot change the count; on a linear problem, two (the
+/// exact step, then the check of it).
+#[test]
+fn the_corrector_reports_its_newton_iterations() {
+    use stickwhirl::continuation::palc::corrector;
+    let s = Settings {
+        newton_tol: 1e-9,
+        ..settings()
+    };
+    let along = DVector::from_vec(vec![0.0, 1.0]);
+    let square = Textbook {
+        f: |u, l| DVector::from_element(1, u[0] * u[0] - l),
+        n: 1,
+    };
+    let (u, l, iterations) =
+        corrector(&square, &DVector::from_element(1, 3.0), 4.0, &along, &s).unwrap();
+    let (mut x, mut expected) = (3.0_f64, 0);
+    loop {
+        expected += 1;
+        let f = x * x - 4.0;
+        let dx = -f / (2.0 * x);
+        x += dx;
+        if dx.abs() <= s.newton_tol * x.abs().max(4.0) && f.abs() <= 10.0 * s.newton_tol {
+            break;
+        }
+    }
+    assert_eq!(expected, 5);
+    assert_eq!(iterations, expected);
+    assert!((u[0] - 2.0).abs() < 1e-12 && l == 4.0, "u = {u}, λ = {l}");
+    let linear = Textbook {
+        f: |u, l| DVector::from_element(1, 3.0 * u[0] - l),
+        n: 1,
+    };
+    let (u, _, iterations) =
+        corrector(&linear, &DVector::from_element(1, 5.0), 3.0, &along, &s).unwrap();
+    assert_eq!(iterations, 2);
+    assert!((u[0] - 1.0).abs() < 1e-12, "u = {u}");
+}

@@ -241,6 +241,22 @@ pub fn solve_at<P: Problem>(
     }
 }
 
+/// The corrector of every step on its own: Newton on [F(u, λ); tᵀ((u, λ) − x_pred)] = 0
+/// from the predictor x_pred = (`u`, `lambda`), returning the solution and the number of
+/// Newton iterations it took — so that its convergence can be measured
+/// (benches/conditioning.rs). With t = e_λ it is the Newton of [`solve_at`].
+pub fn corrector<P: Problem>(
+    p: &P,
+    u: &DVector<f64>,
+    lambda: f64,
+    t: &DVector<f64>,
+    s: &Settings,
+) -> Result<(DVector<f64>, f64, usize), String> {
+    let (x, iterations) = correct(p, &join(u, lambda), t, s, f64::INFINITY)?;
+    let (u, lambda) = split(&x);
+    Ok((u, lambda, iterations))
+}
+
 /// One predictor–corrector step of arclength `ds` from `from` along its tangent: a point a
 /// given distance further along the branch (e.g. just past a located boundary point).
 pub fn step_from<P: Problem>(p: &P, from: &Point, ds: f64, s: &Settings) -> Result<Point, String> {
