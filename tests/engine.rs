@@ -13,7 +13,7 @@ use num_dual::{DualSVec64, jacobian};
 use std::cell::RefCell;
 use std::f64::consts::PI;
 use stickwhirl::continuation::engine::{
-    Diagram, DiagramBranch, Either, Limits, Origin, Rules, Seed, Unfollowed, explore,
+    Diagram, DiagramBranch, Either, Limits, Origin, Rules, Seed, Unfollowed, explore, explore_more,
 };
 use stickwhirl::continuation::hopf::{cycle_start, first_lyapunov};
 use stickwhirl::continuation::spectrum::{
@@ -780,6 +780,60 @@ fn the_engine_stops_at_its_depth_and_says_what_it_did_not_follow() {
             .iter()
             .any(|o| matches!(o, Origin::Switch { branch: 1, .. }))
     );
+}
+
+/// The engine goes on from a diagram with more seeds (`explore_more`): a new seed's branch
+/// and what it gives birth to are added after the diagram's branches, which stay as they
+/// were; a new seed that lies on a branch of the diagram is that branch reached again.
+#[test]
+fn the_engine_goes_on_from_a_diagram_with_more_seeds() {
+    let rules = Textbook {
+        sys: &HopfFlip,
+        ds: 0.05,
+    };
+    let s = settings(0.05, -0.5, 2.0);
+    let seeds_only = Limits {
+        depth: 0,
+        ..Limits::default()
+    };
+    // The equilibria alone: the Hopf point's cycle is past the depth.
+    let first = vec![equilibrium_seed([0.0; 4], -0.5)];
+    let eq = explore(&rules, first, &s, &seeds_only, &Quiet, &mut |_| {});
+    assert_eq!(eq.branches.len(), 1, "{:?}", eq.unfollowed);
+    let c = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
+    let attractor = || vec![("attractor".to_string(), attractor_seed(&c, 1, 1, 0.5))];
+    let mut streamed = Vec::new();
+    let more = explore_more(
+        &rules,
+        eq.clone(),
+        attractor(),
+        &s,
+        &Limits::default(),
+        &Quiet,
+        &mut |b| streamed.push(b.kind),
+    );
+    let kinds: Vec<Kind> = more.branches.iter().map(|b| b.kind).collect();
+    let cycles = [
+        Kind::Cycles { k: 1, multiple: 1 },
+        Kind::Cycles { k: 1, multiple: 2 },
+    ];
+    assert_eq!(kinds, [&[Kind::Equilibria][..], &cycles].concat());
+    assert_eq!(streamed, cycles, "only the new branches are streamed");
+    let points = |d: &Diagram<Kind>| d.branches[0].points().count();
+    assert_eq!(points(&more), points(&eq));
+    assert_eq!(more.branches[1].origins, [Origin::Seed("attractor".into())]);
+    // The same attractor again: the cycle reached a second time, nothing added.
+    let again = explore_more(
+        &rules,
+        more,
+        attractor(),
+        &s,
+        &Limits::default(),
+        &Quiet,
+        &mut |_| panic!("no new branch"),
+    );
+    assert_eq!(again.branches.len(), 3);
+    assert_eq!(again.branches[1].origins.len(), 2);
 }
 
 #[test]

@@ -3,7 +3,6 @@
 
 use nalgebra::SVector;
 use stickwhirl::diagram::Watch;
-use stickwhirl::diagram::fig9::stick_slip_whirl_piece;
 use stickwhirl::diagram::periodic_branches::PeriodicSettings;
 use stickwhirl::diagram::seed::{self, ON_BRANCH, PERIOD_AGREEMENT, SETTLED};
 use stickwhirl::diagram::{Figure, SolutionKind};
@@ -199,9 +198,8 @@ fn the_seeded_branch_does_not_depend_on_the_step_length() {
     let seeded = seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT)
         .expect("shooting converges");
     let points = |ds: f64| {
-        let mut cont = s.continuation;
-        cont.ds = ds;
-        (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
+        let mut s = s;
+        s.continuation.ds = ds;
         let mut fig = Figure {
             figure: 9,
             title: String::new(),
@@ -212,10 +210,10 @@ fn the_seeded_branch_does_not_depend_on_the_step_length() {
             branches: Vec::new(),
             bifurcations: Vec::new(),
         };
-        seed::add_seeded(
-            &seeded,
-            &cont,
-            stick_slip_whirl_piece,
+        stickwhirl::diagram::fig9::add_attractor_branch(
+            &p,
+            &s,
+            &seeded.point,
             &mut fig,
             &Watch::default(),
         );

@@ -242,10 +242,31 @@ where
     R::Kind: Send + Sync,
     O: Observer + Clone + Send + Sync,
 {
-    let mut diagram = Diagram {
+    let empty = Diagram {
         branches: Vec::new(),
         unfollowed: Vec::new(),
     };
+    explore_more(rules, empty, seeds, settings, limits, observer, finished)
+}
+
+/// [`explore`] on from `diagram`, computed before from other seeds: the new `seeds` and
+/// what they give birth to are followed against its branches (a seed that lies on one of
+/// them is that branch reached again) and added after them. For seeds found from the
+/// diagram itself, such as the attractors that its losses of stability jump to.
+pub fn explore_more<R, O>(
+    rules: &R,
+    mut diagram: Diagram<R::Kind>,
+    seeds: Vec<(String, Seed<R::Kind>)>,
+    settings: &Settings,
+    limits: &Limits,
+    observer: &O,
+    finished: &mut dyn FnMut(&DiagramBranch<R::Kind>),
+) -> Diagram<R::Kind>
+where
+    R: Rules + Sync,
+    R::Kind: Send + Sync,
+    O: Observer + Clone + Send + Sync,
+{
     // The branches taken so far, as the seeds begun next see them.
     let taken = std::sync::Mutex::new(std::sync::Arc::new(diagram.clone()));
     let first = seeds

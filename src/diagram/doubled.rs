@@ -13,9 +13,7 @@ use super::segments::{Runs, add_periodic};
 use super::{Figure, PointData, Watch};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::switch::{Start, flip_start};
-use crate::continuation::{
-    Branch, Change, Detection, Point, Problem, Settings, continue_branch, start,
-};
+use crate::continuation::{Branch, Change, Detection, Point, Problem, Settings, start};
 use crate::dynamics::Filippov;
 use crate::model::Form;
 use nalgebra::{DVector, SVector};
@@ -48,51 +46,6 @@ pub fn switches_at_flip(b: &Branch, d: &Detection) -> bool {
         return false;
     };
     d.change == Change::PeriodDoubling && !boundary_layers(b).iter().any(|&(_, j)| j == i)
-}
-
-/// The doubled branches of the flips of `b`, a branch of `base`, added to `fig`: each named
-/// after the piece it starts from (`class` of the flip point) as `{piece}x2`, and kept only
-/// if it is not the period-1 orbit run twice (see [`truly_doubled`]).
-pub fn add_period_doubled<
-    F: Form<N>,
-    M: Fn(f64) -> Filippov<F, N> + Copy + Sync,
-    const N: usize,
->(
-    base: &Periodic<F, N, M>,
-    b: &Branch,
-    class: impl Fn(&PointData) -> &'static str + Copy,
-    cont: &Settings,
-    fig: &mut Figure,
-    watch: &Watch,
-) {
-    for d in b.detections.iter().filter(|d| switches_at_flip(b, d)) {
-        let settings = Settings {
-            max_steps: cont.max_steps.min(DOUBLED_STEPS),
-            ..*cont
-        };
-        let Some(begin) = doubled_start(base, &d.point, &settings) else {
-            continue;
-        };
-        // A problem of its own, with the defaults' flags (e.g. no upward-section rule).
-        let doubled = Periodic::new(base.make, base.section, base.opts);
-        let branch = continue_branch(
-            &doubled,
-            &begin.u,
-            begin.lambda,
-            &begin.tangent,
-            &settings,
-            &mut watch.observer(),
-        );
-        if truly_doubled(base, &branch) {
-            add_doubled(
-                &doubled,
-                &branch,
-                &piece_at(base, &d.point, class),
-                fig,
-                watch,
-            );
-        }
-    }
 }
 
 /// The piece (`class`) of the period-1 orbit at the flip point `at`.

@@ -11,23 +11,27 @@
 //!   junction f (named [`hopf_cycle_piece`]);
 //! * the period-doubled branches of the flips of both (`{piece}x2`).
 //!
-//! Then the branches through the attractors the jumps land on ([`super::seed`]) and the
-//! junctions of branches met from two sides ([`super::junction`]) complete the figure.
+//! Then the engine goes on from that diagram with more seeds: the attractors that the
+//! motion jumps to where a periodic branch loses stability, found by simulation
+//! ([`super::seed::attractor_seeds`]), unless the diagram holds them already. Their
+//! branches switch by the same rules, and past a section tangency onto the section φ̇ = 0
+//! ([`super::full_rules::past_tangency`]). The junctions of branches met from two sides
+//! ([`super::junction`]) complete the figure.
 
 use super::doubled::{add_doubled, piece_at, truly_doubled};
 use super::equilibria::{DiagramError, EquilibriumKind, EquilibriumSettings, trivial_seed};
 use super::fig8::{MODE, RECIPE, rules};
-use super::full_rules::{Coordinates, FullRules, Kind, STICK_SLIP};
+use super::full_rules::{ATTRACTOR, Coordinates, FullRules, Kind, STICK_SLIP, SWITCHED};
 use super::periodic_branches::{
     PeriodicSettings, SECTION_SPEED, measured, r_max, settle_on_section,
 };
 use super::segments::{Runs, add_periodic, name_segments};
 use super::{Bifurcation, BranchData, Figure, PointData, Watch, equilibrium_point};
 use crate::continuation::engine::{
-    Diagram, DiagramBranch, Either, Limits, Origin, Rules, Seed, explore,
+    Diagram, DiagramBranch, Either, Limits, Origin, Rules, Seed, explore, explore_more,
 };
 use crate::continuation::switch::Start;
-use crate::continuation::{Branch, Change, Quiet, Settings, continue_branch};
+use crate::continuation::{Branch, Change, Quiet, Settings, StopReason, continue_branch};
 use crate::dynamics::Filippov;
 use crate::model::{Form, FullPolar, FullStationary, Params};
 use nalgebra::{DVector, SVector};
@@ -38,13 +42,59 @@ pub fn figure9(
     s: &PeriodicSettings,
     watch: &Watch,
 ) -> Result<Figure, DiagramError> {
-    let mut fig = engine_figure(params, s, watch)?;
+    let rules = full_rules(params, s);
+    let mut taken = Taken::new(&rules, watch);
+    let diagram = first_diagram(&rules, s, &mut taken, watch)?;
     // The motions the losses of stability jump to, where no branch above reaches them.
-    super::seed::add_jump_branches(params, s, &window(s), &mut fig, watch);
+    let before = taken.figure(&diagram, s.omega_max).map_err(fail)?;
+    let seeds = super::seed::attractor_seeds(params, s, &taken.jump_starts(), &before, watch);
+    let diagram = explore_more(
+        &rules,
+        diagram,
+        seeds,
+        &window(s),
+        &Limits::default(),
+        &watch.observer(),
+        &mut |b| taken.take(b),
+    );
+    let mut fig = taken.figure(&diagram, s.omega_max).map_err(fail)?;
     // Branches that are one, met from two sides at a corner neither continuation passes.
     super::junction::join_ends(params, s.integration, &window(s), &mut fig);
     name_segments(&mut fig);
     Ok(fig)
+}
+
+/// The branch through the converged attractor `point` (see
+/// [`super::seed::attractor_seed`]), followed by the engine with the full model's rules —
+/// both ways, with the doubled branches at its flips and past its section tangencies — and
+/// drawn into `fig`, joined to a branch of `fig` where a half stops at a corner on it: what
+/// `stickwhirl continue` and the notebook's `c` add to a diagram.
+pub fn add_attractor_branch(
+    params: &Params,
+    s: &PeriodicSettings,
+    point: &crate::continuation::Point,
+    fig: &mut Figure,
+    watch: &Watch,
+) {
+    let rules = full_rules(params, s);
+    let mut taken = Taken::new(&rules, watch);
+    let seeds = vec![(
+        "the simulated attractor".to_string(),
+        super::seed::attractor_seed(point),
+    )];
+    explore(
+        &rules,
+        seeds,
+        &window(s),
+        &Limits::default(),
+        &watch.observer(),
+        &mut |b| taken.take(b),
+    );
+    taken.draw_into(fig);
+}
+
+fn fail(message: String) -> DiagramError {
+    DiagramError::Failed { figure: 9, message }
 }
 
 /// Fig. 9 as the engine computes it from its two seeds, before the branches seeded from
@@ -54,28 +104,42 @@ pub fn engine_figure(
     s: &PeriodicSettings,
     watch: &Watch,
 ) -> Result<Figure, DiagramError> {
-    let fail = |message: String| DiagramError::Failed { figure: 9, message };
     let rules = full_rules(params, s);
+    let mut taken = Taken::new(&rules, watch);
+    let diagram = first_diagram(&rules, s, &mut taken, watch)?;
+    let mut fig = taken.figure(&diagram, s.omega_max).map_err(fail)?;
+    name_segments(&mut fig);
+    Ok(fig)
+}
+
+/// The engine's diagram from the two seeds (the trivial branch, the simulated stick-slip
+/// cycle), each branch handed to `taken` as it is computed.
+fn first_diagram<MS, MP, St>(
+    rules: &FullRules<MS, MP, St>,
+    s: &PeriodicSettings,
+    taken: &mut Taken<'_, FullRules<MS, MP, St>>,
+    watch: &Watch,
+) -> Result<Diagram<Kind>, DiagramError>
+where
+    MS: Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync,
+    MP: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync,
+    St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, 5> + Sync,
+{
     let seeds = vec![
         equilibrium_seed(trivial_seed(MODE, 6)),
         (
             "simulated stick-slip cycle".into(),
-            stick_slip_seed(&rules, s)?,
+            stick_slip_seed(rules, s)?,
         ),
     ];
-    let mut taken = Taken::new(&rules, watch);
-    let diagram = explore(
-        &rules,
+    Ok(explore(
+        rules,
         seeds,
         &window(s),
         &Limits::default(),
         &watch.observer(),
         &mut |b| taken.take(b),
-    );
-    let mut fig = taken.view(&diagram, s.omega_max).map_err(fail)?;
-    fig.y_axis = super::y_axis(9);
-    name_segments(&mut fig);
-    Ok(fig)
+    ))
 }
 
 fn equilibrium_seed((name, s): (String, Seed<EquilibriumKind>)) -> (String, Seed<Kind>) {
@@ -112,7 +176,8 @@ fn full_rules(
     }
 }
 
-fn window(s: &PeriodicSettings) -> Settings {
+/// The periodic branches' continuation settings, within the figure's ω window.
+pub fn window(s: &PeriodicSettings) -> Settings {
     let mut cont = s.continuation;
     (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
     cont
@@ -170,13 +235,16 @@ enum Naming {
     HopfCycle,
     /// The cycles born at a Hopf point of a later whirl piece: P7.
     LaterHopfCycle,
+    /// The branches through simulated attractors, and those they go on as: named as the
+    /// chain from P1 is ([`stick_slip_whirl_piece`]).
+    Attractor,
 }
 
 impl Naming {
     fn class(self) -> fn(&PointData) -> &'static str {
         match self {
             Naming::StickSlip => |_| "P1",
-            Naming::StickSlipWhirl => stick_slip_whirl_piece,
+            Naming::StickSlipWhirl | Naming::Attractor => stick_slip_whirl_piece,
             Naming::HopfCycle => hopf_cycle_piece,
             Naming::LaterHopfCycle => |_| "P7",
         }
@@ -225,8 +293,9 @@ where
                 coordinates,
                 section,
                 doubled,
+                upward,
             } => {
-                let problem = self.rules.periodic(coordinates, section);
+                let problem = self.rules.periodic(coordinates, section, upward);
                 match &problem {
                     Either::A(p) => self.draw(p, b, doubled),
                     Either::B(p) => self.draw(p, b, doubled),
@@ -237,10 +306,10 @@ where
         self.drawn.push(drawn);
     }
 
-    /// Fig. 9 from the engine's diagram: the equilibria as in Fig. 8, then P1, then each
-    /// chain born on a bifurcation (from P1's Neimark–Sacker point, then from Hopf points),
-    /// each followed by its doubled branches.
-    fn view(self, diagram: &Diagram<Kind>, omega_max: f64) -> Result<Figure, String>
+    /// Fig. 9 from the engine's diagram: the equilibria as in Fig. 8, then the periodic
+    /// branches drawn (see [`Self::drawing_order`]), with the junctions of the branches
+    /// through attractors and the section switches past their tangencies.
+    fn figure(&self, diagram: &Diagram<Kind>, omega_max: f64) -> Result<Figure, String>
     where
         St: Fn(&DVector<f64>, f64, f64) -> SVector<f64, 5>,
     {
@@ -255,50 +324,210 @@ where
         fig.figure = 9;
         fig.title = "Stick-slip Whirl Model, periodic branches".into();
         fig.y_label = "r (equilibria), max r (periodic) [m]".into();
-        let order = self.drawing_order();
-        let mut drawn = self.drawn;
-        for i in order {
-            if let Some(d) = drawn[i].take() {
-                super::segments::merge(&mut fig, d.branches, d.bifurcations);
-            }
-        }
+        fig.y_axis = super::y_axis(9);
+        self.draw_into(&mut fig);
         Ok(fig)
     }
 
-    /// The periodic branches drawn, in the figure's order: P1, then the roots of each
-    /// chain (born at P1's Neimark–Sacker point, then at Hopf points) in the engine's
-    /// order, each followed by the doubled branches born on it.
-    fn drawing_order(&self) -> Vec<usize> {
-        let n = self.branches.len();
-        let doubled =
-            |i: usize| matches!(self.branches[i].kind, Kind::Periodic { doubled: true, .. });
-        let parent = |i: usize| match self.branches[i].origins.first() {
-            Some(Origin::Switch { branch, .. }) => Some(*branch),
-            _ => None,
+    /// The periodic branches drawn, merged into `fig` in the drawing order. A branch
+    /// through an attractor whose half stopped at a corner is joined to the branch of `fig`
+    /// it meets there ([`super::junction::junction`]); a branch that goes on past a section
+    /// tangency names the tangency point as the link of the two.
+    fn draw_into(&self, fig: &mut Figure) {
+        // The labels of each branch's first and last segments, once merged.
+        let mut ends: Vec<Option<(String, String)>> = vec![None; self.branches.len()];
+        for i in self.drawing_order() {
+            let (Some(d), b) = (&self.drawn[i], &self.branches[i]) else {
+                continue;
+            };
+            let junctions = if b.kind == ATTRACTOR {
+                self.junctions(b, fig)
+            } else {
+                Vec::new()
+            };
+            let (from, located) = (fig.branches.len(), fig.bifurcations.len());
+            super::segments::merge(fig, d.branches.clone(), d.bifurcations.clone());
+            let (Some(first), Some(last)) = (fig.branches.get(from), fig.branches.last()) else {
+                continue;
+            };
+            let (first, last) = (first.label.clone(), last.label.clone());
+            for (j, end) in junctions.into_iter().zip([&first, &last]) {
+                if let Some(j) = j {
+                    name_junction(j, end, fig);
+                }
+            }
+            if b.kind == SWITCHED
+                && let Some(&Origin::Switch {
+                    branch,
+                    half,
+                    detection,
+                }) = b.origins.first()
+                && let Some((down_end, up_end)) = &ends[branch]
+            {
+                let omega = self.branches[branch].halves[half].detections[detection]
+                    .point
+                    .lambda;
+                // Half 0 is the up run, drawn last; half 1 the down run, drawn first.
+                let end = if half == 0 { up_end } else { down_end };
+                for x in fig.bifurcations[..located]
+                    .iter_mut()
+                    .filter(|x| x.omega == omega && x.branch == *end)
+                {
+                    x.branch = format!("{end} → {first}");
+                }
+            }
+            ends[i] = Some((first, last));
+        }
+    }
+
+    /// Where the halves of `b`, a branch through an attractor, that stopped at a corner
+    /// meet a branch of `fig` (see [`super::junction::junction`]): the down half's first,
+    /// then the up half's, as the branch is drawn.
+    fn junctions(&self, b: &DiagramBranch<Kind>, fig: &Figure) -> Vec<Option<Bifurcation>> {
+        let Kind::Periodic {
+            coordinates,
+            section,
+            upward,
+            ..
+        } = b.kind
+        else {
+            return Vec::new();
         };
-        let naming = |i: usize| self.drawn[i].as_ref().map(|d| d.naming);
+        let Either::B(problem) = self.rules.periodic(coordinates, section, upward) else {
+            return Vec::new();
+        };
+        b.halves
+            .iter()
+            .rev()
+            .map(|h| {
+                let stopped = matches!(h.stop, StopReason::CorrectorFailed { .. });
+                stopped
+                    .then(|| super::junction::junction(&problem, h.points.last()?, fig))
+                    .flatten()
+            })
+            .collect()
+    }
+
+    /// The starts of the jumps away from the drawn periodic branches in polar coordinates:
+    /// wherever one loses stability along the branch as it is drawn (with its located
+    /// points), the last stable orbit in stationary coordinates and the ω
+    /// [`super::seed::JUMP`] past the change, on the side where it is unstable.
+    fn jump_starts(&self) -> Vec<(f64, SVector<f64, 6>)> {
+        let polar = |i: &usize| {
+            matches!(
+                self.branches[*i].kind,
+                Kind::Periodic {
+                    coordinates: Coordinates::Polar,
+                    ..
+                }
+            )
+        };
+        let mut starts = Vec::new();
+        for i in self.drawing_order().into_iter().filter(polar) {
+            let Some(runs) = runs(&self.branches[i]) else {
+                continue;
+            };
+            let points = super::segments::points_along(runs);
+            for w in points.windows(2) {
+                let loses_stability = w[0].spectrum.stable() && !w[1].spectrum.stable();
+                if !loses_stability {
+                    continue;
+                }
+                let u = &w[0].u;
+                let (r, rd, om) = (u[0], u[1], u[2]);
+                let z = SVector::from([r, 0.0, rd, r * om, u[3], u[4]]);
+                let dir = (w[1].lambda - w[0].lambda).signum();
+                starts.push((w[0].lambda + dir * super::seed::JUMP, z));
+            }
+        }
+        starts
+    }
+
+    /// The periodic branches drawn, in the figure's order: P1, then the roots of each
+    /// chain (born at P1's Neimark–Sacker point, at Hopf points, through attractors) in
+    /// the engine's order, each followed by its children (see [`Self::push_family`]).
+    fn drawing_order(&self) -> Vec<usize> {
         let mut order = Vec::new();
         for chain in [
             Naming::StickSlip,
             Naming::StickSlipWhirl,
             Naming::HopfCycle,
             Naming::LaterHopfCycle,
+            Naming::Attractor,
         ] {
-            for root in (0..n).filter(|&i| naming(i) == Some(chain) && !doubled(i)) {
-                order.push(root);
-                order.extend(
-                    (0..n)
-                        .filter(|&j| doubled(j) && parent(j) == Some(root) && naming(j).is_some()),
-                );
+            let roots = (0..self.branches.len()).filter(|&i| {
+                self.drawn_naming(i) == Some(chain) && !self.doubled(i) && !self.goes_on(i)
+            });
+            for root in roots {
+                self.push_family(root, &mut order);
             }
         }
         order
     }
 
-    /// How the branch born at `origin` is named: after the branch it was born on.
-    fn naming(&self, origin: Option<&Origin>) -> Option<Naming> {
-        let Some(&Origin::Switch { branch, .. }) = origin else {
-            return Some(Naming::StickSlip);
+    /// `i`, then the doubled branches born on it, then (each with its own) the branches
+    /// of its chain that it goes on as, in the order of their birth along it as drawn:
+    /// the down run first.
+    fn push_family(&self, i: usize, order: &mut Vec<usize>) {
+        order.push(i);
+        let mut children: Vec<(usize, usize, usize)> = (0..self.branches.len())
+            .filter(|&j| self.drawn[j].is_some())
+            .filter_map(|j| match self.branches[j].origins.first() {
+                Some(&Origin::Switch {
+                    branch,
+                    half,
+                    detection,
+                }) if branch == i => Some((j, half, detection)),
+                _ => None,
+            })
+            .collect();
+        children.sort_by_key(|&(j, half, detection)| (std::cmp::Reverse(half), detection, j));
+        let children: Vec<usize> = children.into_iter().map(|(j, ..)| j).collect();
+        order.extend(children.iter().copied().filter(|&j| self.doubled(j)));
+        for &j in &children {
+            if self.goes_on(j) {
+                self.push_family(j, order);
+            }
+        }
+    }
+
+    fn doubled(&self, i: usize) -> bool {
+        matches!(self.branches[i].kind, Kind::Periodic { doubled: true, .. })
+    }
+
+    fn drawn_naming(&self, i: usize) -> Option<Naming> {
+        self.drawn[i].as_ref().map(|d| d.naming)
+    }
+
+    /// Whether branch `i` goes on from the branch it was born on, in the same chain (not
+    /// doubled): a branch through an attractor past a section tangency.
+    fn goes_on(&self, i: usize) -> bool {
+        match self.branches[i].origins.first() {
+            Some(&Origin::Switch { branch, .. }) => {
+                !self.doubled(i)
+                    && self.drawn_naming(i).is_some()
+                    && self.drawn_naming(branch) == self.drawn_naming(i)
+            }
+            _ => false,
+        }
+    }
+
+    /// How branch `b` is named: a seed by its kind (the stick-slip cycle, or an attractor
+    /// in polar coordinates); a branch born at a bifurcation after the branch it was born
+    /// on.
+    fn naming(&self, b: &DiagramBranch<Kind>) -> Option<Naming> {
+        let Some(&Origin::Switch { branch, .. }) = b.origins.first() else {
+            return match b.kind {
+                Kind::Periodic {
+                    coordinates: Coordinates::Stationary,
+                    ..
+                } => Some(Naming::StickSlip),
+                Kind::Periodic {
+                    coordinates: Coordinates::Polar,
+                    ..
+                } => Some(Naming::Attractor),
+                Kind::Equilibrium(_) => None,
+            };
         };
         match self.branches.get(branch)?.kind {
             Kind::Equilibrium(EquilibriumKind::Whirl(_)) => Some(self.hopf_naming(branch)),
@@ -334,7 +563,7 @@ where
         doubled: bool,
     ) -> Option<Drawn> {
         let origin = b.origins.first();
-        let naming = self.naming(origin)?;
+        let naming = self.naming(b)?;
         let mut part = Figure::empty(9);
         if doubled {
             let Some(&Origin::Switch {
@@ -353,11 +582,6 @@ where
             let piece = piece_at(problem, &flip.point, naming.class());
             add_doubled(problem, half, &piece, &mut part, self.watch);
         } else {
-            let runs = match &b.halves[..] {
-                [up, down] => Runs::BothWays { down, up },
-                [one] => Runs::One(one),
-                _ => return None,
-            };
             let class = naming.class();
             let mode = match naming {
                 Naming::StickSlip => "periodic, r = 0 (stationary coordinates)",
@@ -365,7 +589,7 @@ where
             };
             let y = measured(problem, r_max);
             let family = |p: &PointData| class(p).to_string();
-            add_periodic(problem, runs, family, mode, y, &mut part, self.watch);
+            add_periodic(problem, runs(b)?, family, mode, y, &mut part, self.watch);
         }
         Some(Drawn {
             naming,
@@ -373,6 +597,33 @@ where
             bifurcations: part.bifurcations,
         })
     }
+}
+
+/// The runs of a branch as it is drawn: a branch followed both ways has its up run first
+/// and its down run second (see [`crate::continuation::engine::explore`]).
+fn runs<K>(b: &DiagramBranch<K>) -> Option<Runs<'_>> {
+    match &b.halves[..] {
+        [up, down] => Some(Runs::BothWays { down, up }),
+        [one] => Some(Runs::One(one)),
+        _ => None,
+    }
+}
+
+/// A junction `j` of the branch whose end segment is `end` with the segment `j.branch`
+/// of `fig`, labelled after that segment (numbered after its other points) and added.
+fn name_junction(mut j: Bifurcation, end: &str, fig: &mut Figure) {
+    let n = fig
+        .bifurcations
+        .iter()
+        .filter(|x| {
+            x.label
+                .rsplit_once('.')
+                .is_some_and(|(base, _)| base == j.branch)
+        })
+        .count();
+    j.label = format!("{}.{}", j.branch, n + 1);
+    j.branch = format!("{} → {end}", j.branch);
+    fig.bifurcations.push(j);
 }
 
 /// An equilibrium piece drawn before the figure is named: split by stability, labelled

@@ -13,13 +13,17 @@
 //! - **A flip** of a periodic branch → the doubled branch ([`super::doubled`]), followed at
 //!   most [`DOUBLED_STEPS`] steps; a doubled branch's own flips are not switched (the
 //!   cascade is not followed).
+//! - **A section tangency** at the end of a half of a branch through a simulated attractor
+//!   ([`ATTRACTOR`], on φ̇ = 0.03 crossed upwards) → the same orbits on the section
+//!   φ̇ = [`SWITCHED_SECTION`] ([`past_tangency`]).
 //! - Not switched, and why: a Hopf point of the trivial branch other than c (none at the
 //!   shipped parameter sets); a Neimark–Sacker point of a branch in polar coordinates (a
 //!   torus there, which a shooting problem for periodic orbits cannot follow); a fold
 //!   (no branch is born there).
 //!
 //! The stick-slip cycle P1 is not born at any bifurcation: it is a seed, found by
-//! simulation (it attracts at ω_start).
+//! simulation (it attracts at ω_start). So are the attractors that the motion jumps to
+//! where a periodic branch loses stability ([`super::seed::attractor_seeds`]).
 
 use super::critical_frequency;
 use super::doubled::{DOUBLED_STEPS, doubled_start, switches_at_flip};
@@ -50,11 +54,14 @@ pub enum Coordinates {
 pub enum Kind {
     Equilibrium(EquilibriumKind),
     /// A periodic orbit through the section z\[k\] = c (`section` = (k, c)), of twice the
-    /// period of the branch it was born on if `doubled`.
+    /// period of the branch it was born on if `doubled`; crossing the section upwards if
+    /// `upward` (the branch then ends where the orbit becomes tangent to the section: see
+    /// [`Periodic::upward_section`]).
     Periodic {
         coordinates: Coordinates,
         section: (usize, f64),
         doubled: bool,
+        upward: bool,
     },
 }
 
@@ -63,6 +70,16 @@ pub const STICK_SLIP: Kind = Kind::Periodic {
     coordinates: Coordinates::Stationary,
     section: (5, SECTION_SPEED),
     doubled: false,
+    upward: false,
+};
+
+/// The kind of a branch through a simulated attractor that whirls: in polar coordinates,
+/// on the section φ̇ = [`SECTION_SPEED`] crossed upwards (see [`super::seed`]).
+pub const ATTRACTOR: Kind = Kind::Periodic {
+    coordinates: Coordinates::Polar,
+    section: (4, SECTION_SPEED),
+    doubled: false,
+    upward: true,
 };
 
 /// The amplitude at which a cycle is started at a Hopf point.
@@ -100,8 +117,9 @@ where
             Kind::Periodic {
                 coordinates,
                 section,
+                upward,
                 ..
-            } => Either::B(self.periodic(coordinates, section)),
+            } => Either::B(self.periodic(coordinates, section, upward)),
         }
     }
 
@@ -137,29 +155,27 @@ where
                     coordinates,
                     section,
                     doubled: false,
+                    ..
                 },
                 Either::B(periodic),
             ) => match (d.change, periodic) {
                 (Change::PeriodDoubling, _) if switches_at_flip(branch, d) => {
-                    let settings = self.settings(
-                        &Kind::Periodic {
-                            coordinates: *coordinates,
-                            section: *section,
-                            doubled: true,
-                        },
-                        &self.periodic_settings,
-                    );
+                    // A problem of its own, with no upward-section rule: the doubled orbit
+                    // crosses the section twice a period, once each way near a tangency.
+                    let kind = Kind::Periodic {
+                        coordinates: *coordinates,
+                        section: *section,
+                        doubled: true,
+                        upward: false,
+                    };
+                    let settings = self.settings(&kind, &self.periodic_settings);
                     let start = match periodic {
                         Either::A(p) => doubled_start(p, &d.point, &settings),
                         Either::B(p) => doubled_start(p, &d.point, &settings),
                     };
                     start
                         .map(|start| Seed {
-                            kind: Kind::Periodic {
-                                coordinates: *coordinates,
-                                section: *section,
-                                doubled: true,
-                            },
+                            kind,
                             start,
                             both_ways: false,
                             notes: vec![],
@@ -169,6 +185,13 @@ where
                 }
                 (Change::NeimarkSacker, Either::A(p1)) => {
                     circular_whirl(p1, d, &self.periodic_settings)
+                        .into_iter()
+                        .collect()
+                }
+                (Change::Boundary(i), Either::B(p))
+                    if *kind == ATTRACTOR && Some(i) == p.tangency_region() =>
+                {
+                    past_tangency(p, branch, i, &self.periodic_settings)
                         .into_iter()
                         .collect()
                 }
@@ -195,23 +218,25 @@ where
     MS: Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync,
     MP: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync,
 {
-    /// The shooting problem of a periodic branch in `coordinates` through `section`.
+    /// The shooting problem of a periodic branch in `coordinates` through `section`,
+    /// crossed upwards if `upward`.
     pub fn periodic(
         &self,
         coordinates: Coordinates,
         section: (usize, f64),
+        upward: bool,
     ) -> PeriodicProblem<MS, MP> {
         match coordinates {
-            Coordinates::Stationary => Either::A(Periodic::new(
-                self.equilibria.trivial,
-                section,
-                self.integration,
-            )),
-            Coordinates::Polar => Either::B(Periodic::new(
-                self.equilibria.polar,
-                section,
-                self.integration,
-            )),
+            Coordinates::Stationary => {
+                let mut p = Periodic::new(self.equilibria.trivial, section, self.integration);
+                p.upward_section = upward;
+                Either::A(p)
+            }
+            Coordinates::Polar => {
+                let mut p = Periodic::new(self.equilibria.polar, section, self.integration);
+                p.upward_section = upward;
+                Either::B(p)
+            }
         }
     }
 }
@@ -235,6 +260,7 @@ pub fn hopf_cycle<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy>(
             coordinates: Coordinates::Polar,
             section: (k, x[k]),
             doubled: false,
+            upward: false,
         },
         start: Start {
             u: DVector::from_iterator(6, x0.iter().copied().chain([period])),
@@ -286,10 +312,66 @@ pub fn circular_whirl<M: Fn(f64) -> Filippov<FullStationary, 6> + Sync>(
             coordinates: Coordinates::Polar,
             section: (4, SECTION_SPEED),
             doubled: false,
+            upward: false,
         },
         start: Start {
             u: DVector::from_vec(vec![eps, eps * rate, whirl, x[4], x[5], x[6]]),
             lambda: d.point.lambda,
+            tangent,
+        },
+        both_ways: false,
+        notes: vec![],
+    })
+}
+
+/// The section a branch through an attractor switches to where its orbit becomes tangent
+/// to φ̇ = [`SECTION_SPEED`]: φ̇ = 0, crossed upwards. There the orbit's φ̇ peaks at 0.03
+/// (on the oscillatory whirl near ω = 0.45 it spans −0.019 to 0.031), so 0 lies mid-range
+/// and the orbit crosses it transversally.
+pub const SWITCHED_SECTION: f64 = 0.0;
+
+/// The kind of the branch an [`ATTRACTOR`] branch goes on as past a section tangency.
+pub const SWITCHED: Kind = Kind::Periodic {
+    coordinates: Coordinates::Polar,
+    section: (4, SWITCHED_SECTION),
+    doubled: false,
+    upward: true,
+};
+
+/// The rule at the end of a half of an [`ATTRACTOR`] branch where its orbit becomes
+/// tangent to the section (region value `tangency` of `problem` reached zero): the same
+/// orbits go on, posed on the section φ̇ = [`SWITCHED_SECTION`], from the half's last orbit
+/// brought onto it, on in the direction in ω the half was going — the tangent at its last
+/// point may already turn with the section point, while the orbits go on in ω. (The
+/// tangency is the section's, not the orbits': their period, size and multipliers go on
+/// smoothly through it.) `None` if the half did not end there or the orbit cannot be
+/// brought onto the new section.
+pub fn past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
+    problem: &Periodic<FullPolar, 5, M>,
+    half: &Branch,
+    tangency: usize,
+    settings: &Settings,
+) -> Option<Seed<Kind>> {
+    if !matches!(half.stop, crate::continuation::StopReason::Boundary { index, .. } if index == tangency)
+    {
+        return None;
+    }
+    let (last, before) = match &half.points[..] {
+        [.., before, last] => (last, before),
+        _ => return None,
+    };
+    let mut switched = Periodic::new(problem.make, (4, SWITCHED_SECTION), problem.opts);
+    switched.upward_section = true;
+    let z0 = SVector::<f64, 5>::from_iterator(last.u.iter().take(5).copied());
+    let start = super::junction::onto_section(&switched, z0, last.u[5], last.lambda, settings)?;
+    let n = start.u.len();
+    let mut tangent = DVector::zeros(n + 1);
+    tangent[n] = (last.lambda - before.lambda).signum();
+    Some(Seed {
+        kind: SWITCHED,
+        start: Start {
+            u: start.u,
+            lambda: start.lambda,
             tangent,
         },
         both_ways: false,

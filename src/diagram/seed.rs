@@ -14,8 +14,11 @@
 //! every motion with reversals or stick crosses once per period), and the period is the
 //! time of the smallest number of returns after which the section point repeats.
 
+use super::full_rules::{ATTRACTOR, Kind};
 use super::periodic_branches::SECTION_SPEED;
+use crate::continuation::engine::Seed as EngineSeed;
 use crate::continuation::periodic::Periodic;
+use crate::continuation::switch::Start;
 use crate::continuation::{Point, Problem, Settings, solve_at};
 use crate::dynamics::{Filippov, IntegrationError, NoObserver, Observer, Options, StepView};
 use crate::model::{FullPolar, FullStationary, Params};
@@ -255,168 +258,6 @@ pub fn converge(
     })
 }
 
-/// The branch through a converged seed, continued both ways in ω within the settings'
-/// window, its segments named by event structure (`class`, lettered after the segments
-/// the figure has), with its bifurcations located, its junctions with the figure's
-/// branches and its period-doubled branches: added to `fig` (see [`super::segments`]).
-pub fn add_seeded<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
-    seeded: &Seeded<M>,
-    cont: &Settings,
-    class: impl Fn(&super::PointData) -> &'static str + Copy,
-    fig: &mut super::Figure,
-    watch: &super::Watch,
-) {
-    let problem = &seeded.problem;
-    let n = seeded.point.u.len();
-    let mut t = DVector::zeros(n + 1);
-    t[n] = 1.0;
-    let (make, opts) = (problem.make, problem.opts);
-    let u0 = &seeded.point.u;
-    let omega0 = seeded.point.lambda;
-    let half = |t: DVector<f64>| {
-        crate::continuation::continue_branch(
-            &upward(make, opts),
-            u0,
-            omega0,
-            &t,
-            cont,
-            &mut watch.observer(),
-        )
-    };
-    let (up, down) = rayon::join(|| half(t.clone()), || half(-t.clone()));
-    // Each half that stopped at a corner may meet a branch of the figure there.
-    let junctions: Vec<Option<super::Bifurcation>> = [&down, &up]
-        .into_iter()
-        .map(|b| {
-            let stopped = matches!(
-                b.stop,
-                crate::continuation::StopReason::CorrectorFailed { .. }
-            );
-            stopped
-                .then(|| super::junction::junction(problem, b.points.last()?, fig))
-                .flatten()
-        })
-        .collect();
-    let y = super::periodic_branches::measured(problem, super::periodic_branches::r_max);
-    let runs = super::segments::Runs::BothWays {
-        down: &down,
-        up: &up,
-    };
-    let family = |p: &super::PointData| class(p).to_string();
-    let labels = super::segments::add_periodic(problem, runs, family, POLAR, y, fig, watch);
-    // The down half's end is the first segment along the branch, the up half's the last.
-    let ends = [labels.first(), labels.last()];
-    for (j, end) in junctions.into_iter().zip(ends) {
-        let (Some(mut j), Some(end)) = (j, end) else {
-            continue;
-        };
-        let n = fig
-            .bifurcations
-            .iter()
-            .filter(|x| {
-                x.label
-                    .rsplit_once('.')
-                    .is_some_and(|(base, _)| base == j.branch)
-            })
-            .count();
-        j.label = format!("{}.{}", j.branch, n + 1);
-        j.branch = format!("{} → {end}", j.branch);
-        fig.bifurcations.push(j);
-    }
-    for b in [&down, &up] {
-        super::doubled::add_period_doubled(problem, b, class, cont, fig, watch);
-    }
-    let halves = [(&down, labels.first()), (&up, labels.last())];
-    for (half, end) in halves {
-        if let Some(end) = end {
-            add_past_tangency(problem, half, end, cont, class, fig, watch);
-        }
-    }
-}
-
-/// The section the seeded branches switch to where their orbit becomes tangent to
-/// φ̇ = 0.03: φ̇ = 0, crossed upwards. There the orbit's φ̇ peaks at 0.03 (on the
-/// oscillatory whirl near ω = 0.45 it spans −0.019 to 0.031), so 0 lies mid-range and the
-/// orbit crosses it transversally.
-pub const SWITCHED_SECTION: f64 = 0.0;
-
-/// A half of a seeded branch that ended at a section tangency, continued on in its
-/// direction in ω on the section φ̇ = [`SWITCHED_SECTION`] and added to `fig` with its
-/// doubled branches; the located tangency then joins the half's end segment `end` to the
-/// first new one. (The tangency is the section's, not the orbits': their period, size and
-/// multipliers go on smoothly through it.)
-fn add_past_tangency<M: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync>(
-    problem: &Periodic<FullPolar, 5, M>,
-    half: &crate::continuation::Branch,
-    end: &str,
-    cont: &Settings,
-    class: impl Fn(&super::PointData) -> &'static str + Copy,
-    fig: &mut super::Figure,
-    watch: &super::Watch,
-) {
-    let crate::continuation::StopReason::Boundary { index, .. } = half.stop else {
-        return;
-    };
-    let Some(last) = half.points.last() else {
-        return;
-    };
-    if Some(index) != problem.tangency_region() {
-        return;
-    }
-    let mut switched = Periodic::new(problem.make, (PHIDOT_POLAR, SWITCHED_SECTION), problem.opts);
-    switched.upward_section = true;
-    let z0 = SVector::<f64, 5>::from_iterator(last.u.iter().take(5).copied());
-    let Some(start) = super::junction::onto_section(&switched, z0, last.u[5], last.lambda, cont)
-    else {
-        return;
-    };
-    // On in the direction the half was going: the tangent at its last point may already
-    // turn with the section point, while the orbits go on in ω.
-    let Some(before) = half.points.iter().rev().nth(1) else {
-        return;
-    };
-    let n = start.u.len();
-    let mut t = DVector::zeros(n + 1);
-    t[n] = (last.lambda - before.lambda).signum();
-    let b = crate::continuation::continue_branch(
-        &switched,
-        &start.u,
-        start.lambda,
-        &t,
-        cont,
-        &mut watch.observer(),
-    );
-    let y = super::periodic_branches::measured(&switched, super::periodic_branches::r_max);
-    let located = fig.bifurcations.len();
-    let family = |p: &super::PointData| class(p).to_string();
-    let more = super::segments::add_periodic(
-        &switched,
-        super::segments::Runs::One(&b),
-        family,
-        POLAR,
-        y,
-        fig,
-        watch,
-    );
-    let tangency = half
-        .detections
-        .iter()
-        .find(|d| d.change == crate::continuation::Change::Boundary(index))
-        .map(|d| d.point.lambda);
-    if let (Some(omega), Some(next)) = (tangency, more.first()) {
-        for x in fig.bifurcations[..located]
-            .iter_mut()
-            .filter(|x| x.omega == omega && x.branch == end)
-        {
-            x.branch = format!("{end} → {next}");
-        }
-    }
-    super::doubled::add_period_doubled(&switched, &b, class, cont, fig, watch);
-}
-
-/// The mode of the seeded branches.
-const POLAR: &str = "periodic, polar coordinates";
-
 /// The periodic branch of `fig` that an orbit at `omega` with this period and max r lies
 /// on, and how far from it: the largest of the relative differences in period and in
 /// max r (over R_c) from the branch's points linearly interpolated in ω; `None` if no
@@ -505,80 +346,64 @@ pub const JUMP: f64 = 0.02;
 /// multiplier ≈ 0.97), so 800 s bring a jump from P3 to within 1e-5 of it.
 pub const JUMP_SETTLE: f64 = 800.0;
 
-/// The starts of the jumps of `fig`: wherever a polar periodic piece loses stability
-/// along the branch, the state of its last stable orbit in stationary coordinates and
-/// the ω [`JUMP`] past the change, on the side where it is unstable.
-pub fn jump_starts(fig: &super::Figure) -> Vec<(f64, SVector<f64, 6>)> {
-    fig.branches
-        .iter()
-        .filter(|b| b.kind == super::SolutionKind::Periodic)
-        .flat_map(|b| b.points.windows(2))
-        .filter(|w| w[0].stable && !w[1].stable)
-        .filter_map(|w| {
-            let get = |name: &str| {
-                w[0].state
-                    .0
-                    .iter()
-                    .find(|(k, _)| k == name)
-                    .map(|(_, v)| *v)
-            };
-            let (r, rd, om) = (get("r")?, get("rdot")?, get("Omega")?);
-            let z = SVector::from([r, 0.0, rd, r * om, get("phi")?, get("phidot")?]);
-            let dir = (w[1].omega - w[0].omega).signum();
-            Some((w[0].omega + dir * JUMP, z))
+/// The branch seeds through the attractors that the jumps from `starts` land on (each a
+/// stationary state and the ω past a loss of stability, see `fig9`'s jump starts): each
+/// start simulated for [`JUMP_SETTLE`], and the periodic attractor it settles on, unless
+/// it lies on a branch of `fig` already, a seed of kind [`ATTRACTOR`] followed both ways.
+/// Starts that settle on no periodic motion (an equilibrium, a motion at the centre, or
+/// one still drifting) seed nothing. The simulations run in parallel.
+pub fn attractor_seeds(
+    params: &Params,
+    s: &super::periodic_branches::PeriodicSettings,
+    starts: &[(f64, SVector<f64, 6>)],
+    fig: &super::Figure,
+    watch: &super::Watch,
+) -> Vec<(String, EngineSeed<Kind>)> {
+    use rayon::prelude::*;
+    let cont = super::fig9::window(s);
+    starts
+        .par_iter()
+        .filter(|&&(omega, _)| (s.omega_min..=s.omega_max).contains(&omega))
+        .filter_map(|&(omega, z0)| {
+            if watch.is_cancelled() {
+                return None;
+            }
+            let found = find_attractor(
+                params,
+                omega,
+                z0,
+                JUMP_SETTLE,
+                60.0,
+                &s.integration,
+                SETTLED,
+            )
+            .ok()?;
+            let seeded = converge(params, found, s.integration, &cont, PERIOD_AGREEMENT).ok()?;
+            let m = seeded.problem.measures(&seeded.point.u, omega)?;
+            let known = nearest_branch(fig, omega, m.period, m.r_max, params.clearance())
+                .is_some_and(|(_, d)| d < ON_BRANCH);
+            (!known).then(|| {
+                let name = format!("the attractor a jump to omega = {omega} lands on");
+                (name, attractor_seed(&seeded.point))
+            })
         })
         .collect()
 }
 
-/// Complete `fig` with the branches through the attractors its jumps land on: each
-/// start of [`jump_starts`] simulated for [`JUMP_SETTLE`], and the periodic attractor it
-/// settles on, unless it lies on a branch of the figure already, continued both ways
-/// ([`add_seeded`]). Starts that settle on no periodic motion (an equilibrium, a motion
-/// at the centre, or one still drifting) seed nothing.
-pub fn add_jump_branches(
-    params: &Params,
-    s: &super::periodic_branches::PeriodicSettings,
-    cont: &Settings,
-    fig: &mut super::Figure,
-    watch: &super::Watch,
-) {
-    for (omega, z0) in jump_starts(fig) {
-        if watch.is_cancelled() {
-            return;
-        }
-        if omega < s.omega_min || omega > s.omega_max {
-            continue;
-        }
-        let Ok(found) = find_attractor(
-            params,
-            omega,
-            z0,
-            JUMP_SETTLE,
-            60.0,
-            &s.integration,
-            SETTLED,
-        ) else {
-            continue;
-        };
-        let Ok(seeded) = converge(params, found, s.integration, cont, PERIOD_AGREEMENT) else {
-            continue;
-        };
-        let Some(m) = seeded.problem.measures(&seeded.point.u, omega) else {
-            continue;
-        };
-        let clearance = params.clearance();
-        if nearest_branch(fig, omega, m.period, m.r_max, clearance)
-            .is_some_and(|(_, d)| d < ON_BRANCH)
-        {
-            continue;
-        }
-        add_seeded(
-            &seeded,
-            cont,
-            super::fig9::stick_slip_whirl_piece,
-            fig,
-            watch,
-        );
+/// The engine's seed of a converged attractor: kind [`ATTRACTOR`], followed both ways in ω.
+pub fn attractor_seed(point: &Point) -> EngineSeed<Kind> {
+    let n = point.u.len();
+    let mut tangent = DVector::zeros(n + 1);
+    tangent[n] = 1.0;
+    EngineSeed {
+        kind: ATTRACTOR,
+        start: Start {
+            u: point.u.clone(),
+            lambda: point.lambda,
+            tangent,
+        },
+        both_ways: true,
+        notes: vec![],
     }
 }
 
@@ -593,8 +418,8 @@ pub enum ContinueError {
 
 /// The branch through the periodic attractor that the full model settles onto at `omega`
 /// from `z0` (stationary coordinates) after `t_settle`, added to `fig` (see
-/// [`add_seeded`]) unless the attractor lies on one of its branches already: what
-/// `stickwhirl continue` and the notebook's `c` do.
+/// [`super::fig9::add_attractor_branch`]) unless the attractor lies on one of its branches
+/// already: what `stickwhirl continue` and the notebook's `c` do.
 pub fn continue_into(
     params: &Params,
     s: &super::periodic_branches::PeriodicSettings,
@@ -618,15 +443,7 @@ pub fn continue_into(
     {
         return Err(ContinueError::Known(label.to_string(), d));
     }
-    let mut cont = s.continuation;
-    (cont.lambda_min, cont.lambda_max) = (s.omega_min, s.omega_max);
-    add_seeded(
-        &seeded,
-        &cont,
-        super::fig9::stick_slip_whirl_piece,
-        fig,
-        watch,
-    );
+    super::fig9::add_attractor_branch(params, s, &seeded.point, fig, watch);
     super::segments::name_segments(fig);
     Ok(seeded.seed)
 }

@@ -86,6 +86,12 @@ fn all_entries(runs: Runs) -> Vec<(Point, Role)> {
     }
 }
 
+/// The points of `runs` along the branch as its segments are drawn: the continuation
+/// points with the located ones (both sides of a change of event structure) in between.
+pub fn points_along(runs: Runs) -> Vec<Point> {
+    all_entries(runs).into_iter().map(|(p, _)| p).collect()
+}
+
 /// Inclusive index ranges of the segments of `points`, cut where `key` changes, each with
 /// the index of a point whose key is the segment's. Two consecutive segments share one
 /// point: the located point where the change is one, otherwise the last point before the
