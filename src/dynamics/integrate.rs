@@ -14,7 +14,7 @@
 use super::filippov::Filippov;
 use super::locate::{Located, Watch};
 use super::mode::{Boundary, EventKind, Mode, Surface, event_kinds};
-use super::rk::{DenseStages, Dp5, Tangent};
+use super::rk::{DenseStages, Dp5, Interpolant, Tangent};
 use super::saltation::{SaltationError, saltation_matrix, sensitivity_jump};
 use super::sensitivity::{
     Columns, MAX_PARAMS, ParamSet, Sensitivity, surface_parameter_derivative,
@@ -149,6 +149,8 @@ pub struct StepView<'a, const N: usize> {
     /// per parameter of [`StepView::params`].
     sens: (&'a [SVector<f64, N>], &'a [SVector<f64, N>]),
     stages: DenseStages<'a, N>,
+    /// The state's dense output of the step, computed once for all evaluations.
+    dense: Interpolant<N>,
 }
 
 impl<const N: usize> StepView<'_, N> {
@@ -158,7 +160,7 @@ impl<const N: usize> StepView<'_, N> {
         if h == 0.0 {
             return *self.z1;
         }
-        self.stages.state((self.z0, self.z1), h, (t - self.t0) / h)
+        self.dense.at((t - self.t0) / h)
     }
 
     /// The parameters whose sensitivities the run carries.
@@ -377,6 +379,7 @@ fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
                     mode,
                     sens: (&tan.sens[..m], &tane.sens[..m]),
                     stages: rk.stages(),
+                    dense: rk.interpolant(&z, &ze, te - t),
                 });
                 t = te;
                 z = ze;
@@ -401,6 +404,8 @@ fn drive<F: Form<N>, O: Observer<N>, const N: usize, const K: usize>(
             mode,
             sens: (&tan.sens[..m], &tan1.sens[..m]),
             stages: rk.stages(),
+            // With the view's own step, t1 − t0 (the rounding of t + h may differ from h).
+            dense: rk.interpolant(&z, &z1, (t + h) - t),
         });
         t = if last { t_end } else { t + h };
         z = z1;

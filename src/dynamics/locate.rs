@@ -155,12 +155,9 @@ impl Watch {
         tan0: Option<&Tangent<N, K>>,
         h: f64,
     ) -> Option<Located<N, K>> {
+        let dense = rk.interpolant(z0, z1, h);
         let crossing = self.first_crossing(h, |s, theta| {
-            let z = if theta == 1.0 {
-                *z1
-            } else {
-                rk.dense(z0, z1, h, theta)
-            };
+            let z = if theta == 1.0 { *z1 } else { dense.at(theta) };
             sys.surface_value(mode, s, &z)
         })?;
         let mut step = Shortened {

@@ -318,6 +318,16 @@ impl<const N: usize, const K: usize> Dp5<N, K> {
         dense_of(&self.kz, z0, z1, h, theta)
     }
 
+    /// The dense output of the last step (z0 → z1, size h), to evaluate many times.
+    pub fn interpolant(
+        &self,
+        z0: &SVector<f64, N>,
+        z1: &SVector<f64, N>,
+        h: f64,
+    ) -> Interpolant<N> {
+        Interpolant::new(&self.kz, z0, z1, h)
+    }
+
     /// The stages of the last step, for dense output: the state's, and those of the
     /// sensitivity columns in use (see [`DenseStages`]).
     pub fn stages(&self) -> DenseStages<'_, N> {
@@ -382,15 +392,51 @@ fn dense_of<const N: usize>(
     h: f64,
     theta: f64,
 ) -> SVector<f64, N> {
-    let r2 = y1 - y0;
-    let r3 = k[0] * h - r2;
-    let r4 = r2 - k[6] * h - r3;
-    let mut r5 = SVector::<f64, N>::zeros();
-    for (d, ki) in D.iter().zip(k) {
-        if *d != 0.0 {
-            r5 += ki * (h * d);
+    Interpolant::new(k, y0, y1, h).at(theta)
+}
+
+/// Hairer's dense output of order 4 of one step y0 → y1 of size h, as the coefficients of
+/// its polynomial in θ: computed once a step, since the event search and the observers
+/// evaluate it many times a step (once per evaluation, the coefficients cost three times
+/// the evaluation). The same arithmetic as one evaluation from the stages, so the same bits.
+#[derive(Clone, Copy, Debug)]
+pub struct Interpolant<const N: usize> {
+    y0: SVector<f64, N>,
+    r2: SVector<f64, N>,
+    r3: SVector<f64, N>,
+    r4: SVector<f64, N>,
+    r5: SVector<f64, N>,
+}
+
+impl<const N: usize> Interpolant<N> {
+    /// The interpolant of the step y0 → y1 of size h with stages `k`.
+    pub fn new(
+        k: &[SVector<f64, N>; 7],
+        y0: &SVector<f64, N>,
+        y1: &SVector<f64, N>,
+        h: f64,
+    ) -> Self {
+        let r2 = y1 - y0;
+        let r3 = k[0] * h - r2;
+        let r4 = r2 - k[6] * h - r3;
+        let mut r5 = SVector::<f64, N>::zeros();
+        for (d, ki) in D.iter().zip(k) {
+            if *d != 0.0 {
+                r5 += ki * (h * d);
+            }
+        }
+        Interpolant {
+            y0: *y0,
+            r2,
+            r3,
+            r4,
+            r5,
         }
     }
-    let t1 = 1.0 - theta;
-    y0 + (r2 + (r3 + (r4 + r5 * t1) * theta) * t1) * theta
+
+    /// The state at θ ∈ [0, 1] of the step.
+    pub fn at(&self, theta: f64) -> SVector<f64, N> {
+        let t1 = 1.0 - theta;
+        self.y0 + (self.r2 + (self.r3 + (self.r4 + self.r5 * t1) * theta) * t1) * theta
+    }
 }
