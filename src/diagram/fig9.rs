@@ -47,7 +47,8 @@ pub fn figure9(
     let diagram = first_diagram(&rules, s, &mut taken, watch)?;
     // The motions the losses of stability jump to, where no branch above reaches them.
     let before = taken.figure(&diagram, s.omega_max).map_err(fail)?;
-    let seeds = super::seed::attractor_seeds(params, s, &taken.jump_starts(), &before, watch);
+    let starts = taken.jump_starts(&diagram);
+    let seeds = super::seed::attractor_seeds(params, s, &starts, &before, watch);
     let diagram = explore_more(
         &rules,
         diagram,
@@ -82,7 +83,7 @@ pub fn add_attractor_branch(
         "the simulated attractor".to_string(),
         super::seed::attractor_seed(point),
     )];
-    explore(
+    let diagram = explore(
         &rules,
         seeds,
         &window(s),
@@ -90,7 +91,7 @@ pub fn add_attractor_branch(
         &watch.observer(),
         &mut |b| taken.take(b),
     );
-    taken.draw_into(fig);
+    taken.draw_into(&diagram, fig);
 }
 
 fn fail(message: String) -> DiagramError {
@@ -265,7 +266,8 @@ struct Drawn {
 struct Taken<'a, R> {
     rules: &'a R,
     watch: &'a Watch,
-    branches: Vec<DiagramBranch<Kind>>,
+    /// What the view needs of each branch taken: kind, first origin and located points.
+    branches: Vec<TakenBranch>,
     drawn: Vec<Option<Drawn>>,
 }
 
@@ -302,7 +304,15 @@ where
                 }
             }
         };
-        self.branches.push(b.clone());
+        self.branches.push(TakenBranch {
+            kind: b.kind,
+            origin: b.origins.first().cloned(),
+            located: b
+                .halves
+                .iter()
+                .map(|h| h.detections.iter().map(|d| d.point.clone()).collect())
+                .collect(),
+        });
         self.drawn.push(drawn);
     }
 
@@ -325,7 +335,7 @@ where
         fig.title = "Stick-slip Whirl Model, periodic branches".into();
         fig.y_label = "r (equilibria), max r (periodic) [m]".into();
         fig.y_axis = super::y_axis(9);
-        self.draw_into(&mut fig);
+        self.draw_into(diagram, &mut fig);
         Ok(fig)
     }
 
@@ -333,11 +343,11 @@ where
     /// through an attractor whose half stopped at a corner is joined to the branch of `fig`
     /// it meets there ([`super::junction::junction`]); a branch that goes on past a section
     /// tangency names the tangency point as the link of the two.
-    fn draw_into(&self, fig: &mut Figure) {
+    fn draw_into(&self, diagram: &Diagram<Kind>, fig: &mut Figure) {
         // The labels of each branch's first and last segments, once merged.
         let mut ends: Vec<Option<(String, String)>> = vec![None; self.branches.len()];
         for i in self.drawing_order() {
-            let (Some(d), b) = (&self.drawn[i], &self.branches[i]) else {
+            let (Some(d), b) = (&self.drawn[i], &diagram.branches[i]) else {
                 continue;
             };
             let junctions = if b.kind == ATTRACTOR {
@@ -364,9 +374,7 @@ where
                 }) = b.origins.first()
                 && let Some((down_end, up_end)) = &ends[branch]
             {
-                let omega = self.branches[branch].halves[half].detections[detection]
-                    .point
-                    .lambda;
+                let omega = self.branches[branch].located[half][detection].lambda;
                 // Half 0 is the up run, drawn last; half 1 the down run, drawn first.
                 let end = if half == 0 { up_end } else { down_end };
                 for x in fig.bifurcations[..located]
@@ -412,7 +420,7 @@ where
     /// wherever one loses stability along the branch as it is drawn (with its located
     /// points), the last stable orbit in stationary coordinates and the ω
     /// [`super::seed::JUMP`] past the change, on the side where it is unstable.
-    fn jump_starts(&self) -> Vec<(f64, SVector<f64, 6>)> {
+    fn jump_starts(&self, diagram: &Diagram<Kind>) -> Vec<(f64, SVector<f64, 6>)> {
         let polar = |i: &usize| {
             matches!(
                 self.branches[*i].kind,
@@ -424,7 +432,7 @@ where
         };
         let mut starts = Vec::new();
         for i in self.drawing_order().into_iter().filter(polar) {
-            let Some(runs) = runs(&self.branches[i]) else {
+            let Some(runs) = runs(&diagram.branches[i]) else {
                 continue;
             };
             let points = super::segments::points_along(runs);
@@ -472,8 +480,8 @@ where
         order.push(i);
         let mut children: Vec<(usize, usize, usize)> = (0..self.branches.len())
             .filter(|&j| self.drawn[j].is_some())
-            .filter_map(|j| match self.branches[j].origins.first() {
-                Some(&Origin::Switch {
+            .filter_map(|j| match self.branches[j].origin {
+                Some(Origin::Switch {
                     branch,
                     half,
                     detection,
@@ -502,8 +510,8 @@ where
     /// Whether branch `i` goes on from the branch it was born on, in the same chain (not
     /// doubled): a branch through an attractor past a section tangency.
     fn goes_on(&self, i: usize) -> bool {
-        match self.branches[i].origins.first() {
-            Some(&Origin::Switch { branch, .. }) => {
+        match self.branches[i].origin {
+            Some(Origin::Switch { branch, .. }) => {
                 !self.doubled(i)
                     && self.drawn_naming(i).is_some()
                     && self.drawn_naming(branch) == self.drawn_naming(i)
@@ -545,8 +553,8 @@ where
     /// has none of (at `stable-e3` one is born on E3).
     fn hopf_naming(&self, piece: usize) -> Naming {
         let on_e2 = matches!(
-            self.branches[piece].origins.first(),
-            Some(&Origin::Switch { branch, .. })
+            self.branches[piece].origin,
+            Some(Origin::Switch { branch, .. })
                 if matches!(self.branches[branch].kind, Kind::Equilibrium(EquilibriumKind::Trivial(_)))
         );
         if on_e2 {
@@ -574,12 +582,12 @@ where
             else {
                 return None;
             };
-            let flip = &self.branches[branch].halves[half].detections[detection];
+            let flip = &self.branches[branch].located[half][detection];
             let half = &b.halves[0];
             if !truly_doubled(problem, half) {
                 return None;
             }
-            let piece = piece_at(problem, &flip.point, naming.class());
+            let piece = piece_at(problem, flip, naming.class());
             add_doubled(problem, half, &piece, &mut part, self.watch);
         } else {
             let class = naming.class();
@@ -597,6 +605,15 @@ where
             bifurcations: part.bifurcations,
         })
     }
+}
+
+/// What the view keeps of a branch the engine took (the engine's [`Diagram`] holds the
+/// rest): its kind, the origin it was computed from, and the located point of each
+/// detection of each half (a doubled branch starts at its parent's flip).
+struct TakenBranch {
+    kind: Kind,
+    origin: Option<Origin>,
+    located: Vec<Vec<crate::continuation::Point>>,
 }
 
 /// The runs of a branch as it is drawn: a branch followed both ways has its up run first
