@@ -81,6 +81,11 @@ fn cplx(re: DVector<f64>, im: DVector<f64>) -> DVector<C64> {
     )
 }
 
+/// The bilinear form B(u, v) of a field at a point, for real u, v.
+pub type Bilinear<'a> = dyn Fn(&DVector<f64>, &DVector<f64>) -> DVector<f64> + 'a;
+/// The trilinear form C(u, v, w) of a field at a point, for real arguments.
+pub type Trilinear<'a> = dyn Fn(&DVector<f64>, &DVector<f64>, &DVector<f64>) -> DVector<f64> + 'a;
+
 /// First Lyapunov coefficient at a Hopf point x with frequency ω of the field whose
 /// Jacobian is `jac`. Difference steps: 1e-4 for B (error O(h²) ≈ 1e-8) and 1e-3 for C
 /// (error O(h²) plus rounding 1e-16/h² ≈ 1e-10 on the AD Jacobian).
@@ -89,16 +94,27 @@ pub fn first_lyapunov(
     x: &DVector<f64>,
     omega: f64,
 ) -> Option<f64> {
-    let a = jac(x);
-    let (q, p) = critical_eigenvectors(&a, omega)?;
-    let (qa, qb) = (q.map(|c| c.re), q.map(|c| c.im));
     let (hb, hc) = (1e-4, 1e-3);
     let b = |u: &DVector<f64>, v: &DVector<f64>| b_real(jac, x, u, v, hb);
+    let c = |u: &DVector<f64>, v: &DVector<f64>, w: &DVector<f64>| c_real(jac, x, u, v, w, hc);
+    first_lyapunov_with(&jac(x), omega, &b, &c)
+}
+
+/// First Lyapunov coefficient (10.52) from the Jacobian `a` at the Hopf point and the
+/// multilinear forms B and C there (exact ones from forward-mode AD where the field allows,
+/// see [`super::curves::field`]).
+pub fn first_lyapunov_with(
+    a: &DMatrix<f64>,
+    omega: f64,
+    b: &Bilinear,
+    c: &Trilinear,
+) -> Option<f64> {
+    let (q, p) = critical_eigenvectors(a, omega)?;
+    let (qa, qb) = (q.map(|c| c.re), q.map(|c| c.im));
     // B(q, q̄) = B(a,a) + B(b,b) (real); B(q, q) = B(a,a) − B(b,b) + 2i B(a,b).
     let b_qqbar = b(&qa, &qa) + b(&qb, &qb);
     let b_qq = cplx(b(&qa, &qa) - b(&qb, &qb), b(&qa, &qb) * 2.0);
     // C(q, q, q̄) = C(a,a,a) + C(a,b,b) + i [C(a,a,b) + C(b,b,b)].
-    let c = |u: &DVector<f64>, v: &DVector<f64>, w: &DVector<f64>| c_real(jac, x, u, v, w, hc);
     let c_qqqbar = cplx(
         c(&qa, &qa, &qa) + c(&qa, &qb, &qb),
         c(&qa, &qa, &qb) + c(&qb, &qb, &qb),
@@ -108,7 +124,7 @@ pub fn first_lyapunov(
     let b_qs = cplx(b(&qa, &s), b(&qb, &s));
     // r = (2iω − A)⁻¹ B(q, q); B(q̄, r) = B(a, r_re) + B(b, r_im) + i [B(a, r_im) − B(b, r_re)].
     let n = a.nrows();
-    let m = DMatrix::<C64>::identity(n, n) * C64::new(0.0, 2.0 * omega) - complexify(&a);
+    let m = DMatrix::<C64>::identity(n, n) * C64::new(0.0, 2.0 * omega) - complexify(a);
     let r = m.lu().solve(&b_qq)?;
     let (rr, ri) = (r.map(|c| c.re), r.map(|c| c.im));
     let b_qbar_r = cplx(b(&qa, &rr) + b(&qb, &ri), b(&qa, &ri) - b(&qb, &rr));

@@ -6,6 +6,7 @@
 //! ([`equilibrium`]).
 
 pub mod control;
+pub mod curves;
 pub mod engine;
 pub mod equilibrium;
 pub mod extrapolate;

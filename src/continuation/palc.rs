@@ -107,6 +107,9 @@ pub enum Change {
     RealCrossing,
     /// Region value `i` reached zero: the solution leaves this smooth piece.
     Boundary(usize),
+    /// The problem's own test function `i` changed sign (see [`Problem::test_functions`]):
+    /// e.g. a codimension-2 point on a curve of bifurcations.
+    Test(usize),
 }
 
 /// How well a detected change is located.
@@ -524,6 +527,11 @@ fn is_oscillatory(pt: &Point) -> bool {
 /// 4 period doubling (μ + 1 of the real multiplier nearest −1; periodic orbits only).
 fn tests<P: Problem>(p: &P, pt: &Point) -> [f64; 5] {
     let v = &pt.spectrum.values;
+    if !p.spectral_tests() {
+        let fold = pt.tangent[pt.tangent.len() - 1];
+        let inf = f64::INFINITY;
+        return [fold, bordered_det_sign(p, pt), inf, inf, inf];
+    }
     let (oscillatory, real, flip) = match pt.spectrum.kind {
         SpectrumKind::Eigenvalues => (
             pair_product(v, |a, b| a + b),
@@ -697,6 +705,7 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
     }
 
     fn record(&mut self, pt: Point) {
+        self.p.adapt(&pt.u, pt.lambda);
         self.obs.on_point(&pt);
         self.points.push(pt);
     }
@@ -1063,7 +1072,7 @@ fn smooth_changes<P: Problem>(
         (!fold && !crossed(1) && crossed(3), Change::RealCrossing, 3),
         (crossed(4), Change::PeriodDoubling, 4),
     ];
-    let mut found = Vec::new();
+    let mut found = own_changes(p, from, to, len, s, after_index);
     for (hit, change, k) in candidates {
         if !hit {
             continue;
@@ -1081,6 +1090,42 @@ fn smooth_changes<P: Problem>(
         });
     }
     found
+}
+
+/// Sign changes of the problem's own test functions between two points of one event
+/// structure (see [`Problem::test_functions`]), located like the loop's own.
+fn own_changes<P: Problem>(
+    p: &P,
+    from: &Point,
+    to: &Point,
+    len: f64,
+    s: &Settings,
+    after_index: usize,
+) -> Vec<Detection> {
+    let (a, b) = (
+        p.test_functions(&from.u, from.lambda),
+        p.test_functions(&to.u, to.lambda),
+    );
+    let crossed = |k: usize| a[k].is_finite() && b[k].is_finite() && a[k] * b[k] < 0.0;
+    (0..a.len().min(b.len()))
+        .filter(|&k| crossed(k))
+        .map(|k| {
+            let test = |q: &Point| {
+                p.test_functions(&q.u, q.lambda)
+                    .get(k)
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            };
+            let (point, location) = locate(p, from, len, s, test);
+            Detection {
+                change: Change::Test(k),
+                point,
+                location,
+                after_index,
+                before: None,
+            }
+        })
+        .collect()
 }
 
 /// Locate the zero of a test function between `prev` (σ = 0) and the step of length `ds`

@@ -107,6 +107,29 @@ pub trait Problem {
     fn margins(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
         Vec::new()
     }
+    /// The problem's own test functions at a solution: a sign change of value `i` between
+    /// two points is detected and located by the loop as [`Change::Test`]`(i)` (e.g. the
+    /// codimension-2 points along a curve of bifurcations, see [`super::curves`]). A value
+    /// that is not finite detects nothing.
+    ///
+    /// [`Change::Test`]: super::Change::Test
+    fn test_functions(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
+        Vec::new()
+    }
+    /// What test function `i` detects, for the record.
+    fn test_name(&self, _i: usize) -> &'static str {
+        "test"
+    }
+    /// Whether the loop's tests on the spectrum (Hopf, a real eigenvalue through 0, flip)
+    /// apply. Not on a curve of bifurcations: its spectrum holds the critical eigenvalues on
+    /// the boundary all along, where those tests would flicker with rounding.
+    fn spectral_tests(&self) -> bool {
+        true
+    }
+    /// Called with each point the loop records, before the next step: a problem that
+    /// adapts to its branch (the border vectors of a minimally augmented system) does so
+    /// here. The solution set must not change, only its description.
+    fn adapt(&self, _u: &DVector<f64>, _lambda: f64) {}
     /// The matrix whose spectrum is the stability spectrum: the Jacobian of an equilibrium,
     /// the monodromy matrix of a periodic orbit. Used for the jump path between two sides.
     fn stability_matrix(&self, _u: &DVector<f64>, _lambda: f64) -> Option<DMatrix<f64>> {

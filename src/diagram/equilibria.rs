@@ -436,7 +436,9 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         Change::BranchPoint => BifurcationType::Pitchfork,
         Change::NeimarkSacker => BifurcationType::NeimarkSacker,
         Change::PeriodDoubling => BifurcationType::Flip,
-        Change::RealCrossing | Change::Boundary(_) | Change::Signature => return,
+        Change::RealCrossing | Change::Boundary(_) | Change::Signature | Change::Test(_) => {
+            return;
+        }
     };
     let n = bifurcations.iter().filter(|b| b.kind == kind).count() + 1;
     let frequency = critical_frequency(&d.point.spectrum);

@@ -1,0 +1,369 @@
+//! Curves of bifurcations of equilibria (src/continuation/curves/) on textbook problems
+//! with known codimension-2 points, and their Jacobians against finite differences.
+//!
+//! The normal forms (Kuznetsov, Elements of Applied Bifurcation Theory, 3rd ed.), with
+//! ω = β1 the free parameter and p = β2 the curve parameter:
+//! * cusp (8.1): ẋ = β1 + β2 x − x³; fold curve β1 = ∓2(β2/3)^{3/2} at x = ±√(β2/3), the
+//!   cusp at β = 0;
+//! * Bogdanov–Takens (8.50): ẋ = y, ẏ = β1 + β2 x + x² − x y; fold curve β1 = β2²/4 at
+//!   x = −β2/2, Hopf curve β1 = 0, β2 < 0 at x = 0 with κ = −β2, meeting at β = 0;
+//! * Bautin (8.19): ż = (β1 + i) z + β2 z|z|² − z|z|⁴; Hopf curve β1 = 0 with κ = 1 and
+//!   l1 = 2 β2 (l1 = 2 Re c/ω with hopf.rs's normalisation), generalised Hopf at β2 = 0.
+//!
+//! Location tolerance 1e-7 (the issue's): the loop locates a sign change to 1e-10 in
+//! arclength and the test functions are exact (AD forms), so 1e-7 leaves a margin of 10³.
+
+use nalgebra::{DMatrix, DVector};
+use stickwhirl::continuation::curves::{Field, FoldCurve, HopfCurve};
+use stickwhirl::continuation::{Branch, Change, Problem, Quiet, Settings, continue_branch};
+use stickwhirl::model::Scalar;
+
+struct Cusp;
+impl Field for Cusp {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn value<D: Scalar>(&self, x: &[D], b1: f64, b2: f64) -> Vec<D> {
+        vec![D::from(b1) + x[0] * b2 - x[0].powi(3)]
+    }
+}
+
+struct Bt;
+impl Field for Bt {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn value<D: Scalar>(&self, x: &[D], b1: f64, b2: f64) -> Vec<D> {
+        let (u, v) = (x[0], x[1]);
+        vec![v, D::from(b1) + u * b2 + u * u - u * v]
+    }
+}
+
+struct Bautin;
+impl Field for Bautin {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn value<D: Scalar>(&self, x: &[D], b1: f64, b2: f64) -> Vec<D> {
+        let (u, v) = (x[0], x[1]);
+        let rho = u * u + v * v;
+        let radial = rho * b2 - rho * rho + b1;
+        vec![u * radial - v, v * radial + u]
+    }
+}
+
+fn settings(lambda_min: f64, lambda_max: f64) -> Settings {
+    Settings {
+        ds: 0.01,
+        ds_max: 0.05,
+        max_steps: 500,
+        lambda_min,
+        lambda_max,
+        ..Settings::default()
+    }
+}
+
+fn run<P: Problem>(p: &P, u: DVector<f64>, lambda: f64, dp: f64, s: &Settings) -> Branch {
+    let mut t = DVector::zeros(u.len() + 1);
+    t[u.len()] = dp;
+    continue_branch(p, &u, lambda, &t, s, &mut Quiet)
+}
+
+/// The located detections of test function `k`.
+fn located(b: &Branch, k: usize) -> Vec<&stickwhirl::continuation::Detection> {
+    b.detections
+        .iter()
+        .filter(|d| d.change == Change::Test(k))
+        .inspect(|d| assert!(d.location.located(), "{:?}", d.location))
+        .collect()
+}
+
+/// Central differences of the residual (step 1e-5: truncation ~1e-10 times the third
+/// derivative, rounding ~1e-11) against the problem's Jacobian, whose own parameter
+/// columns are differences with error ~1e-10: 1e-6 relative to the Jacobian's size.
+fn check_jacobian<P: Problem>(p: &P, u: &DVector<f64>, lambda: f64) {
+    let j = p.jacobian(u, lambda).unwrap();
+    let n = u.len();
+    let h = 1e-5;
+    let mut fd = DMatrix::zeros(n, n + 1);
+    for k in 0..=n {
+        let (mut up, mut um) = (u.clone(), u.clone());
+        let (mut lp, mut lm) = (lambda, lambda);
+        if k < n {
+            up[k] += h;
+            um[k] -= h;
+        } else {
+            lp += h;
+            lm -= h;
+        }
+        let d = (p.residual(&up, lp).unwrap() - p.residual(&um, lm).unwrap()) / (2.0 * h);
+        fd.set_column(k, &d);
+    }
+    let err = (&j - &fd).amax();
+    eprintln!("Jacobian: max difference {err:e} (|J| = {:e})", j.amax());
+    assert!(
+        err < 1e-6 * j.amax().max(1.0),
+        "Jacobian error {err:e}\n{j}\n{fd}"
+    );
+}
+
+#[test]
+fn fold_and_hopf_curve_jacobians_match_finite_differences() {
+    let off = |v: &[f64]| DVector::from_column_slice(v);
+    let fold = FoldCurve::new(Bt, &off(&[-0.4, 0.1]), 0.2, 0.9);
+    check_jacobian(&fold, &off(&[-0.4, 0.1, 0.2]), 0.9);
+    let cusp = FoldCurve::new(Cusp, &off(&[0.5]), -0.3, 0.8);
+    check_jacobian(&cusp, &off(&[0.5, -0.3]), 0.8);
+    let hopf = HopfCurve::new(Bt, &off(&[0.1, -0.05]), 0.03, -0.7, 0.8);
+    check_jacobian(&hopf, &off(&[0.1, -0.05, 0.03, 0.7]), -0.7);
+    let bautin = HopfCurve::new(Bautin, &off(&[0.2, 0.1]), 0.05, 0.3, 1.1);
+    check_jacobian(&bautin, &off(&[0.2, 0.1, 0.05, 1.2]), 0.3);
+}
+
+#[test]
+fn cusp_is_located_on_the_fold_curve_of_the_cusp_normal_form() {
+    let x0 = (1.0f64 / 3.0).sqrt();
+    let curve = FoldCurve::new(
+        Cusp,
+        &DVector::from_column_slice(&[x0]),
+        -2.0 * x0.powi(3),
+        1.0,
+    );
+    let u0 = DVector::from_column_slice(&[x0, -2.0 * x0.powi(3)]);
+    let b = run(&curve, u0, 1.0, -1.0, &settings(-1.0, 1.2));
+    // The curve runs down to the cusp, turns there and goes back up on the other side.
+    assert!(b.points.len() > 20, "{:?}", b.stop);
+    let last = b.points.last().unwrap();
+    assert!(last.u[0] < -0.5 && last.lambda > 1.0, "{last:?}");
+    for q in &b.points {
+        let (x, b1, b2) = (q.u[0], q.u[1], q.lambda);
+        assert!((b2 - 3.0 * x * x).abs() < 1e-10, "fold condition at {q:?}");
+        let analytic = -x.signum() * 2.0 * (b2 / 3.0).powf(1.5);
+        assert!(
+            (b1 - analytic).abs() < 1e-10,
+            "beta1 = {b1}, analytic {analytic}"
+        );
+    }
+    let cusps = located(&b, 0);
+    assert_eq!(cusps.len(), 1, "{:?}", b.detections);
+    let c = &cusps[0].point;
+    let err = c.u[0].abs().max(c.u[1].abs()).max(c.lambda.abs());
+    eprintln!("cusp: error {err:e} ({} points)", b.points.len());
+    assert!(
+        err < 1e-7,
+        "cusp at x = {}, beta = ({}, {})",
+        c.u[0],
+        c.u[1],
+        c.lambda
+    );
+    assert!(
+        located(&b, 1).is_empty(),
+        "no Bogdanov-Takens point on a 1-d fold"
+    );
+}
+
+#[test]
+fn bogdanov_takens_is_located_on_the_fold_curve() {
+    let curve = FoldCurve::new(Bt, &DVector::from_column_slice(&[-0.5, 0.0]), 0.25, 1.0);
+    let u0 = DVector::from_column_slice(&[-0.5, 0.0, 0.25]);
+    let b = run(&curve, u0, 1.0, -1.0, &settings(-1.0, 1.5));
+    assert!(b.points.last().unwrap().lambda < -1.0, "{:?}", b.stop);
+    for q in &b.points {
+        let (x, y, b1, b2) = (q.u[0], q.u[1], q.u[2], q.lambda);
+        let err = (b1 - b2 * b2 / 4.0)
+            .abs()
+            .max((x + b2 / 2.0).abs())
+            .max(y.abs());
+        assert!(
+            err < 1e-10,
+            "off the analytic fold curve by {err:e} at beta2 = {b2}"
+        );
+    }
+    let bt = located(&b, 1);
+    assert_eq!(bt.len(), 1, "{:?}", b.detections);
+    let q = &bt[0].point;
+    let err = q.u.amax().max(q.lambda.abs());
+    eprintln!("BT on the fold curve: error {err:e}");
+    assert!(err < 1e-7, "BT at {:?}, beta2 = {}", q.u, q.lambda);
+    assert!(located(&b, 0).is_empty(), "the BT normal form has no cusp");
+}
+
+#[test]
+fn bogdanov_takens_is_located_on_the_hopf_curve() {
+    let zero = DVector::from_column_slice(&[0.0, 0.0]);
+    let curve = HopfCurve::new(Bt, &zero, 0.0, -1.0, 1.0);
+    let u0 = hopf::unknowns(&zero, 0.0, 1.0);
+    let b = run(&curve, u0, -1.0, 1.0, &settings(-1.5, 0.5));
+    assert!(b.points.last().unwrap().lambda > 0.5, "{:?}", b.stop);
+    for q in &b.points {
+        // Past BT the same system follows the neutral-saddle curve: κ = −β2 throughout.
+        let (b1, kappa, b2) = (q.u[2], q.u[3], q.lambda);
+        let err = q.u[0]
+            .abs()
+            .max(q.u[1].abs())
+            .max(b1.abs())
+            .max((kappa + b2).abs());
+        assert!(
+            err < 1e-10,
+            "off the analytic Hopf curve by {err:e} at beta2 = {b2}"
+        );
+    }
+    let bt = located(&b, 1);
+    assert_eq!(bt.len(), 1, "{:?}", b.detections);
+    let q = &bt[0].point;
+    let err = q.u.amax().max(q.lambda.abs());
+    eprintln!("BT on the Hopf curve: error {err:e}");
+    assert!(err < 1e-7, "BT at {:?}, beta2 = {}", q.u, q.lambda);
+}
+
+#[test]
+fn generalised_hopf_is_located_on_the_hopf_curve_of_the_bautin_normal_form() {
+    let zero = DVector::from_column_slice(&[0.0, 0.0]);
+    let curve = HopfCurve::new(Bautin, &zero, 0.0, -1.0, 1.0);
+    let u0 = hopf::unknowns(&zero, 0.0, 1.0);
+    let b = run(&curve, u0, -1.0, 1.0, &settings(-1.5, 1.0));
+    assert!(b.points.last().unwrap().lambda > 1.0, "{:?}", b.stop);
+    for q in &b.points {
+        let (b1, kappa, b2) = (q.u[2], q.u[3], q.lambda);
+        let err = q.u[0]
+            .abs()
+            .max(q.u[1].abs())
+            .max(b1.abs())
+            .max((kappa - 1.0).abs());
+        assert!(
+            err < 1e-10,
+            "off the analytic Hopf curve by {err:e} at beta2 = {b2}"
+        );
+        let l1 = curve.first_lyapunov(&q.u, b2);
+        assert!((l1 - 2.0 * b2).abs() < 1e-9, "l1 = {l1} at beta2 = {b2}");
+    }
+    let gh = located(&b, 0);
+    assert_eq!(gh.len(), 1, "{:?}", b.detections);
+    let q = &gh[0].point;
+    let err = q.u[0]
+        .abs()
+        .max(q.u[1].abs())
+        .max(q.u[2].abs())
+        .max(q.lambda.abs());
+    eprintln!("GH: error {err:e}");
+    assert!(err < 1e-7, "GH at {:?}, beta2 = {}", q.u, q.lambda);
+    assert!(located(&b, 1).is_empty(), "κ = 1 throughout: no BT");
+}
+
+// ---- The model: E2's Hopf curve, and the boundary curves of f and d ----
+
+use stickwhirl::continuation::curves::hopf;
+use stickwhirl::continuation::curves::model::ModeField;
+use stickwhirl::continuation::{Point, solve_at};
+use stickwhirl::diagram::equilibria::EquilibriumSettings;
+use stickwhirl::diagram::{BifurcationType, Figure, Watch, fig8};
+use stickwhirl::dynamics::Filippov;
+use stickwhirl::model::{FullPolar, Params};
+
+/// `base` with `name` set to `value`, if valid.
+fn with(base: &Params, name: &str, value: f64) -> Option<Params> {
+    base.with(name, value).ok()
+}
+
+/// The state of the point of branch `label*` nearest ω.
+fn state_near(f: &Figure, label: &str, omega: f64) -> DVector<f64> {
+    let pts = f
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with(label))
+        .flat_map(|b| b.points.iter());
+    let q = pts
+        .min_by(|a, b| (a.omega - omega).abs().total_cmp(&(b.omega - omega).abs()))
+        .expect("a point");
+    DVector::from_iterator(q.state.0.len(), q.state.0.iter().map(|(_, v)| *v))
+}
+
+/// E2's Hopf point in Fig. 8 at `params`: (x, ω, frequency).
+fn e2_hopf(params: &Params) -> (DVector<f64>, f64, f64) {
+    let mut s = EquilibriumSettings::default();
+    s.continuation.locate_tol = 1e-13;
+    let f = fig8::figure8(params, &s, &Watch::default()).unwrap();
+    let h = f
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2"))
+        .expect("E2's Hopf point");
+    let freq = h
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "frequency")
+        .unwrap()
+        .1;
+    (state_near(&f, "E2", h.omega), h.omega, freq)
+}
+
+fn e2_field(
+    base: Params,
+    name: &'static str,
+) -> ModeField<FullPolar, 5, impl Fn(f64, f64) -> Option<Filippov<FullPolar, 5>>> {
+    let make = move |omega, p| {
+        with(&base, name, p).map(|params| Filippov::exact(FullPolar { params, omega }))
+    };
+    ModeField::new(make, fig8::MODE).unwrap()
+}
+
+/// E2's Hopf curve in (ω, `name`) through the paper's values, solved there.
+#[allow(clippy::type_complexity)]
+fn e2_hopf_curve(
+    name: &'static str,
+) -> (
+    HopfCurve<ModeField<FullPolar, 5, impl Fn(f64, f64) -> Option<Filippov<FullPolar, 5>>>>,
+    Point,
+    f64,
+) {
+    let base = Params::default();
+    let p0 = base.fields().iter().find(|(k, _)| *k == name).unwrap().1;
+    let (x, omega, freq) = e2_hopf(&base);
+    let curve = HopfCurve::new(e2_field(base, name), &x, omega, p0, freq);
+    let s = settings(0.0, 10.0);
+    let start = solve_at(&curve, &hopf::unknowns(&x, omega, freq), p0, &s).unwrap();
+    (curve, start, omega)
+}
+
+#[test]
+fn e2_hopf_curve_jacobian_matches_finite_differences() {
+    let (curve, start, _) = e2_hopf_curve("T0");
+    let mut u = start.u.clone();
+    u[0] *= 1.001;
+    u[6] *= 0.999;
+    check_jacobian(&curve, &u, start.lambda * 1.01);
+}
+
+/// The Hopf curve of E2 in (ω, T0) from the paper's T0 = 0.2 to 0.3 ends where the
+/// one-parameter continuation of Fig. 8 at T0 = 0.3 locates E2's Hopf point (1e-8 in ω,
+/// the issue's; both are located to 1e-10 or better).
+#[test]
+fn e2_hopf_curve_in_t0_ends_at_the_one_parameter_hopf_point() {
+    let (curve, start, omega0) = e2_hopf_curve("T0");
+    assert!(
+        (start.u[5] - omega0).abs() < 1e-8,
+        "{} vs {omega0}",
+        start.u[5]
+    );
+    let b = continue_branch(
+        &curve,
+        &start.u,
+        start.lambda,
+        &start.tangent,
+        &settings(0.0, 0.3),
+        &mut Quiet,
+    );
+    let last = b.points.last().unwrap();
+    let at = solve_at(&curve, &last.u, 0.3, &settings(0.0, 1.0)).unwrap();
+    let (_, omega1, freq1) = e2_hopf(&with(&Params::default(), "T0", 0.3).unwrap());
+    let diff = (at.u[5] - omega1).abs();
+    eprintln!(
+        "E2 Hopf at T0 = 0.3: curve omega = {:.10}, Fig. 8 omega = {omega1:.10}, difference {diff:e}; \
+         frequency {:.8} vs {freq1:.8}",
+        at.u[5],
+        at.u[6].sqrt()
+    );
+    assert!(diff < 1e-8, "{diff:e}");
+    assert!((at.u[6].sqrt() - freq1).abs() < 1e-6);
+}
