@@ -278,8 +278,9 @@ fn state_near(f: &Figure, label: &str, omega: f64) -> DVector<f64> {
     DVector::from_iterator(q.state.0.len(), q.state.0.iter().map(|(_, v)| *v))
 }
 
-/// E2's Hopf point in Fig. 8 at `params`: (x, ω, frequency).
-fn e2_hopf(params: &Params) -> (DVector<f64>, f64, f64) {
+/// E2's Hopf point in Fig. 8 at `params`: (x, ω, frequency, l1), l1 from the diagram's
+/// central-difference forms (a second method beside the curve's AD forms).
+fn e2_hopf(params: &Params) -> (DVector<f64>, f64, f64, f64) {
     let mut s = EquilibriumSettings::default();
     s.continuation.locate_tol = 1e-13;
     let f = fig8::figure8(params, &s, &Watch::default()).unwrap();
@@ -288,14 +289,9 @@ fn e2_hopf(params: &Params) -> (DVector<f64>, f64, f64) {
         .iter()
         .find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2"))
         .expect("E2's Hopf point");
-    let freq = h
-        .details
-        .0
-        .iter()
-        .find(|(k, _)| k == "frequency")
-        .unwrap()
-        .1;
-    (state_near(&f, "E2", h.omega), h.omega, freq)
+    let detail = |key: &str| h.details.0.iter().find(|(k, _)| k == key).unwrap().1;
+    let (freq, l1) = (detail("frequency"), detail("first_lyapunov_coefficient"));
+    (state_near(&f, "E2", h.omega), h.omega, freq, l1)
 }
 
 fn e2_field(
@@ -319,7 +315,10 @@ fn e2_hopf_curve(
 ) {
     let base = Params::default();
     let p0 = base.fields().iter().find(|(k, _)| *k == name).unwrap().1;
-    let (x, omega, freq) = e2_hopf(&base);
+    // Inside the parameter's range (B2 = 0 is its end): the curve's first point and its
+    // difference steps must be valid parameter sets.
+    let p0 = p0.max(1e-3);
+    let (x, omega, freq, _) = e2_hopf(&base);
     let curve = HopfCurve::new(e2_field(base, name), &x, omega, p0, freq);
     let s = settings(0.0, 10.0);
     let start = solve_at(&curve, &hopf::unknowns(&x, omega, freq), p0, &s).unwrap();
@@ -356,7 +355,7 @@ fn e2_hopf_curve_in_t0_ends_at_the_one_parameter_hopf_point() {
     );
     let last = b.points.last().unwrap();
     let at = solve_at(&curve, &last.u, 0.3, &settings(0.0, 1.0)).unwrap();
-    let (_, omega1, freq1) = e2_hopf(&with(&Params::default(), "T0", 0.3).unwrap());
+    let (_, omega1, freq1, _) = e2_hopf(&with(&Params::default(), "T0", 0.3).unwrap());
     let diff = (at.u[5] - omega1).abs();
     eprintln!(
         "E2 Hopf at T0 = 0.3: curve omega = {:.10}, Fig. 8 omega = {omega1:.10}, difference {diff:e}; \
@@ -366,4 +365,85 @@ fn e2_hopf_curve_in_t0_ends_at_the_one_parameter_hopf_point() {
     );
     assert!(diff < 1e-8, "{diff:e}");
     assert!((at.u[6].sqrt() - freq1).abs() < 1e-6);
+}
+
+/// Follow E2's Hopf curve in `name` over [lo, hi] both ways from the paper's value; print
+/// l1 along it and return the branches.
+fn e2_hopf_curve_over(name: &'static str, lo: f64, hi: f64) -> Vec<Branch> {
+    let (curve, start, _) = e2_hopf_curve(name);
+    [1.0, -1.0]
+        .iter()
+        .map(|&dir| {
+            let b = continue_branch(
+                &curve,
+                &start.u,
+                start.lambda,
+                &(&start.tangent * dir),
+                &settings(lo, hi),
+                &mut Quiet,
+            );
+            for q in b.points.iter().step_by(10) {
+                eprintln!(
+                    "{name} = {:.5}: omega = {:.6}, freq = {:.5}, l1 = {:.5}",
+                    q.lambda,
+                    q.u[5],
+                    q.u[6].max(0.0).sqrt(),
+                    curve.first_lyapunov(&q.u, q.lambda)
+                );
+            }
+            for d in &b.detections {
+                eprintln!(
+                    "{name}: {:?} at {name} = {:.10}, omega = {:.10}, kappa = {:.6e} ({:?})",
+                    d.change, d.point.lambda, d.point.u[5], d.point.u[6], d.location
+                );
+            }
+            eprintln!("{name}: stop {:?}", b.stop);
+            b
+        })
+        .collect()
+}
+
+/// E2's Hopf point stays subcritical over T0 (up to where E2 reaches the wall) and δ: l1 > 0
+/// all along (no generalised Hopf point is detected).
+#[test]
+fn e2_hopf_stays_subcritical_over_t0_and_delta() {
+    for (name, lo, hi) in [("T0", 0.01, 2.0), ("delta", 0.01, 3.0)] {
+        for b in e2_hopf_curve_over(name, lo, hi) {
+            assert!(b.points.len() > 3, "{name}: {:?}", b.stop);
+            assert!(!b.detections.iter().any(|d| d.change == Change::Test(0)));
+        }
+    }
+}
+
+/// Nonlinear fluid damping B2 turns E2's Hopf point supercritical: the curve in (ω, B2)
+/// locates two generalised Hopf points, and Fig. 8 computed on either side of the first
+/// (its own l1, from difference forms) agrees on the sign of l1 and on ω (1e-8).
+#[test]
+fn e2_hopf_turns_supercritical_with_nonlinear_fluid_damping() {
+    let (curve, _, _) = e2_hopf_curve("B2");
+    let up = &e2_hopf_curve_over("B2", 0.0, 1.0)[0];
+    let gh: Vec<_> = located(up, 0);
+    assert_eq!(gh.len(), 2, "{:?}", up.detections);
+    let b2 = gh[0].point.lambda;
+    for (offset, sign) in [(-0.02, 1.0), (0.02, -1.0)] {
+        let target = b2 + offset;
+        let params = with(&Params::default(), "B2", target).unwrap();
+        let (_, omega, _, l1) = e2_hopf(&params);
+        let gap = |q: &Point| (q.lambda - target).abs();
+        let near = up.points.iter().min_by(|a, b| gap(a).total_cmp(&gap(b)));
+        let at = solve_at(&curve, &near.unwrap().u, target, &settings(0.0, 1.0)).unwrap();
+        let l1_curve = curve.first_lyapunov(&at.u, at.lambda);
+        eprintln!(
+            "B2 = {target:.4}: Fig. 8 omega = {omega:.10}, l1 = {l1:.6}; \
+             curve omega = {:.10}, l1 = {l1_curve:.6}",
+            at.u[5]
+        );
+        assert!(l1 * sign > 0.0 && l1_curve * sign > 0.0);
+        assert!((at.u[5] - omega).abs() < 1e-8);
+        assert!((l1 - l1_curve).abs() < 1e-6, "{l1} vs {l1_curve}");
+    }
+    let params = with(&Params::default(), "B2", b2).unwrap();
+    let (_, _, _, l1) = e2_hopf(&params);
+    eprintln!("at the located GH point B2 = {b2:.10}: Fig. 8's l1 = {l1:e}");
+    assert!(l1.abs() < 1e-6, "{l1}");
 }

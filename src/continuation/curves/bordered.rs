@@ -66,8 +66,25 @@ pub fn solve(m: &DMatrix<f64>, borders: &Borders) -> Option<Solved> {
 /// smallest singular values (C right, B left).
 pub fn initial(m: &DMatrix<f64>, k: usize) -> Borders {
     let n = m.nrows();
-    let svd = m.clone().svd(true, true);
-    let (u, vt) = (svd.u.expect("u requested"), svd.v_t.expect("v_t requested"));
+    let unit = || DMatrix::identity(n, k);
+    let finite = m.iter().all(|v| v.is_finite());
+    let Some(svd) = finite
+        .then(|| m.clone().try_svd(true, true, f64::EPSILON, SVD_ITERATIONS))
+        .flatten()
+    else {
+        // No decomposition (a matrix that is not finite, or one the capped iteration does
+        // not converge on): unit borders, which the first refresh replaces.
+        return Borders {
+            b: unit(),
+            c: unit(),
+        };
+    };
+    let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
+        return Borders {
+            b: unit(),
+            c: unit(),
+        };
+    };
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]));
     let pick = |cols: &dyn Fn(usize) -> nalgebra::DVector<f64>| {
@@ -77,6 +94,20 @@ pub fn initial(m: &DMatrix<f64>, k: usize) -> Borders {
         b: pick(&|i| u.column(i).into_owned()),
         c: pick(&|i| vt.row(i).transpose()),
     }
+}
+
+/// The iteration cap of every SVD here: nalgebra's plain `svd` iterates without limit
+/// (and forever on a matrix with a NaN).
+const SVD_ITERATIONS: usize = 1000;
+
+/// The singular values of `m`; `None` if it is not finite or the capped iteration fails.
+pub fn singular_values(m: &DMatrix<f64>) -> Option<nalgebra::DVector<f64>> {
+    if !m.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    m.clone()
+        .try_svd(false, false, f64::EPSILON, SVD_ITERATIONS)
+        .map(|s| s.singular_values)
 }
 
 /// Orthonormal columns spanning those of `a` (Gram–Schmidt, the orientation of each

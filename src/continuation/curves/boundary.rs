@@ -5,7 +5,7 @@
 //! differences (see [`super::field`]).
 
 use super::field::{self, Field};
-use super::{equilibrium_spectrum, split_state, stacked};
+use super::{derivative, equilibrium_spectrum, split_state, stacked};
 use crate::continuation::problem::{Problem, ProblemError, Spectrum};
 use crate::continuation::spectrum::SpectrumError;
 use crate::model::Scalar;
@@ -61,9 +61,9 @@ impl<F: Field, S: Switching> Problem for BoundaryCurve<F, S> {
             .copy_from(&field::parameter_columns(&self.field, &x, omega, p));
         j.view_mut((n, 0), (1, n))
             .copy_from(&self.gradient(&x, omega, p).transpose());
-        let (hw, hp) = (field::step(omega), field::step(p));
-        j[(n, n)] = (self.h(&x, omega + hw, p) - self.h(&x, omega - hw, p)) / (2.0 * hw);
-        j[(n, n + 1)] = (self.h(&x, omega, p + hp) - self.h(&x, omega, p - hp)) / (2.0 * hp);
+        let h = |w: f64, q: f64| Some(DMatrix::from_element(1, 1, self.h(&x, w, q)));
+        j[(n, n)] = derivative(field::difference(omega, |w| h(w, p)), p)?[(0, 0)];
+        j[(n, n + 1)] = derivative(field::difference(p, |q| h(omega, q)), p)?[(0, 0)];
         Ok(j)
     }
 

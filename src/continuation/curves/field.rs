@@ -4,10 +4,10 @@
 //! The state derivatives are exact, by forward-mode AD (num-dual): the Jacobian f_x with
 //! [`Dual64`], the bilinear form B(u, v) = D²f[u, v] with [`HyperDual64`] and the trilinear
 //! form C(u, v, w) = D³f[u, v, w] with [`HyperHyperDual64`], each one evaluation of the field
-//! per direction. The parameter derivatives are central differences: the model's forms hold
-//! ω and the physical parameters as plain numbers (step 1e-6 relative, error O(h²) ≈ 1e-12
-//! plus rounding ε|f|/h ≈ 1e-10; they enter Jacobians only, so they change Newton's rate,
-//! never a solution).
+//! per direction. The parameter derivatives are central differences ([`difference`]): the
+//! model's forms hold ω and the physical parameters as plain numbers (step 1e-6 relative,
+//! error O(h²) ≈ 1e-12 plus rounding ε|f|/h ≈ 1e-10; they enter Jacobians only, so they
+//! change Newton's rate, never a solution).
 
 use crate::model::Scalar;
 use nalgebra::{DMatrix, DVector};
@@ -104,10 +104,27 @@ pub fn jacobian_derivative<F: Field>(
     m
 }
 
-/// [f_ω | f_p] by central differences.
+/// dy/dt at `at` of a quantity `y(t)` (any shape, as a matrix): a central difference with
+/// [`step`]; where one side cannot be evaluated (t at the end of its physical range, e.g.
+/// B2 = 0) the one-sided difference from the other (error O(h) ≈ 1e-6, enough for a
+/// Jacobian); `None` if neither side can.
+pub fn difference(at: f64, y: impl Fn(f64) -> Option<DMatrix<f64>>) -> Option<DMatrix<f64>> {
+    let h = step(at);
+    let ok = |t: f64| y(t).filter(|m| m.iter().all(|v| v.is_finite()));
+    match (ok(at + h), ok(at - h)) {
+        (Some(a), Some(b)) => Some((a - b) / (2.0 * h)),
+        (Some(a), None) => ok(at).map(|c| (a - c) / h),
+        (None, Some(b)) => ok(at).map(|c| (c - b) / h),
+        (None, None) => None,
+    }
+}
+
+/// [f_ω | f_p] by [`difference`]s (NaN columns where neither side can be evaluated).
 pub fn parameter_columns<F: Field>(f: &F, x: &DVector<f64>, omega: f64, p: f64) -> DMatrix<f64> {
-    let (hw, hp) = (step(omega), step(p));
-    let d_omega = (value(f, x, omega + hw, p) - value(f, x, omega - hw, p)) / (2.0 * hw);
-    let d_p = (value(f, x, omega, p + hp) - value(f, x, omega, p - hp)) / (2.0 * hp);
-    DMatrix::from_columns(&[d_omega, d_p])
+    let n = f.dim();
+    let as_matrix = |v: DVector<f64>| DMatrix::from_column_slice(n, 1, v.as_slice());
+    let nan = || DMatrix::from_element(n, 1, f64::NAN);
+    let d_omega = difference(omega, |w| Some(as_matrix(value(f, x, w, p)))).unwrap_or_else(nan);
+    let d_p = difference(p, |q| Some(as_matrix(value(f, x, omega, q)))).unwrap_or_else(nan);
+    DMatrix::from_columns(&[d_omega.column(0), d_p.column(0)])
 }

@@ -18,7 +18,7 @@
 
 use super::bordered::{self, Borders, Solved};
 use super::field::{self, Field};
-use super::{equilibrium_spectrum, split_state, stacked};
+use super::{derivative, equilibrium_spectrum, split_state, stacked};
 use crate::continuation::problem::{Problem, ProblemError, Spectrum};
 use crate::continuation::spectrum::SpectrumError;
 use nalgebra::{DMatrix, DVector};
@@ -105,9 +105,13 @@ impl<F: Field> Problem for FoldCurve<F> {
         let (v, w) = (s.v.column(0).into_owned(), s.w.column(0).into_owned());
         let g_x = -(w.transpose() * field::jacobian_derivative(&self.field, &x, omega, p, &v));
         j.view_mut((n, 0), (1, n)).copy_from(&g_x);
-        let (hw, hp) = (field::step(omega), field::step(p));
-        j[(n, n)] = (self.g(&x, omega + hw, p)? - self.g(&x, omega - hw, p)?) / (2.0 * hw);
-        j[(n, n + 1)] = (self.g(&x, omega, p + hp)? - self.g(&x, omega, p - hp)?) / (2.0 * hp);
+        let g = |w: f64, q: f64| {
+            self.g(&x, w, q)
+                .ok()
+                .map(|g| DMatrix::from_element(1, 1, g))
+        };
+        j[(n, n)] = derivative(field::difference(omega, |w| g(w, p)), p)?[(0, 0)];
+        j[(n, n + 1)] = derivative(field::difference(p, |q| g(omega, q)), p)?[(0, 0)];
         Ok(j)
     }
 

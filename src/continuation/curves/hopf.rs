@@ -26,7 +26,7 @@
 
 use super::bordered::{self, Borders, Solved};
 use super::field::{self, Field};
-use super::{equilibrium_spectrum, split_state, stacked};
+use super::{derivative, equilibrium_spectrum, split_state, stacked};
 use crate::continuation::hopf::first_lyapunov_with;
 use crate::continuation::problem::{Problem, ProblemError, Spectrum};
 use crate::continuation::spectrum::SpectrumError;
@@ -120,11 +120,9 @@ impl<F: Field> HopfCurve<F> {
         let a = field::jacobian(&self.field, &x, omega, p);
         let s = self.solved(&x, omega, kappa, p)?;
         let mut rows = DMatrix::zeros(4, n + 3);
-        let (hw, hp) = (field::step(omega), field::step(p));
-        let d_omega =
-            (self.g(&x, omega + hw, kappa, p)? - self.g(&x, omega - hw, kappa, p)?) / (2.0 * hw);
-        let d_p =
-            (self.g(&x, omega, kappa, p + hp)? - self.g(&x, omega, kappa, p - hp)?) / (2.0 * hp);
+        let g = |w: f64, q: f64| self.g(&x, w, kappa, q).ok();
+        let d_omega = derivative(field::difference(omega, |w| g(w, p)), p)?;
+        let d_p = derivative(field::difference(p, |q| g(omega, q)), p)?;
         for j in 0..2 {
             let v = s.v.column(j).into_owned();
             let d_av = field::jacobian_derivative(&self.field, &x, omega, p, &(&a * &v));
@@ -236,7 +234,9 @@ impl<F: Field> Problem for HopfCurve<F> {
         self.borders.borrow_mut().0 = bordered::refreshed(&s);
         let conditioning = |pair: Pair| {
             self.jacobian_with(u, p, pair)
-                .map_or(0.0, |j| j.singular_values().min())
+                .ok()
+                .and_then(|j| bordered::singular_values(&j))
+                .map_or(0.0, |s| s.min())
         };
         let best = PAIRS
             .iter()

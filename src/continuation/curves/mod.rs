@@ -50,6 +50,17 @@ fn stacked<F: Field>(f: &F, x: &DVector<f64>, omega: f64, p: f64, extra: &[f64])
     r
 }
 
+/// A parameter derivative from [`field::difference`], or why there is none.
+fn derivative(
+    d: Option<nalgebra::DMatrix<f64>>,
+    p: f64,
+) -> Result<nalgebra::DMatrix<f64>, super::ProblemError> {
+    d.ok_or_else(|| super::ProblemError::Column {
+        lambda: p,
+        reason: "the bordered system cannot be solved on either side".into(),
+    })
+}
+
 /// The eigenvalues of f_x at an equilibrium.
 fn equilibrium_spectrum<F: Field>(
     f: &F,
