@@ -364,7 +364,7 @@ fn e2_hopf_curve_in_t0_ends_at_the_one_parameter_hopf_point() {
         at.u[6].sqrt()
     );
     assert!(diff < 1e-8, "{diff:e}");
-    assert!((at.u[6].sqrt() - freq1).abs() < 1e-6);
+    assert!((at.u[6].sqrt() - freq1).abs() < 1e-8);
 }
 
 /// Follow E2's Hopf curve in `name` over [lo, hi] both ways from the paper's value; print
@@ -446,4 +446,144 @@ fn e2_hopf_turns_supercritical_with_nonlinear_fluid_damping() {
     let (_, _, _, l1) = e2_hopf(&params);
     eprintln!("at the located GH point B2 = {b2:.10}: Fig. 8's l1 = {l1:e}");
     assert!(l1.abs() < 1e-6, "{l1}");
+}
+
+// ---- Boundary curves of the Whirl Model: f (e2 reaches r = R_c) and d (e3 reaches
+// v_rel = 0), against the closed forms ω_f (exact) and ω_d (stiff-wall limit) ----
+
+use stickwhirl::check::whirl_parameters;
+use stickwhirl::continuation::curves::BoundaryCurve;
+use stickwhirl::continuation::curves::model::ModeSurface;
+use stickwhirl::diagram::fig6::figure6;
+use stickwhirl::dynamics::mode::{ContactId, Surface, SurfaceKind};
+use stickwhirl::dynamics::{Friction, Mode, Wall};
+use stickwhirl::model::{Sign, WhirlPolar};
+use stickwhirl_analytics as an;
+
+/// Fig. 6 at `params`: the ω of point `label` and the state of branch `branch` there.
+fn fig6_point(params: &Params, label: &str, branch: &str) -> (DVector<f64>, f64) {
+    let mut s = EquilibriumSettings::default();
+    s.continuation.locate_tol = 1e-13;
+    let f = figure6(params, &s, &Watch::default()).unwrap();
+    let b = f.bifurcations.iter().find(|b| b.label == label).unwrap();
+    (state_near(&f, branch, b.omega), b.omega)
+}
+
+/// The curve of equilibria of `mode` on `surface` in (ω, `name`), solved at the paper's
+/// value from Fig. 6's point `label` on `branch`, and followed over [lo, hi] both ways;
+/// with the curve's ω solved at p = `at`.
+fn boundary_curve(
+    name: &'static str,
+    mode: Mode,
+    kind: SurfaceKind,
+    (label, branch): (&str, &str),
+    (lo, hi): (f64, f64),
+    at: f64,
+) -> (Vec<Point>, f64) {
+    let base = Params::default();
+    let make = move |omega, p| {
+        with(&base, name, p).map(|params| Filippov::exact(WhirlPolar { params, omega }))
+    };
+    let surface = Surface {
+        contact: ContactId::Wall,
+        kind,
+    };
+    let curve = BoundaryCurve {
+        field: ModeField::new(make, mode).unwrap(),
+        surface: ModeSurface::new(make, mode, surface),
+    };
+    let p0 = base.fields().iter().find(|(k, _)| *k == name).unwrap().1;
+    let (x, omega) = fig6_point(&base, label, branch);
+    let u0 = DVector::from_iterator(4, x.iter().copied().chain([omega]));
+    let start = solve_at(&curve, &u0, p0, &settings(lo, hi)).unwrap();
+    assert!(
+        (start.u[3] - omega).abs() < 1e-8,
+        "{} vs {omega}",
+        start.u[3]
+    );
+    let mut points = Vec::new();
+    for dir in [1.0, -1.0] {
+        let t = &start.tangent * dir;
+        let b = continue_branch(&curve, &start.u, p0, &t, &settings(lo, hi), &mut Quiet);
+        eprintln!(
+            "{label} in {name}: {} points, stop {:?}",
+            b.points.len(),
+            b.stop
+        );
+        points.extend(b.points);
+    }
+    let gap = |q: &&Point| (q.lambda - at).abs();
+    let near = points
+        .iter()
+        .min_by(|a, b| gap(a).total_cmp(&gap(b)))
+        .unwrap();
+    let solved = solve_at(&curve, &near.u, at, &settings(lo, hi)).unwrap();
+    (points, solved.u[3])
+}
+
+/// The largest relative difference between the curve's ω and `closed(params)` over the
+/// points of the curve inside [lo, hi].
+fn worst(points: &[Point], name: &str, closed: impl Fn(&an::WhirlParameters) -> f64) -> (f64, f64) {
+    points
+        .iter()
+        .map(|q| {
+            let params = with(&Params::default(), name, q.lambda).unwrap();
+            let c = closed(&whirl_parameters(&params));
+            (q.lambda, (q.u[3] - c).abs() / c.abs())
+        })
+        .fold((f64::NAN, 0.0), |a, b| if b.1 > a.1 { b } else { a })
+}
+
+/// ω_f of (7.8) at r = R_c is exact: along the curve of f in (ω, D), D from 0.02 to 0.5, it
+/// agrees to 1e-9 relative (the curve solves f = 0, r = R_c to Newton's 1e-11).
+#[test]
+fn the_curve_of_f_in_d_follows_omega_f() {
+    let free = Mode {
+        bit: None,
+        wall: Some(Wall::Free),
+    };
+    let (points, at_03) =
+        boundary_curve("D", free, SurfaceKind::Gap, ("f", "e2"), (0.02, 0.5), 0.3);
+    let (_, omega_fig6) = fig6_point(&with(&Params::default(), "D", 0.3).unwrap(), "f", "e2");
+    eprintln!(
+        "f at D = 0.3: curve {at_03:.10}, Fig. 6 {omega_fig6:.10}, difference {:e}",
+        at_03 - omega_fig6
+    );
+    assert!((at_03 - omega_fig6).abs() < 1e-8);
+    assert!(points.len() > 20);
+    let (at, diff) = worst(&points, "D", |w| an::omega_f(w).unwrap());
+    eprintln!("omega_f along f(D): largest relative difference {diff:e} at D = {at}");
+    assert!(diff < 1e-9, "{diff:e} at D = {at}");
+}
+
+/// ω_d is the stiff-wall limit (k_b → ∞) of where rolling starts: along the curve of d in
+/// (ω, μ_b) at the paper's k_b = 50 it differs by O(1/k_b); the curve is checked against
+/// Fig. 6's d at μ_b = 0.8 (1e-8, both located to 1e-10 or better) and the difference to
+/// ω_d reported.
+#[test]
+fn the_curve_of_d_in_mu_b_against_omega_d() {
+    let slipping = Mode {
+        bit: None,
+        wall: Some(Wall::Contact(Friction::Slipping(Sign::Pos))),
+    };
+    let (points, at_08) = boundary_curve(
+        "mu_b",
+        slipping,
+        SurfaceKind::SlipZero,
+        ("d", "e3"),
+        (0.2, 1.0),
+        0.8,
+    );
+    assert!(points.len() > 10);
+    let (at, diff) = worst(&points, "mu_b", |w| an::omega_d(w).unwrap());
+    eprintln!("omega_d along d(mu_b): largest relative difference {diff:e} at mu_b = {at}");
+    let params = with(&Params::default(), "mu_b", 0.8).unwrap();
+    let (_, omega_fig6) = fig6_point(&params, "d", "e3");
+    eprintln!(
+        "d at mu_b = 0.8: curve {at_08:.10}, Fig. 6 {omega_fig6:.10}, difference {:e}",
+        at_08 - omega_fig6
+    );
+    assert!((at_08 - omega_fig6).abs() < 1e-8);
+    // The stiff-wall closed form is off by a few per cent at k_b = 50, never more than 10%.
+    assert!(diff > 1e-3 && diff < 0.1, "{diff:e}");
 }
