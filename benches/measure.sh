@@ -7,7 +7,7 @@
 #   benches/measure.sh "diagrams figure9"
 set -euo pipefail
 cd "$(dirname "$0")/.."
-runs=("integrator" "notebook" "sweep" "diagrams figure6|branch_p6")
+runs=("integrator" "notebook" "sweep" "curves" "diagrams figure6|branch_p6")
 [ $# -gt 0 ] && runs=("$@")
 echo "commit $(git rev-parse --short HEAD), $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 for r in "${runs[@]}"; do

@@ -1,0 +1,117 @@
+//! Curve benchmarks (release build): E2's Hopf curve of the full model in (ω, T0), 200
+//! points (issue 14's target: a smooth curve of 200 points on equilibria in under 0.2 s),
+//! in wall time (group `curves`) and in the process's CPU time (group `curves_cpu`, see
+//! common/cpu_time.rs). The start (Fig. 8 and the Hopf point solved on the curve) is set up
+//! once, outside the measurement.
+
+#[path = "common/cpu_time.rs"]
+mod cpu_time;
+
+use cpu_time::ProcessCpu;
+use criterion::measurement::Measurement;
+use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
+use nalgebra::DVector;
+use stickwhirl::continuation::curves::model::ModeField;
+use stickwhirl::continuation::curves::{HopfCurve, hopf};
+use stickwhirl::continuation::{Point, Problem, Quiet, Settings, continue_branch, solve_at};
+use stickwhirl::diagram::equilibria::EquilibriumSettings;
+use stickwhirl::diagram::{BifurcationType, Watch, fig8};
+use stickwhirl::dynamics::Filippov;
+use stickwhirl::model::{FullPolar, Params};
+
+/// Steps short enough that 199 of them stay on the curve (T0 from 0.2 towards 1.14, where
+/// E2's Hopf point reaches the wall).
+fn settings() -> Settings {
+    Settings {
+        ds: 0.004,
+        ds_max: 0.004,
+        max_steps: 199,
+        lambda_min: 0.01,
+        lambda_max: 2.0,
+        ..Settings::default()
+    }
+}
+
+fn follow<P: Problem>(curve: &P, start: &Point) -> usize {
+    let b = continue_branch(
+        curve,
+        &start.u,
+        start.lambda,
+        &start.tangent,
+        &settings(),
+        &mut Quiet,
+    );
+    b.points.len()
+}
+
+fn group<M: Measurement>(g: &mut BenchmarkGroup<'_, M>) {
+    let base = Params::default();
+    let f = fig8::figure8(&base, &EquilibriumSettings::default(), &Watch::default()).unwrap();
+    let h = f
+        .bifurcations
+        .iter()
+        .find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2"))
+        .unwrap();
+    let freq = h
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "frequency")
+        .unwrap()
+        .1;
+    let q = f
+        .branches
+        .iter()
+        .filter(|b| b.label.starts_with("E2"))
+        .flat_map(|b| b.points.iter())
+        .min_by(|a, b| {
+            (a.omega - h.omega)
+                .abs()
+                .total_cmp(&(b.omega - h.omega).abs())
+        })
+        .unwrap();
+    let x = DVector::from_iterator(5, q.state.0.iter().map(|(_, v)| *v));
+    let make = move |omega, t0| {
+        base.with("T0", t0)
+            .ok()
+            .map(|params| Filippov::exact(FullPolar { params, omega }))
+    };
+    let curve = HopfCurve::new(
+        ModeField::new(make, fig8::MODE).unwrap(),
+        &x,
+        h.omega,
+        base.t0,
+        freq,
+    );
+    let start = solve_at(
+        &curve,
+        &hopf::unknowns(&x, h.omega, freq),
+        base.t0,
+        &settings(),
+    )
+    .unwrap();
+    eprintln!("E2 Hopf curve in T0: {} points", follow(&curve, &start));
+    g.bench_function("e2_hopf_t0_200", |b| b.iter(|| follow(&curve, &start)));
+}
+
+fn wall(c: &mut Criterion) {
+    let mut g = c.benchmark_group("curves");
+    g.sample_size(20);
+    group(&mut g);
+    g.finish();
+}
+
+fn cpu(c: &mut Criterion<ProcessCpu>) {
+    let mut g = c.benchmark_group("curves_cpu");
+    g.sample_size(20);
+    group(&mut g);
+    g.finish();
+}
+
+criterion_group!(benches, wall);
+criterion_group! {
+    name = cpu_time;
+    config = Criterion::default().with_measurement(ProcessCpu);
+    targets = cpu
+}
+criterion_main!(benches, cpu_time);
