@@ -587,3 +587,72 @@ fn the_curve_of_d_in_mu_b_against_omega_d() {
     // The stiff-wall closed form is off by a few per cent at k_b = 50, never more than 10%.
     assert!(diff > 1e-3 && diff < 0.1, "{diff:e}");
 }
+
+/// Point c, where the trivial equilibrium of the Whirl Model loses stability, is a Hopf
+/// point of the stationary form (the whirl is an equilibrium in polar coordinates, a cycle
+/// in stationary ones): its Hopf curve in (ω, D), D from 0.02 to 0.5, follows the exact ω_c
+/// of (7.9) to 1e-9 relative, and meets Fig. 6's c at D = 0.3 to 1e-8.
+#[test]
+fn the_hopf_curve_of_c_in_d_follows_omega_c() {
+    use stickwhirl::continuation::curves::field;
+    use stickwhirl::continuation::spectrum::eigenvalues;
+    use stickwhirl::model::WhirlStationary;
+    let base = Params::default();
+    let make = move |omega, d| {
+        with(&base, "D", d).map(|params| Filippov::exact(WhirlStationary { params, omega }))
+    };
+    let free = Mode {
+        bit: None,
+        wall: Some(Wall::Free),
+    };
+    let trivial = ModeField::new(make, free).unwrap();
+    let (x, omega) = fig6_point(&base, "c", "e1");
+    let ev = eigenvalues(&field::jacobian(&trivial, &x, omega, base.d)).unwrap();
+    let critical = ev
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
+        .unwrap();
+    let curve = HopfCurve::new(trivial, &x, omega, base.d, critical.im);
+    let s = settings(0.02, 0.5);
+    let start = solve_at(&curve, &hopf::unknowns(&x, omega, critical.im), base.d, &s).unwrap();
+    assert!(
+        (start.u[4] - omega).abs() < 1e-8,
+        "{} vs {omega}",
+        start.u[4]
+    );
+    let mut worst: (f64, f64) = (f64::NAN, 0.0);
+    let mut points = Vec::new();
+    for dir in [1.0, -1.0] {
+        let t = &start.tangent * dir;
+        let b = continue_branch(&curve, &start.u, base.d, &t, &s, &mut Quiet);
+        eprintln!("c in D: {} points, stop {:?}", b.points.len(), b.stop);
+        points.extend(b.points);
+    }
+    assert!(points.len() > 20);
+    for q in &points {
+        let params = with(&Params::default(), "D", q.lambda).unwrap();
+        let c = an::omega_c(&whirl_parameters(&params)).unwrap();
+        let diff = (q.u[4] - c).abs() / c;
+        if diff > worst.1 {
+            worst = (q.lambda, diff);
+        }
+    }
+    eprintln!(
+        "omega_c along c(D): largest relative difference {:e} at D = {}",
+        worst.1, worst.0
+    );
+    assert!(worst.1 < 1e-9);
+    let gap = |q: &&Point| (q.lambda - 0.3).abs();
+    let near = points
+        .iter()
+        .min_by(|a, b| gap(a).total_cmp(&gap(b)))
+        .unwrap();
+    let at = solve_at(&curve, &near.u, 0.3, &s).unwrap();
+    let (_, omega_fig6) = fig6_point(&with(&Params::default(), "D", 0.3).unwrap(), "c", "e1");
+    eprintln!(
+        "c at D = 0.3: curve {:.10}, Fig. 6 {omega_fig6:.10}",
+        at.u[4]
+    );
+    assert!((at.u[4] - omega_fig6).abs() < 1e-8);
+}
