@@ -1,7 +1,7 @@
 //! Diagram benchmarks (release build): Fig. 6 from scratch, Fig. 9 from scratch (all its
 //! branches; Figs. 10–12 are views of it), and branch P6 alone from the Hopf point on E2
-//! until it reaches the wall, with the default (central-difference) ω column and with the
-//! exact one (`branch_p6_exact`).
+//! until it reaches the wall, with the default (exact) ω column and with the central
+//! differences of before issue 13 (`branch_p6_central_differences`).
 //!
 //! P6 is also measured in the process's CPU time (group `diagrams_cpu`, see
 //! common/cpu_time.rs): the central-difference column's extra shots run on the second
@@ -38,10 +38,10 @@ fn bench(c: &mut Criterion) {
             .unwrap()
         })
     });
-    // The exact column beside the default (central differences), in the same binary.
-    let mut exact = PeriodicSettings::default();
-    exact.integration.omega_column = OmegaColumn::Sensitivity;
-    let fd = PeriodicSettings::default();
+    // The central-difference column beside the default (exact), in the same binary.
+    let exact = PeriodicSettings::default();
+    let mut fd = PeriodicSettings::default();
+    fd.integration.omega_column = OmegaColumn::CentralDifferences;
     // Points and shots of one P6 run with each column: the cost per continuation point is
     // the time per run over the points.
     for (name, s) in [("exact", exact), ("central differences", fd)] {
@@ -67,15 +67,15 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-/// Branch P6 to the wall with the default (central-difference) ω column and with the
-/// exact one, in `g`'s measurement: the continuation from the start at the Hopf point (the
+/// Branch P6 to the wall with the default (exact) ω column and with central
+/// differences, in `g`'s measurement: the continuation from the start at the Hopf point (the
 /// equilibria it is started from are computed once, outside the measurement).
 fn p6_benches<M: Measurement>(g: &mut BenchmarkGroup<'_, M>, p: &Params) {
-    let mut exact = PeriodicSettings::default();
-    exact.integration.omega_column = OmegaColumn::Sensitivity;
+    let mut fd = PeriodicSettings::default();
+    fd.integration.omega_column = OmegaColumn::CentralDifferences;
     for (name, s) in [
         ("branch_p6", PeriodicSettings::default()),
-        ("branch_p6_exact", exact),
+        ("branch_p6_central_differences", fd),
     ] {
         let (p6, start) = p6_start(p, &s).unwrap();
         let mut cont = s.continuation;

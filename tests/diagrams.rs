@@ -243,35 +243,10 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         f.omega
     );
     assert!(detail("last_orbit_omega") < end.omega);
-    // Every point of Fig. 9 is located to tolerance. Where P4 gains a rolling phase
-    // (P4a.2) Newton stalls beside the onset (the residual has a kink there), so the onset
-    // is the zero of the wall's min slip speed, extrapolated from the side without rolling
-    // (README, "Located, or only bracketed"): to within 1e-8 by its own estimate, and
-    // close to the bracket that bisection left (whose new-side end lies past the corner
-    // where the branch turns back).
-    // One end is not located to 1e-8 by its own estimate, and is named: where the
-    // oscillatory whirl (P4, past its section switch) shrinks onto the equilibrium at d, the
-    // orbit size extrapolated to zero has the estimate 1.3e-8 (it lies 4.6e-11 from d as the
-    // equilibrium continuation located it; `tests/seed.rs`, `the_oscillatory_whirl_is_born_at_d`).
-    let d_omega = bif(f9, "d").omega;
-    let named_end = |b: &&Bifurcation| {
-        f9.on_family(b, "P4")
-            && b.details
-                .0
-                .iter()
-                .any(|(k, _)| k == "collapsed_onto_equilibrium")
-            && b.details
-                .0
-                .iter()
-                .any(|(k, v)| k == "extrapolation_error" && *v < 2e-8)
-            && (b.omega - d_omega).abs() < 1e-9
-    };
-    let unconverged: Vec<_> = f9
-        .bifurcations
-        .iter()
-        .filter(|b| !b.converged)
-        .filter(|b| !named_end(b))
-        .collect();
+    // Every point of Fig. 9 is located to tolerance, P4's end at d too (its orbit size
+    // extrapolated to zero: estimate 1.5e-9 with the exact ω column, 1.3e-8 with central
+    // differences; `tests/seed.rs`, `the_oscillatory_whirl_is_born_at_d`).
+    let unconverged: Vec<_> = f9.bifurcations.iter().filter(|b| !b.converged).collect();
     assert!(
         unconverged.is_empty(),
         "{:?}",
@@ -281,33 +256,29 @@ fn figure8_hopf_on_e2_is_subcritical_and_p6_confirms_it() {
         e.as_ref()
             .is_some_and(|e| e.iter().any(|x| x == "roll_start"))
     };
+    // Where P4 gains a rolling phase (P4a.2) the residual has a kink. With the exact ω
+    // column Newton converges on both sides and bisection locates the onset; with central
+    // differences it stalled beside it and the onset was extrapolated from the side without
+    // rolling (docs/numerics.md, "Extrapolated locations"). Independent of both: that
+    // extrapolation with a difference step of 1e-7, whose last orbits come 16 times
+    // closer, gave 2.400962299481 ± 3.0e-11 (measured once); bisection stops at 1e-9.
     let onsets: Vec<_> = f9
         .bifurcations
         .iter()
-        .filter(|b| b.details.0.iter().any(|(k, _)| k == "omega_bracketed"))
+        .filter(|b| has_roll(&b.events_after) && !has_roll(&b.events_before))
         .collect();
     assert_eq!(onsets.len(), 1);
     let onset = onsets[0];
-    assert!(has_roll(&onset.events_after) && !has_roll(&onset.events_before));
-    let get = |key: &str| {
-        onset
-            .details
-            .0
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| *v)
-            .unwrap()
-    };
-    assert!(get("extrapolation_error") < 1e-8);
-    // The bracket's new-side end lies past the corner where the branch turns back, by as
-    // much as the step that crossed it carried it: 2.9e-6 before, 6.3e-5 since the chain's
-    // unlocated changes of event structure are retried with shorter steps (the path to
-    // the onset changed; the onset itself moved by 4e-9, within the extrapolation errors
-    // 2.3e-9 and 6.3e-9). It must lie within the layer that counts as part of a boundary
-    // point (1e-3, `periodic_branches::LAYER`).
+    assert!(f9.on_family(onset, "P4"), "{}", onset.branch);
     assert!(
-        (onset.omega - get("omega_bracketed")).abs()
-            < stickwhirl::diagram::periodic_branches::LAYER
+        !onset.details.0.iter().any(|(k, _)| k == "omega_bracketed"),
+        "located by bisection, not extrapolated: {:?}",
+        onset.details
+    );
+    assert!(
+        (onset.omega - 2.400962299481).abs() < 1e-9,
+        "onset at {}",
+        onset.omega
     );
 }
 
@@ -802,9 +773,9 @@ fn at_stable_e3_p2_and_p6_are_one_branch_joined_where_the_stick_phase_appears() 
 /// At `stable-e3` E3 has a Hopf point (H2), and the engine's Hopf rule starts a periodic
 /// branch there, P7 (the recipe before the engine started one at E2's only). It is
 /// unstable, turns at a discontinuous fold and ends where its orbit shrinks onto d, the
-/// junction of E3 and E4, whose jump path has a complex pair crossing: its last point lies
-/// 9.0e-6 from d in ω (measured), within the last continuation step before the corrector
-/// fails on the collapsing orbit.
+/// junction of E3 and E4, whose jump path has a complex pair crossing: its end, the orbit
+/// size extrapolated to zero, lies 1.5e-11 from d (measured; with central differences the
+/// corrector failed 9.0e-6 before it).
 fn the_hopf_point_of_e3_gives_birth_to_p7_which_ends_at_d(f9: &Figure) {
     let (h2, d) = (bif(f9, "H2"), bif(f9, "d"));
     let p7: Vec<&stickwhirl::diagram::BranchData> = f9.family("P7").collect();
@@ -826,6 +797,32 @@ fn the_hopf_point_of_e3_gives_birth_to_p7_which_ends_at_d(f9: &Figure) {
         last.r_max,
         d.omega,
         d.y
+    );
+    // With the exact ω column P7 reaches its end: the orbit size extrapolated to zero
+    // lies at d within the extrapolation's own estimate.
+    let end = f9
+        .bifurcations
+        .iter()
+        .find(|b| {
+            f9.on_family(b, "P7")
+                && b.details
+                    .0
+                    .iter()
+                    .any(|(k, _)| k == "collapsed_onto_equilibrium")
+        })
+        .expect("P7's end");
+    let error = end
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "extrapolation_error")
+        .unwrap()
+        .1;
+    assert!(
+        end.converged && (end.omega - d.omega).abs() < 2.0 * error,
+        "P7 ends at {} ± {error:e}, d at {}",
+        end.omega,
+        d.omega
     );
 }
 
@@ -940,4 +937,50 @@ fn one_periodic_branch_is_born_at_f_and_at_d_for_each_pair_crossing_there() {
             "{label}: {families:?}"
         );
     }
+}
+
+/// Fig. 9 with the ω column by central differences (the former default) has the same
+/// points as with the exact column (the default since issue 13), each of the same type on
+/// the same branch and at the same ω to 1e-8: both correct to the continuation's Newton
+/// tolerance and locate to 1e-9 in arclength (the issue's bound).
+///
+/// Named, and kept out of the comparison: the doubled branches P5x2 within 2e-5 in ω of
+/// the corner where P6 becomes P5 at the wall (P6c.1). There P5x2a's return to two
+/// contacts per doubled period (P5x2a.4) lies 1.3e-6 apart between the two columns and
+/// moves with the difference step (docs/numerics.md, "Shooting: the ω column"), and P5x2b's
+/// short run inside the wall layer finds four changes of contact structure with central
+/// differences and three with the exact column.
+#[test]
+fn figure9_points_are_the_same_with_exact_and_difference_columns() {
+    use stickwhirl::dynamics::OmegaColumn;
+    assert_eq!(
+        PeriodicSettings::default().integration.omega_column,
+        OmegaColumn::Sensitivity,
+        "paper_fig9 is the exact column's"
+    );
+    let exact = paper_fig9();
+    let mut s = PeriodicSettings::default();
+    s.integration.omega_column = OmegaColumn::CentralDifferences;
+    let fd = figure9(&Params::leine2002(), &s, &Watch::default()).unwrap();
+    let corner = bif(exact, "P6c.1").omega;
+    assert!((bif(&fd, "P6c.1").omega - corner).abs() < 1e-8);
+    let named =
+        |f: &Figure, b: &Bifurcation| f.on_family(b, "P5x2") && (b.omega - corner).abs() < 2e-5;
+    let points = |f: &Figure| {
+        f.bifurcations
+            .iter()
+            .filter(|b| !named(f, b))
+            .map(|b| (b.label.clone(), b.kind, b.branch.clone(), b.omega))
+            .collect::<Vec<_>>()
+    };
+    let (a, b) = (points(exact), points(&fd));
+    assert!(a.len() > 40, "{} points", a.len());
+    assert_eq!(a.len(), b.len(), "exact {a:?}\nfd {b:?}");
+    let mut worst = 0.0f64;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!((&x.0, x.1, &x.2), (&y.0, y.1, &y.2));
+        assert!((x.3 - y.3).abs() < 1e-8, "{x:?} vs {y:?}");
+        worst = worst.max((x.3 - y.3).abs());
+    }
+    eprintln!("{} points agree to {worst:e} in omega", a.len());
 }

@@ -343,6 +343,38 @@ fn the_omega_column_comes_from_the_sensitivity_when_asked_for() {
     assert!(d < 1e-5, "relative difference {d:e}");
 }
 
+/// The default is the exact column: shooting with the default options (the integrator's
+/// and the diagrams') makes one shot per Newton step, and its ω column is the shot's own
+/// ∂z/∂ω bit for bit. Fails if the default goes back to central differences.
+#[test]
+fn the_default_omega_column_is_the_sensitivity() {
+    assert_eq!(
+        PeriodicSettings::default().integration.omega_column,
+        OmegaColumn::Sensitivity
+    );
+    let p = Params::leine2002();
+    let make = move |omega| Filippov::exact(StickSlip { params: p, omega });
+    let (u, omega) = stick_slip_point();
+    let problem = Periodic::new(make, (1, 0.0), Options::default());
+    problem.residual(&u, omega).expect("the shot");
+    let j = problem.jacobian(&u, omega).expect("the shot");
+    assert_eq!(problem.shots(), 1, "one shot per Newton step");
+    let set = ParamSet::new(&[Param::OMEGA]).unwrap();
+    let z0 = SVector::from([u[0], u[1]]);
+    let out = integrate_with_sensitivity(
+        &make(omega),
+        0.0,
+        z0,
+        u[2],
+        &Options::default(),
+        &set,
+        &mut NoObserver,
+    )
+    .unwrap();
+    let s = out.sensitivity.get(Param::OMEGA).unwrap();
+    assert_eq!([j[(0, 3)], j[(1, 3)]], [s[0], s[1]]);
+}
+
 /// Fig. 7 with the exact ω column locates the same bifurcation and boundary points as with
 /// the central-difference column (the former path): both correct to the continuation's
 /// Newton tolerance and locate to 1e-9 in arclength, so 1e-8 in ω (the bound).

@@ -382,6 +382,8 @@ fn correct<P: Problem>(
     max_move: f64,
 ) -> Result<(DVector<f64>, usize), String> {
     let mut x = x_pred.clone();
+    // The iterates so far, x_0 = x_pred first (see the cycle below).
+    let mut iterates = vec![x.clone()];
     for it in 1..=s.newton_max_iter {
         let (u, l) = split(&x);
         let f = residual(p, &u, l).map_err(|e| e.to_string())?;
@@ -417,6 +419,20 @@ fn correct<P: Problem>(
             }
             return Ok((x, it));
         }
+        // Newton cycling: an iterate back within 10⁻¹² (relative) of an earlier one,
+        // x_it ≈ x_j, repeats the iterates j + 1 … it, none of which converged, up to
+        // rounding. Beside a kink of the residual (P6 next to the wall) Newton cycles like
+        // that with periods 2–6 at |F| ≈ 10⁻²–10⁻⁶, so the iterations left are not made and
+        // the run ends at the cycle's member x_N would have been (its |F| in the message is
+        // then the same to ~10⁻⁷ relative, not to the bit). The last iterate is left out: one
+        // that barely moved has not converged only because its residual was still above
+        // the tolerance, and the next may be.
+        let back = |y: &DVector<f64>| (y - &x).amax() <= CYCLE * x.amax().max(1.0);
+        if let Some(j) = iterates[..it - 1].iter().position(back) {
+            x = iterates[j + (s.newton_max_iter - j) % (it - j)].clone();
+            break;
+        }
+        iterates.push(x.clone());
     }
     let (u, l) = split(&x);
     let size = match residual(p, &u, l) {
@@ -924,6 +940,10 @@ fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
         hb > ha && ha > 0.0 && ha * d / (hb - ha) <= tried
     })
 }
+
+/// How close (relative to |x|∞) an iterate must come back to an earlier one for Newton
+/// to count as cycling.
+const CYCLE: f64 = 1e-12;
 
 /// A bracket (arclength) wide enough that the shortest retried step's location is kept
 /// even when it is still a guess (see the retries in `run`).

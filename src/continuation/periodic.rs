@@ -10,15 +10,17 @@
 //! The ω column is, with [`OmegaColumn::Sensitivity`], the sensitivity ∂z/∂ω that
 //! the shot carries beside Φ (forward sensitivity equations between events, and the jump
 //! at each event from the event time's dependence on ω): the Jacobian is then exact and a
-//! Newton step costs one shot. [`OmegaColumn::CentralDifferences`], still the default, is
-//! the former path:
+//! Newton step costs one shot; it is the default. [`OmegaColumn::CentralDifferences`] is
+//! the former path, kept as an option to test the exact column against:
 //! central differences of the flow with a step of 1e-6, two more shots without
 //! variational equations, whose error (integration noise ≈ rtol/1e-6 ≈ 1e-5 relative)
 //! slows the corrector from quadratic to fast linear convergence; those two shots run in
 //! parallel with the first (rayon).
 //!
 //! Each solve integrates once and caches the result, since residual, Jacobian, spectrum
-//! and signature all ask for the same shot.
+//! and signature all ask for the same shot; the last [`CACHED`] shots are kept, since the
+//! continuation comes back to recent points (the previous point's test functions, the
+//! members of a Newton cycle, see `palc::correct`).
 //!
 //! A shot that cannot be made — the integrator stops early ([`IntegrationError`]: too many
 //! steps, a step too small, Zeno, …) or the period unknown is ≤ 0 — makes the residual
@@ -66,6 +68,9 @@ struct Shot<const N: usize> {
 /// above the integration accuracy.
 pub const COLLAPSED: f64 = 1e-6;
 
+/// How many recent shots a problem keeps.
+pub const CACHED: usize = 4;
+
 /// (u, ω) of a cached evaluation.
 type Key = (Vec<f64>, f64);
 
@@ -85,7 +90,8 @@ pub struct Periodic<F, const N: usize, M> {
     /// a fold of the section point, not of the orbits. With this on, the branch ends there
     /// (region value `section_tangency`).
     pub upward_section: bool,
-    cache: RefCell<Option<Result<Shot<N>, ProblemError>>>,
+    /// The last [`CACHED`] shots that succeeded, the most recent last.
+    cache: RefCell<Vec<Shot<N>>>,
     shots: Cell<u64>,
     _form: std::marker::PhantomData<F>,
 }
@@ -254,7 +260,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
             opts,
             stop_at_grazing: false,
             upward_section: false,
-            cache: RefCell::new(None),
+            cache: RefCell::new(Vec::with_capacity(CACHED + 1)),
             shots: Cell::new(0),
             _form: std::marker::PhantomData,
         }
@@ -271,20 +277,17 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
         let cached = self
             .cache
             .borrow()
-            .as_ref()
-            .filter(|c| {
-                c.as_ref()
-                    .is_ok_and(|s| s.key.0.as_slice() == u.as_slice() && s.key.1 == omega)
-            })
+            .iter()
+            .find(|s| s.key.0.as_slice() == u.as_slice() && s.key.1 == omega)
             .cloned();
         let count = |n: u64| self.shots.set(self.shots.get() + n);
         let shot = match cached {
-            Some(Ok(s)) if !column || s.omega_column.is_some() => return Ok(s),
+            Some(s) if !column || s.omega_column.is_some() => return Ok(s),
             _ if exact => {
                 count(1);
                 shoot(make, &z0, u[N], omega, opts, column)
             }
-            Some(Ok(s)) => {
+            Some(s) => {
                 count(2);
                 Ok(Shot {
                     omega_column: Some(omega_column(make, &z0, u[N], omega, opts)),
@@ -307,7 +310,14 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
                 shoot(make, &z0, u[N], omega, opts, false)
             }
         };
-        *self.cache.borrow_mut() = Some(shot.clone());
+        if let Ok(s) = &shot {
+            let mut cache = self.cache.borrow_mut();
+            cache.retain(|c| c.key != s.key);
+            cache.push(s.clone());
+            if cache.len() > CACHED {
+                cache.remove(0);
+            }
+        }
         shot
     }
 

@@ -46,14 +46,12 @@ pub struct Options {
 #[serde(rename_all = "snake_case")]
 pub enum OmegaColumn {
     /// The sensitivity ∂z/∂ω carried through the shot itself: exact, one shot per
-    /// Newton step.
+    /// Newton step. The default.
+    #[default]
     Sensitivity,
     /// Central differences of two more shots without variational equations (step
-    /// 1e-6·max(|ω|, 1)), run in parallel. Still the default: the exact column saves only
-    /// 13–16 % of P6's instructions (the two shots it saves carry no variational
-    /// equations), and with it P2's rolling onset is located by bisection instead of
-    /// extrapolation, which one check of tests/diagrams.rs records (see CHANGELOG.md).
-    #[default]
+    /// 1e-6·max(|ω|, 1)), run in parallel: the former path, kept to test the exact
+    /// column against.
     CentralDifferences,
 }
 
@@ -71,7 +69,7 @@ impl Default for Options {
             h_max: 0.25,
             variational: true,
             max_steps: 50_000_000,
-            omega_column: OmegaColumn::CentralDifferences,
+            omega_column: OmegaColumn::Sensitivity,
         }
     }
 }

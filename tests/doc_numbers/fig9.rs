@@ -228,10 +228,15 @@ fn results_p6_p5_and_f_are_what_diagram_gives() {
             sci(bif("f").omega - end.omega, 2)
         ),
     );
-    let onset = detail("P4a.2", "extrapolation_error");
+    // With the exact ω column the rolling onset is located by bisection, not extrapolated.
+    assert!(
+        bif("P4a.2").details.0.is_empty(),
+        "{:?}",
+        bif("P4a.2").details
+    );
     n.shows(
         "the rolling onset",
-        &format!("ω = {} ± {}", at("P4a.2", 10), sci(onset, 2)),
+        &format!("bisection locates the onset (ω = {},", at("P4a.2", 10)),
     );
     let doubled = Section::of("docs/numerics.md", "## Period-doubled branches");
     doubled.shows(
@@ -327,12 +332,14 @@ fn results_period_doubled_branches_are_what_diagram_gives() {
         .filter(|b| b.branch == "P5x2b" && b.kind == BifurcationType::Boundary)
         .map(|b| b.omega)
         .collect();
-    assert_eq!(grazes.len(), 4, "P5x2b's boundary points");
+    // Three with the exact ω column, four with central differences (docs/numerics.md,
+    // "Shooting: the ω column").
+    assert_eq!(grazes.len(), 3, "P5x2b's boundary points");
     let (lo, hi) = grazes
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), &w| (a.min(w), b.max(w)));
     s.shows(
-        "P5x2b's four boundary points",
+        "P5x2b's three boundary points",
         &format!(
             "spanning {} around ω = {}",
             sci(hi - lo, 2),
@@ -354,21 +361,14 @@ fn results_located_points_are_what_diagram_gives() {
         .filter(|b| !b.converged)
         .map(|b| b.label.as_str())
         .collect();
-    assert_eq!(
-        unlocated,
-        ["P4f.1"],
-        "the doc names P4f.1 as the one not located"
+    assert!(
+        unlocated.is_empty(),
+        "the doc says all are located: {unlocated:?}"
     );
-    s.shows("the one point not located", "All of Fig. 9's but P4f.1");
-    let err = detail("P4a.2", "extrapolation_error");
+    s.shows("every point located", "All of Fig. 9's do");
     s.shows(
         "the rolling onset",
-        &format!("ω = {} ± {}", at("P4a.2", 10), sci(err, 2)),
-    );
-    let other = detail("P4a.2", "omega_bracketed");
-    s.shows(
-        "the bracket's other end",
-        &format!("other end, {},", fixed(other, 10)),
+        &format!("located by bisection at ω = {}.", at("P4a.2", 10)),
     );
 }
 
@@ -492,7 +492,8 @@ fn results_oscillatory_whirl_is_what_diagram_gives() {
         ],
     );
     let end = extrapolated(&s, "P4f.1");
-    assert!(!end.converged);
+    // Located with the exact ω column (estimate 1.5e-9; 1.3e-8 with central differences).
+    assert!(end.converged);
     s.shows(
         "from d",
         &format!(
