@@ -214,11 +214,7 @@ impl Problem for Bounded {
         Ok(DMatrix::from_row_slice(1, 2, &[1.0, -1.0]))
     }
     fn spectrum(&self, _: &DVector<f64>, _: f64) -> Result<Spectrum, spectrum::SpectrumError> {
-        Ok(Spectrum {
-            kind: SpectrumKind::Eigenvalues,
-            values: vec![nalgebra::Complex::new(-1.0, 0.0)],
-            unstable: 0,
-        })
+        Ok(one_stable_eigenvalue())
     }
 }
 
@@ -404,4 +400,64 @@ fn the_corrector_reports_its_newton_iterations() {
         corrector(&linear, &DVector::from_element(1, 5.0), 3.0, &along, &s).unwrap();
     assert_eq!(iterations, 2);
     assert!((u[0] - 1.0).abs() < 1e-12, "u = {u}");
+}
+
+/// The spectrum of the one-dimensional test problems: a single eigenvalue −1.
+fn one_stable_eigenvalue() -> Spectrum {
+    Spectrum {
+        kind: SpectrumKind::Eigenvalues,
+        values: vec![nalgebra::Complex::new(-1.0, 0.0)],
+        unstable: 0,
+    }
+}
+
+/// F(u, λ) = sign(u)·√|u| (any λ): Newton at fixed λ maps u to u − F/F′ = −u, a cycle of
+/// period 2 that never converges. Counts its residual evaluations.
+struct Cycling {
+    residuals: std::cell::Cell<usize>,
+}
+
+impl Problem for Cycling {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn residual(&self, u: &DVector<f64>, _: f64) -> Result<DVector<f64>, ProblemError> {
+        self.residuals.set(self.residuals.get() + 1);
+        Ok(DVector::from_element(1, u[0].signum() * u[0].abs().sqrt()))
+    }
+    fn jacobian(&self, u: &DVector<f64>, _: f64) -> Result<DMatrix<f64>, ProblemError> {
+        Ok(DMatrix::from_row_slice(
+            1,
+            2,
+            &[0.5 / u[0].abs().sqrt(), 0.0],
+        ))
+    }
+    fn spectrum(&self, _: &DVector<f64>, _: f64) -> Result<Spectrum, spectrum::SpectrumError> {
+        Ok(one_stable_eigenvalue())
+    }
+}
+
+/// Newton that comes back to an earlier iterate stops (`palc::correct`): on the period-2
+/// cycle u → −u it fails after 2 iterations instead of the budget's 10 (each iteration
+/// evaluates the residual twice: at the iterate and, to check the step, at the next), with
+/// the failure the full budget gives: the 10th iterate (= u0, the period being 2) and its
+/// residual. Without the stop it evaluates 2 × 10 + 1 residuals.
+#[test]
+fn newton_that_cycles_stops_with_the_failure_the_full_budget_would_give() {
+    let p = Cycling {
+        residuals: std::cell::Cell::new(0),
+    };
+    let s = Settings {
+        newton_max_iter: 10,
+        ..settings()
+    };
+    let u0 = DVector::from_element(1, 0.25);
+    let along = DVector::from_vec(vec![0.0, 1.0]);
+    let e = palc::corrector(&p, &u0, 0.0, &along, &s).unwrap_err();
+    eprintln!("{e} after {} residuals", p.residuals.get());
+    assert!(
+        e.starts_with("Newton did not converge in 10 iterations at lambda = 0 (|F| = 5e-1)"),
+        "{e}"
+    );
+    assert!(p.residuals.get() <= 6, "{} residuals", p.residuals.get());
 }
