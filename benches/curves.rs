@@ -10,12 +10,11 @@ mod cpu_time;
 use cpu_time::ProcessCpu;
 use criterion::measurement::Measurement;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
-use nalgebra::DVector;
 use stickwhirl::continuation::curves::model::ModeField;
 use stickwhirl::continuation::curves::{HopfCurve, hopf};
 use stickwhirl::continuation::{Point, Problem, Quiet, Settings, continue_branch, solve_at};
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
-use stickwhirl::diagram::{BifurcationType, Watch, fig8};
+use stickwhirl::diagram::fig8;
 use stickwhirl::dynamics::Filippov;
 use stickwhirl::model::{FullPolar, Params};
 
@@ -46,31 +45,8 @@ fn follow<P: Problem>(curve: &P, start: &Point) -> usize {
 
 fn group<M: Measurement>(g: &mut BenchmarkGroup<'_, M>) {
     let base = Params::default();
-    let f = fig8::figure8(&base, &EquilibriumSettings::default(), &Watch::default()).unwrap();
-    let h = f
-        .bifurcations
-        .iter()
-        .find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2"))
-        .unwrap();
-    let freq = h
-        .details
-        .0
-        .iter()
-        .find(|(k, _)| k == "frequency")
-        .unwrap()
-        .1;
-    let q = f
-        .branches
-        .iter()
-        .filter(|b| b.label.starts_with("E2"))
-        .flat_map(|b| b.points.iter())
-        .min_by(|a, b| {
-            (a.omega - h.omega)
-                .abs()
-                .total_cmp(&(b.omega - h.omega).abs())
-        })
-        .unwrap();
-    let x = DVector::from_iterator(5, q.state.0.iter().map(|(_, v)| *v));
+    let (h, freq) = fig8::whirl_hopf_point(&base, &EquilibriumSettings::default()).unwrap();
+    let x = h.u.clone();
     let make = move |omega, t0| {
         base.with("T0", t0)
             .ok()
@@ -79,13 +55,13 @@ fn group<M: Measurement>(g: &mut BenchmarkGroup<'_, M>) {
     let curve = HopfCurve::new(
         ModeField::new(make, fig8::MODE).unwrap(),
         &x,
-        h.omega,
+        h.lambda,
         base.t0,
         freq,
     );
     let start = solve_at(
         &curve,
-        &hopf::unknowns(&x, h.omega, freq),
+        &hopf::unknowns(&x, h.lambda, freq),
         base.t0,
         &settings(),
     )

@@ -278,20 +278,27 @@ fn state_near(f: &Figure, label: &str, omega: f64) -> DVector<f64> {
     DVector::from_iterator(q.state.0.len(), q.state.0.iter().map(|(_, v)| *v))
 }
 
-/// E2's Hopf point in Fig. 8 at `params`: (x, ω, frequency, l1), l1 from the diagram's
-/// central-difference forms (a second method beside the curve's AD forms).
+/// E2's Hopf point as Fig. 8's continuation locates it at `params`: (x, ω, frequency, l1),
+/// l1 as Fig. 8 reports it, from the diagram's central-difference forms (a second method
+/// beside the curve's AD forms).
 fn e2_hopf(params: &Params) -> (DVector<f64>, f64, f64, f64) {
     let mut s = EquilibriumSettings::default();
     s.continuation.locate_tol = 1e-13;
+    let (h, freq) = fig8::whirl_hopf_point(params, &s).expect("E2's Hopf point");
     let f = fig8::figure8(params, &s, &Watch::default()).unwrap();
-    let h = f
+    let reported = f
         .bifurcations
         .iter()
-        .find(|b| b.kind == BifurcationType::Hopf && b.branch.starts_with("E2"))
-        .expect("E2's Hopf point");
-    let detail = |key: &str| h.details.0.iter().find(|(k, _)| k == key).unwrap().1;
-    let (freq, l1) = (detail("frequency"), detail("first_lyapunov_coefficient"));
-    (state_near(&f, "E2", h.omega), h.omega, freq, l1)
+        .find(|b| b.kind == BifurcationType::Hopf && b.omega == h.lambda)
+        .expect("Fig. 8 reports the Hopf point");
+    let l1 = reported
+        .details
+        .0
+        .iter()
+        .find(|(k, _)| k == "first_lyapunov_coefficient")
+        .unwrap()
+        .1;
+    (h.u, h.lambda, freq, l1)
 }
 
 fn e2_field(

@@ -46,6 +46,32 @@ pub const RECIPE: Recipe = Recipe {
     prefix: "E",
 };
 
+/// The first Hopf point of a whirl equilibrium (E2's at the paper's values), as Fig. 8's
+/// equilibrium continuation locates it: the located point (x in polar coordinates, ω) and
+/// the frequency of its critical pair. `None` if no whirl piece has one in the window.
+pub fn whirl_hopf_point(
+    params: &Params,
+    s: &EquilibriumSettings,
+) -> Option<(crate::continuation::Point, f64)> {
+    use crate::continuation::Change;
+    use crate::diagram::equilibria::EquilibriumKind;
+    let r = rules(params, s.start_radius);
+    let mut cont = s.continuation;
+    cont.lambda_max = s.omega_max;
+    let diagram =
+        super::equilibria::from_the_trivial_branch(&r, MODE, 6, &cont, &crate::continuation::Quiet);
+    let point = diagram
+        .branches
+        .iter()
+        .filter(|b| matches!(b.kind, EquilibriumKind::Whirl(_)))
+        .flat_map(|b| b.detections())
+        .find(|d| d.change == Change::Hopf)?
+        .point
+        .clone();
+    let frequency = super::critical_frequency(&point.spectrum);
+    Some((point, frequency))
+}
+
 /// Compute Fig. 8.
 pub fn figure8(
     params: &Params,

@@ -328,22 +328,20 @@ impl<const N: usize, const K: usize> Dp5<N, K> {
         Interpolant::new(&self.kz, z0, z1, h)
     }
 
-    /// The stages of the last step, for dense output: the state's, and those of the
-    /// sensitivity columns in use (see [`DenseStages`]).
+    /// The stages of the sensitivity columns in use in the last step, for their dense
+    /// output (see [`DenseStages`]; the state's is [`Dp5::interpolant`]).
     pub fn stages(&self) -> DenseStages<'_, N> {
         DenseStages {
-            kz: &self.kz,
             sens: std::array::from_fn(|i| &self.kt[i].sens[..self.columns()]),
             params: &self.params,
         }
     }
 }
 
-/// The seven stages of the last step, borrowed from a [`Dp5`] of any column count: what
-/// an observer needs for the dense output of the state and of the sensitivities.
+/// The seven stages of the last step's sensitivity columns, borrowed from a [`Dp5`] of any
+/// column count: what an observer needs for their dense output.
 #[derive(Clone, Copy, Debug)]
 pub struct DenseStages<'a, const N: usize> {
-    kz: &'a [SVector<f64, N>; 7],
     /// Stage i's sensitivity columns (`params.len()` of them).
     sens: [&'a [SVector<f64, N>]; 7],
     params: &'a ParamSet,
@@ -353,16 +351,6 @@ impl<const N: usize> DenseStages<'_, N> {
     /// The parameters whose sensitivities the stages carry.
     pub fn params(&self) -> &ParamSet {
         self.params
-    }
-
-    /// Dense output of the state at θ ∈ [0, 1] of the step (z0 → z1, size h).
-    pub fn state(
-        &self,
-        (z0, z1): (&SVector<f64, N>, &SVector<f64, N>),
-        h: f64,
-        theta: f64,
-    ) -> SVector<f64, N> {
-        dense_of(self.kz, z0, z1, h, theta)
     }
 
     /// Dense output of the sensitivity columns at θ ∈ [0, 1] of the step (the same
