@@ -314,7 +314,10 @@ fn located_signature_changes_carry_their_own_tangents() {
         for q in [&d.point, before] {
             assert!((q.u[0] - 0.8).abs() < 1e-9, "x = {}", q.u[0]);
             assert!((q.lambda - lambda).abs() < 1e-9, "lambda = {}", q.lambda);
-            let exact = DVector::from_vec(vec![-q.lambda, q.u[0]]);
+            // The tangent of the level set through q, exact at a point that solves the
+            // circle only to the corrector's tolerance (a located point is the last
+            // iterate evaluated, |F| < 1e-10).
+            let exact = DVector::from_vec(vec![-q.lambda, q.u[0]]).normalize();
             let off = (&q.tangent - &exact)
                 .norm()
                 .min((&q.tangent + &exact).norm());

@@ -949,7 +949,11 @@ fn one_periodic_branch_is_born_at_f_and_at_d_for_each_pair_crossing_there() {
 /// contacts per doubled period (P5x2a.4) lies 1.3e-6 apart between the two columns and
 /// moves with the difference step (docs/numerics.md, "Shooting: the ω column"), and P5x2b's
 /// short run inside the wall layer finds four changes of contact structure with central
-/// differences and three with the exact column.
+/// differences and three with the exact column. And P4f within 2e-5 of d: with central
+/// differences its run meets, 2.6e-6–2.7e-6 above d, orbits whose rolling phase splits in
+/// two and more (five changes of rolling structure, then a corrector failure short of d),
+/// which the exact column's run steps over to end at d; which run is right there is not
+/// known (docs/numerics.md, "The locator's trials").
 #[test]
 fn figure9_points_are_the_same_with_exact_and_difference_columns() {
     use stickwhirl::dynamics::OmegaColumn;
@@ -964,8 +968,11 @@ fn figure9_points_are_the_same_with_exact_and_difference_columns() {
     let fd = figure9(&Params::leine2002(), &s, &Watch::default()).unwrap();
     let corner = bif(exact, "P6c.1").omega;
     assert!((bif(&fd, "P6c.1").omega - corner).abs() < 1e-8);
-    let named =
-        |f: &Figure, b: &Bifurcation| f.on_family(b, "P5x2") && (b.omega - corner).abs() < 2e-5;
+    let d = bif(exact, "d").omega;
+    let named = |f: &Figure, b: &Bifurcation| {
+        (f.on_family(b, "P5x2") && (b.omega - corner).abs() < 2e-5)
+            || (f.on_family(b, "P4f") && (b.omega - d).abs() < 2e-5)
+    };
     let points = |f: &Figure| {
         f.bifurcations
             .iter()

@@ -384,7 +384,48 @@ fn correct<P: Problem>(
     s: &Settings,
     max_move: f64,
 ) -> Result<(DVector<f64>, usize), String> {
-    let mut x = x_pred.clone();
+    correct_from(p, x_pred, x_pred, t, s, max_move, Converged::Stepped)
+}
+
+/// Which iterate Newton returns.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Converged {
+    /// The one after a step below `newton_tol` (relative) computed from a residual below
+    /// 10 `newton_tol`; its own residual, and with it the point's shot, is evaluated by the
+    /// check that the step stays in the problem's domain.
+    Stepped,
+    /// As `Stepped`, but an iterate whose step is below [`EXACT`] is returned itself: its
+    /// shot is the one made already, so a start that is a solution to rounding costs one
+    /// shot. The locator's trials start at the interpolation between two solutions (see
+    /// [`between`]), which late in a bisection is one. (Returning the evaluated iterate at
+    /// `newton_tol` instead was tried: its error, ~1e-10, moved changes of event structure
+    /// by up to 4e-8 in ω, through the margins of the events near them.)
+    Evaluated,
+}
+
+/// [`correct`] on the hyperplane tᵀ(x − x_pred) = 0 from another `start` (e.g. one
+/// interpolated between two solutions nearby), returning the iterate `returned` says.
+fn correct_from<P: Problem>(
+    p: &P,
+    start: &DVector<f64>,
+    x_pred: &DVector<f64>,
+    t: &DVector<f64>,
+    s: &Settings,
+    max_move: f64,
+    returned: Converged,
+) -> Result<(DVector<f64>, usize), String> {
+    let within = |x: DVector<f64>, it: usize| {
+        let moved = (&x - x_pred).norm();
+        if moved > max_move {
+            return Err(format!(
+                "the corrector converged {moved:e} away from the predictor at lambda = {} \
+                 (more than the step, {max_move:e})",
+                x[x.len() - 1]
+            ));
+        }
+        Ok((x, it))
+    };
+    let mut x = start.clone();
     // The iterates so far, x_0 = x_pred first (see the cycle below).
     let mut iterates = vec![x.clone()];
     for it in 1..=s.newton_max_iter {
@@ -397,6 +438,12 @@ fn correct<P: Problem>(
             .lu()
             .solve(&rhs)
             .ok_or_else(|| format!("singular bordered Jacobian at lambda = {l}"))?;
+        let small = |dx: &DVector<f64>, x: &DVector<f64>| {
+            dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 10.0 * s.newton_tol
+        };
+        if returned == Converged::Evaluated && dx.amax() <= EXACT * x.amax().max(1.0) {
+            return within(x, it);
+        }
         // Far from a solution a full step can leave the problem's domain (a negative period,
         // a shot that fails): halve it until the residual is defined, at most 8 times. Still
         // undefined, the step is taken, and the next iteration ends with the reason.
@@ -411,16 +458,8 @@ fn correct<P: Problem>(
             dx *= 0.5;
         }
         x += &dx;
-        if dx.amax() <= s.newton_tol * x.amax().max(1.0) && f.amax() <= 10.0 * s.newton_tol {
-            let moved = (&x - x_pred).norm();
-            if moved > max_move {
-                return Err(format!(
-                    "the corrector converged {moved:e} away from the predictor at lambda = {} \
-                     (more than the step, {max_move:e})",
-                    x[x.len() - 1]
-                ));
-            }
-            return Ok((x, it));
+        if small(&dx, &x) {
+            return within(x, it);
         }
         // Newton cycling: an iterate back within 10⁻¹² (relative) of an earlier one,
         // x_it ≈ x_j, repeats the iterates j + 1 … it, none of which converged, up to
@@ -954,6 +993,11 @@ fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
 /// to count as cycling.
 const CYCLE: f64 = 1e-12;
 
+/// How small (relative to |x|∞) a Newton step must be for the iterate it was computed at
+/// to count as the solution itself ([`Converged::Evaluated`]): a thousandth of
+/// `newton_tol`'s default, near the rounding of the residual.
+const EXACT: f64 = 1e-14;
+
 /// A bracket (arclength) wide enough that the shortest retried step's location is kept
 /// even when it is still a guess (see the retries in `run`).
 const WIDE: f64 = 1e-3;
@@ -1021,10 +1065,7 @@ fn structure_changes<P: Problem>(
         if from.signature == next.signature {
             break;
         }
-        let old = from.signature.clone();
-        let changed = |q: &Point| if q.signature == old { 1.0 } else { -1.0 };
-        let (mut pt, mut location, mut before) =
-            locate_with_before(p, &from, left, s, true, changed);
+        let (mut pt, mut location, mut before) = locate_structure_change(p, &from, left, s);
         if before.is_none() {
             // No bracket along the tangent (at a located boundary point near a steep corner
             // it may point anywhere): search along the chord to the step's end, which is
@@ -1038,7 +1079,7 @@ fn structure_changes<P: Problem>(
                 tangent: chord / len,
                 ..from.clone()
             };
-            (pt, location, before) = locate_with_before(p, &along, len, s, true, changed);
+            (pt, location, before) = locate_structure_change(p, &along, len, s);
         }
         let done = distance(&pt, &from);
         left = distance(&pt, next);
@@ -1149,9 +1190,9 @@ fn own_changes<P: Problem>(
 }
 
 /// Locate the zero of a test function between `prev` (σ = 0) and the step of length `ds`
-/// taken from it, by bisection (Illinois) on σ: each trial re-runs the corrector from the
-/// predictor prev + σ t. Converged when the bracket is below `locate_tol` in arclength
-/// (so below it in λ too).
+/// taken from it, by bisection (Illinois) on σ: each trial solves on the hyperplane
+/// tᵀ(x − x_prev) = σ (see [`Line`]). Converged when the bracket is below `locate_tol` in
+/// arclength (so below it in λ too).
 fn locate<P: Problem>(
     p: &P,
     prev: &Point,
@@ -1159,65 +1200,13 @@ fn locate<P: Problem>(
     s: &Settings,
     test: impl Fn(&Point) -> f64,
 ) -> (Point, Location) {
-    let (pt, location, _) = locate_with_before(p, prev, ds, s, false, test);
-    (pt, location)
-}
-
-/// [`locate`], also returning the bracket's end on the side of `prev`. A `discrete` test
-/// (a predicate as ±1) is bisected: regula falsi has nothing to interpolate there.
-fn locate_with_before<P: Problem>(
-    p: &P,
-    prev: &Point,
-    ds: f64,
-    s: &Settings,
-    discrete: bool,
-    test: impl Fn(&Point) -> f64,
-) -> (Point, Location, Option<Point>) {
-    let x_prev = join(&prev.u, prev.lambda);
-    // Near a boundary the residual is only piecewise smooth (a grazing orbit's flow map has
-    // a 3/2-power term), so Newton converges more slowly there than along the branch.
-    let s = &Settings {
-        newton_max_iter: 2 * s.newton_max_iter,
-        ..*s
+    let s = &locator_settings(s);
+    let line = Line::new(p, prev, ds, s);
+    let Some(mut pb) = line.end().and_then(|x| line.point(x)) else {
+        return (prev.clone(), Location::Guess);
     };
-    // A bisection point needs its (u, λ), spectrum, region and signature; its direction
-    // may be the secant. A discrete test reads the signature only, so there the direction
-    // (the ω column's two shots) is found only for the points returned (`finish`).
-    let direction = |x: &DVector<f64>| tangent_or_secant(p, x, &x_prev, &prev.tangent).ok();
-    let at = |sigma: f64| -> Option<Point> {
-        let x_pred = &x_prev + &prev.tangent * sigma;
-        let (x, _) = correct(p, &x_pred, &prev.tangent, s, 2.0 * ds.abs().max(s.ds_min)).ok()?;
-        let t = if discrete {
-            prev.tangent.clone()
-        } else {
-            direction(&x)?.0
-        };
-        make_point(p, x, t).ok()
-    };
-    // (`direction` fails only where the point is `prev` itself and has no tangent: then
-    // `prev`'s is its direction.)
-    let finish = |q: Point| -> Point {
-        if !discrete {
-            return q;
-        }
-        match direction(&join(&q.u, q.lambda)) {
-            Some((tangent, _)) => Point { tangent, ..q },
-            None => q,
-        }
-    };
-    let (mut a, mut fa) = (0.0, test(prev));
-    let mut pa = prev.clone();
-    // `pa` at a ≠ 0 is a bisection point (`prev`, at 0, has its tangent already).
-    let before = |pa: Point, a: f64| Some(if a != 0.0 { finish(pa) } else { pa });
-    let Some(mut pb) = at(ds) else {
-        return (prev.clone(), Location::Guess, None);
-    };
+    let (mut a, mut fa, mut pa) = (0.0, test(prev), prev.clone());
     let (mut b, mut fb) = (ds, test(&pb));
-    if discrete && (fa > 0.0) == (fb > 0.0) {
-        // The corrector from the step's end found a point on the old side (the branch is
-        // steep there): no bracket.
-        return (finish(pb), Location::Guess, None);
-    }
     let mut side = 0i8;
     for _ in 0..100 {
         if (b - a).abs() <= s.locate_tol {
@@ -1228,9 +1217,9 @@ fn locate_with_before<P: Problem>(
             } else {
                 Location::Guess
             };
-            return (finish(pb), location, before(pa, a));
+            return (pb, location);
         }
-        let mut c = if !discrete && fa.is_finite() && fb.is_finite() && fa != fb {
+        let mut c = if fa.is_finite() && fb.is_finite() && fa != fb {
             (a * fb - b * fa) / (fb - fa)
         } else {
             0.5 * (a + b)
@@ -1238,12 +1227,13 @@ fn locate_with_before<P: Problem>(
         if !(c > a.min(b) && c < a.max(b)) {
             c = 0.5 * (a + b);
         }
-        let Some(pc) = at(c) else {
-            return (finish(pb), Location::Guess, before(pa, a));
+        let start = between((a, &x_of(&pa)), (b, &x_of(&pb)), c);
+        let Some(pc) = line.solve(c, start).and_then(|x| line.point(x)) else {
+            return (pb, Location::Guess);
         };
         let fc = test(&pc);
         if fc == 0.0 {
-            return (finish(pc), Location::Converged, before(pa, a));
+            return (pc, Location::Converged);
         }
         if (fc > 0.0) == (fa > 0.0) {
             (a, fa, pa) = (c, fc, pc);
@@ -1259,5 +1249,170 @@ fn locate_with_before<P: Problem>(
             side = -1;
         }
     }
-    (finish(pb), Location::Guess, before(pa, a))
+    (pb, Location::Guess)
+}
+
+/// Locate where the event signature changes from `prev`'s within the step of length `ds`
+/// taken from it, by bisection on σ (a predicate has nothing to interpolate), also
+/// returning the bracket's end on the side of `prev`. A trial reads the signature only, so
+/// its solution is found by the chord method alone where it converges, and only the two
+/// points returned get a spectrum and a direction.
+fn locate_structure_change<P: Problem>(
+    p: &P,
+    prev: &Point,
+    ds: f64,
+    s: &Settings,
+) -> (Point, Location, Option<Point>) {
+    let s = &locator_settings(s);
+    let line = Line::new(p, prev, ds, s);
+    let old = |x: &DVector<f64>| {
+        let (u, l) = split(x);
+        p.signature(&u, l) == prev.signature
+    };
+    let give_up = || (prev.clone(), Location::Guess, None);
+    let Some(mut xb) = line.end() else {
+        return give_up();
+    };
+    let (mut a, mut xa, mut b) = (0.0, line.x_prev.clone(), ds);
+    // `prev`, at 0, has its tangent already; a bisection point gets its own.
+    let ends = |line: &Line<P>, a: f64, xa: DVector<f64>, xb: DVector<f64>| {
+        let before = if a != 0.0 {
+            line.end_point(xa)?
+        } else {
+            prev.clone()
+        };
+        Some((line.end_point(xb)?, before))
+    };
+    if old(&xb) {
+        // The corrector from the step's end found a point on the old side (the branch is
+        // steep there): no bracket.
+        return line
+            .end_point(xb)
+            .map_or_else(give_up, |q| (q, Location::Guess, None));
+    }
+    let mut location = Location::Guess;
+    for _ in 0..100 {
+        if (b - a).abs() <= s.locate_tol {
+            // The two ends must be one piece of branch (see `locate`).
+            if (&xa - &xb).norm() <= JOINED * s.locate_tol {
+                location = Location::Converged;
+            }
+            break;
+        }
+        let c = 0.5 * (a + b);
+        let Some(xc) = line.solve(c, between((a, &xa), (b, &xb), c)) else {
+            break;
+        };
+        if old(&xc) {
+            (a, xa) = (c, xc);
+        } else {
+            (b, xb) = (c, xc);
+        }
+    }
+    match ends(&line, a, xa, xb) {
+        Some((pb, before)) => (pb, location, Some(before)),
+        None => give_up(),
+    }
+}
+
+/// The point on the segment from `xa` (at σ = a) to `xb` (at σ = b) at σ = c: the start of
+/// the corrector at c. Its error shrinks with the square of the bracket, so that late in a
+/// bisection the start is already a solution to within the tolerance.
+fn between((a, xa): (f64, &DVector<f64>), (b, xb): (f64, &DVector<f64>), c: f64) -> DVector<f64> {
+    xa + (xb - xa) * ((c - a) / (b - a))
+}
+
+fn x_of(q: &Point) -> DVector<f64> {
+    join(&q.u, q.lambda)
+}
+
+/// The solutions on the hyperplanes tᵀ(x − x_prev) = σ of a locator's line x_prev + σ t
+/// (t the tangent at `prev`), for σ within a step of length `ds`.
+///
+/// A trial starts from the interpolation between the bracket's ends ([`between`]), not
+/// from the tangent's predictor, so that late in a bisection it costs one or two shots
+/// instead of three or four ([`Converged::Evaluated`]). (A chord method with the residual alone — a shot without the variational
+/// equations costs a fifth — was tried and dropped: that shot's steps differ, so its flow
+/// map differs from the one with Φ by the integration error, ~2e-11, which the
+/// conditioning of the orbits magnifies to ~1e-9 in the located points.)
+struct Line<'a, P: Problem> {
+    p: &'a P,
+    prev: &'a Point,
+    x_prev: DVector<f64>,
+    ds: f64,
+    s: &'a Settings,
+}
+
+/// Near a boundary the residual is only piecewise smooth (a grazing orbit's flow map has a
+/// 3/2-power term), so Newton converges more slowly there than along the branch.
+fn locator_settings(s: &Settings) -> Settings {
+    Settings {
+        newton_max_iter: 2 * s.newton_max_iter,
+        ..*s
+    }
+}
+
+impl<'a, P: Problem> Line<'a, P> {
+    fn new(p: &'a P, prev: &'a Point, ds: f64, s: &'a Settings) -> Self {
+        Line {
+            p,
+            prev,
+            x_prev: x_of(prev),
+            ds,
+            s,
+        }
+    }
+
+    /// A solution further than this from its hyperplane's foot is another part of the
+    /// solution set.
+    fn max_move(&self) -> f64 {
+        2.0 * self.ds.abs().max(self.s.ds_min)
+    }
+
+    /// The solution at σ = ds, by the full corrector from the tangent's predictor.
+    fn end(&self) -> Option<DVector<f64>> {
+        let x_pred = &self.x_prev + &self.prev.tangent * self.ds;
+        let (x, _) = correct(self.p, &x_pred, &self.prev.tangent, self.s, self.max_move()).ok()?;
+        Some(x)
+    }
+
+    /// The solution at σ, by the corrector from `start`, or, where that fails, from the
+    /// tangent's predictor. (Across the corner of a branch at a change of event
+    /// structure, the interpolation between two ends on either side is off the branch by
+    /// the corner's angle times the bracket; with the central-difference ω column Newton
+    /// from there failed beside P4c.2, where the predictor's start converges.)
+    fn solve(&self, sigma: f64, start: DVector<f64>) -> Option<DVector<f64>> {
+        let anchor = &self.x_prev + &self.prev.tangent * sigma;
+        let from = |start: &DVector<f64>| {
+            correct_from(
+                self.p,
+                start,
+                &anchor,
+                &self.prev.tangent,
+                self.s,
+                self.max_move(),
+                Converged::Evaluated,
+            )
+            .ok()
+            .map(|(x, _)| x)
+        };
+        from(&start).or_else(|| from(&anchor))
+    }
+
+    /// The point at a solution x: its direction (the secant from `prev` where there is no
+    /// tangent), spectrum, region and signature.
+    fn point(&self, x: DVector<f64>) -> Option<Point> {
+        let (t, _) = tangent_or_secant(self.p, &x, &self.x_prev, &self.prev.tangent).ok()?;
+        make_point(self.p, x, t).ok()
+    }
+
+    /// [`Line::point`], with `prev`'s tangent where x has no direction (an end of a
+    /// bisection, which reads only the signature).
+    fn end_point(&self, x: DVector<f64>) -> Option<Point> {
+        let t = match tangent_or_secant(self.p, &x, &self.x_prev, &self.prev.tangent) {
+            Ok((t, _)) => t,
+            Err(_) => self.prev.tangent.clone(),
+        };
+        make_point(self.p, x, t).ok()
+    }
 }
