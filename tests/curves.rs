@@ -265,19 +265,6 @@ fn with(base: &Params, name: &str, value: f64) -> Option<Params> {
     base.with(name, value).ok()
 }
 
-/// The state of the point of branch `label*` nearest ω.
-fn state_near(f: &Figure, label: &str, omega: f64) -> DVector<f64> {
-    let pts = f
-        .branches
-        .iter()
-        .filter(|b| b.label.starts_with(label))
-        .flat_map(|b| b.points.iter());
-    let q = pts
-        .min_by(|a, b| (a.omega - omega).abs().total_cmp(&(b.omega - omega).abs()))
-        .expect("a point");
-    DVector::from_iterator(q.state.0.len(), q.state.0.iter().map(|(_, v)| *v))
-}
-
 /// E2's Hopf point as Fig. 8's continuation locates it at `params`: (x, ω, frequency, l1),
 /// l1 as Fig. 8 reports it, from the diagram's central-difference forms (a second method
 /// beside the curve's AD forms).
@@ -461,46 +448,75 @@ fn e2_hopf_turns_supercritical_with_nonlinear_fluid_damping() {
 use stickwhirl::check::whirl_parameters;
 use stickwhirl::continuation::curves::BoundaryCurve;
 use stickwhirl::continuation::curves::model::ModeSurface;
-use stickwhirl::diagram::fig6::figure6;
-use stickwhirl::dynamics::mode::{ContactId, Surface, SurfaceKind};
-use stickwhirl::dynamics::{Friction, Mode, Wall};
-use stickwhirl::model::{Sign, WhirlPolar};
+use stickwhirl::diagram::equilibria::{EquilibriumKind, Labelled};
+use stickwhirl::diagram::fig6::figure6_labelled;
+use stickwhirl::dynamics::Mode;
+use stickwhirl::dynamics::mode::Surface;
+use stickwhirl::model::WhirlPolar;
 use stickwhirl_analytics as an;
 
-/// Fig. 6 at `params`: the ω of point `label` and the state of branch `branch` there.
-fn fig6_point(params: &Params, label: &str, branch: &str) -> (DVector<f64>, f64) {
-    let mut s = EquilibriumSettings::default();
-    s.continuation.locate_tol = 1e-13;
-    let f = figure6(params, &s, &Watch::default()).unwrap();
-    let b = f.bifurcations.iter().find(|b| b.label == label).unwrap();
-    (state_near(&f, branch, b.omega), b.omega)
+/// Fig. 6 at `params`: its point `label` as the continuation located it, from the typed
+/// detections the figure is made of (not read back from the figure).
+fn fig6_point(params: &Params, label: &str) -> Labelled {
+    labelled_point(figure6_labelled, params, label)
 }
 
-/// The curve of equilibria of `mode` on `surface` in (ω, `name`), solved at the paper's
-/// value from Fig. 6's point `label` on `branch`, and followed over [lo, hi] both ways;
-/// with the curve's ω solved at p = `at`.
+/// The point `label` of the figure `compute` makes at `params`, located to 1e-13.
+fn labelled_point<E: std::fmt::Debug>(
+    compute: impl Fn(&Params, &EquilibriumSettings, &Watch) -> Result<(Figure, Vec<Labelled>), E>,
+    params: &Params,
+    label: &str,
+) -> Labelled {
+    let mut s = EquilibriumSettings::default();
+    s.continuation.locate_tol = 1e-13;
+    let (_, located) = compute(params, &s, &Watch::default()).unwrap();
+    located
+        .into_iter()
+        .find(|l| l.label == label)
+        .unwrap_or_else(|| panic!("no point {label}"))
+}
+
+/// The mode of the piece a labelled point is on, and the switching surface it lies on if
+/// it is a boundary point.
+fn piece<F: stickwhirl::model::Form<N>, const N: usize>(
+    sys: &Filippov<F, N>,
+    at: &Labelled,
+) -> (Mode, Option<Surface>) {
+    let (EquilibriumKind::Whirl(mode) | EquilibriumKind::Trivial(mode)) = at.kind;
+    let surface = match at.detection.change {
+        Change::Boundary(i) => Some(sys.surfaces(mode).as_slice()[i]),
+        _ => None,
+    };
+    (mode, surface)
+}
+
+/// The Whirl Model with `name` = p, in polar coordinates.
+fn whirl_polar(
+    name: &'static str,
+    base: Params,
+) -> impl Fn(f64, f64) -> Option<Filippov<WhirlPolar, 3>> + Copy {
+    move |omega, p| with(&base, name, p).map(|params| Filippov::exact(WhirlPolar { params, omega }))
+}
+
+/// The boundary curve in (ω, `name`) through Fig. 6's boundary point `label` at the
+/// paper's values (its piece's mode and surface from the typed detection), solved there
+/// and followed over [lo, hi] both ways; with the curve's ω solved at p = `at`.
 fn boundary_curve(
     name: &'static str,
-    mode: Mode,
-    kind: SurfaceKind,
-    (label, branch): (&str, &str),
+    label: &str,
     (lo, hi): (f64, f64),
     at: f64,
 ) -> (Vec<Point>, f64) {
     let base = Params::default();
-    let make = move |omega, p| {
-        with(&base, name, p).map(|params| Filippov::exact(WhirlPolar { params, omega }))
-    };
-    let surface = Surface {
-        contact: ContactId::Wall,
-        kind,
-    };
+    let make = whirl_polar(name, base);
+    let p0 = base.fields().iter().find(|(k, _)| *k == name).unwrap().1;
+    let point = fig6_point(&base, label);
+    let (mode, surface) = piece(&make(1.0, p0).unwrap(), &point);
     let curve = BoundaryCurve {
         field: ModeField::new(make, mode).unwrap(),
-        surface: ModeSurface::new(make, mode, surface),
+        surface: ModeSurface::new(make, mode, surface.expect("a boundary point")),
     };
-    let p0 = base.fields().iter().find(|(k, _)| *k == name).unwrap().1;
-    let (x, omega) = fig6_point(&base, label, branch);
+    let (x, omega) = (&point.detection.point.u, point.detection.point.lambda);
     let u0 = DVector::from_iterator(4, x.iter().copied().chain([omega]));
     let start = solve_at(&curve, &u0, p0, &settings(lo, hi)).unwrap();
     assert!(
@@ -545,13 +561,9 @@ fn worst(points: &[Point], name: &str, closed: impl Fn(&an::WhirlParameters) -> 
 /// agrees to 1e-9 relative (the curve solves f = 0, r = R_c to Newton's 1e-11).
 #[test]
 fn the_curve_of_f_in_d_follows_omega_f() {
-    let free = Mode {
-        bit: None,
-        wall: Some(Wall::Free),
-    };
-    let (points, at_03) =
-        boundary_curve("D", free, SurfaceKind::Gap, ("f", "e2"), (0.02, 0.5), 0.3);
-    let (_, omega_fig6) = fig6_point(&with(&Params::default(), "D", 0.3).unwrap(), "f", "e2");
+    let (points, at_03) = boundary_curve("D", "f", (0.02, 0.5), 0.3);
+    let f = fig6_point(&with(&Params::default(), "D", 0.3).unwrap(), "f");
+    let omega_fig6 = f.detection.point.lambda;
     eprintln!(
         "f at D = 0.3: curve {at_03:.10}, Fig. 6 {omega_fig6:.10}, difference {:e}",
         at_03 - omega_fig6
@@ -569,23 +581,12 @@ fn the_curve_of_f_in_d_follows_omega_f() {
 /// ω_d reported.
 #[test]
 fn the_curve_of_d_in_mu_b_against_omega_d() {
-    let slipping = Mode {
-        bit: None,
-        wall: Some(Wall::Contact(Friction::Slipping(Sign::Pos))),
-    };
-    let (points, at_08) = boundary_curve(
-        "mu_b",
-        slipping,
-        SurfaceKind::SlipZero,
-        ("d", "e3"),
-        (0.2, 1.0),
-        0.8,
-    );
+    let (points, at_08) = boundary_curve("mu_b", "d", (0.2, 1.0), 0.8);
     assert!(points.len() > 10);
     let (at, diff) = worst(&points, "mu_b", |w| an::omega_d(w).unwrap());
     eprintln!("omega_d along d(mu_b): largest relative difference {diff:e} at mu_b = {at}");
     let params = with(&Params::default(), "mu_b", 0.8).unwrap();
-    let (_, omega_fig6) = fig6_point(&params, "d", "e3");
+    let omega_fig6 = fig6_point(&params, "d").detection.point.lambda;
     eprintln!(
         "d at mu_b = 0.8: curve {at_08:.10}, Fig. 6 {omega_fig6:.10}, difference {:e}",
         at_08 - omega_fig6
@@ -608,12 +609,10 @@ fn the_hopf_curve_of_c_in_d_follows_omega_c() {
     let make = move |omega, d| {
         with(&base, "D", d).map(|params| Filippov::exact(WhirlStationary { params, omega }))
     };
-    let free = Mode {
-        bit: None,
-        wall: Some(Wall::Free),
-    };
-    let trivial = ModeField::new(make, free).unwrap();
-    let (x, omega) = fig6_point(&base, "c", "e1");
+    let c = fig6_point(&base, "c");
+    let (mode, _) = piece(&make(1.0, base.d).unwrap(), &c);
+    let trivial = ModeField::new(make, mode).unwrap();
+    let (x, omega) = (c.detection.point.u.clone(), c.detection.point.lambda);
     let ev = eigenvalues(&field::jacobian(&trivial, &x, omega, base.d)).unwrap();
     let critical = ev
         .iter()
@@ -656,10 +655,161 @@ fn the_hopf_curve_of_c_in_d_follows_omega_c() {
         .min_by(|a, b| gap(a).total_cmp(&gap(b)))
         .unwrap();
     let at = solve_at(&curve, &near.u, 0.3, &s).unwrap();
-    let (_, omega_fig6) = fig6_point(&with(&Params::default(), "D", 0.3).unwrap(), "c", "e1");
+    let omega_fig6 = fig6_point(&with(&Params::default(), "D", 0.3).unwrap(), "c")
+        .detection
+        .point
+        .lambda;
     eprintln!(
         "c at D = 0.3: curve {:.10}, Fig. 6 {omega_fig6:.10}",
         at.u[4]
     );
     assert!((at.u[4] - omega_fig6).abs() < 1e-8);
+}
+
+// ---- Curves followed from p0 to p1 end where the one-parameter continuation at p1 finds
+// the same bifurcation (the issue's 1e-8 in ω): d of the full model in k_b, the fold of
+// e3 in c. Each starts from the typed detection behind the figure's label at p0 and is
+// compared with the typed detection at p1. ----
+
+use stickwhirl::diagram::fig8::figure8_labelled;
+use stickwhirl::model::Form;
+
+/// Fig. 8 at `params`: its point `label`, typed (see [`fig6_point`]).
+fn fig8_point(params: &Params, label: &str) -> Labelled {
+    labelled_point(figure8_labelled, params, label)
+}
+
+/// `curve` followed from its solution at p0 (from the unknowns `u0`) to p1, solved at p1:
+/// the unknowns there and the points on the way.
+fn follow_to<P: Problem>(curve: &P, u0: &DVector<f64>, p0: f64, p1: f64) -> (Point, Vec<Point>) {
+    let (lo, hi) = (p0.min(p1), p0.max(p1));
+    // Steps scaled to the span (k_b runs over 150, c over 0.5): about 10-50 points.
+    let span = hi - lo;
+    let s = Settings {
+        ds: 0.02 * span,
+        ds_max: 0.1 * span,
+        ..settings(lo, hi)
+    };
+    let start = solve_at(curve, u0, p0, &s).unwrap();
+    let towards = if start.tangent[start.u.len()] * (p1 - p0) > 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let b = continue_branch(
+        curve,
+        &start.u,
+        p0,
+        &(&start.tangent * towards),
+        &s,
+        &mut Quiet,
+    );
+    let last = b.points.last().unwrap();
+    eprintln!(
+        "{} points from {p0} to {:.6} ({:?})",
+        b.points.len(),
+        last.lambda,
+        b.stop
+    );
+    // The loop stops at its first step out of [lo, hi]: within one step of p1.
+    assert!((last.lambda - p1).abs() <= s.ds_max, "{:?}", b.stop);
+    let end = solve_at(curve, &last.u, p1, &s).unwrap();
+    (end, b.points)
+}
+
+/// (x, ω) of a located point as the unknowns of an equilibrium curve.
+fn state_and_omega(l: &Labelled) -> DVector<f64> {
+    let q = &l.detection.point;
+    DVector::from_iterator(q.u.len() + 1, q.u.iter().copied().chain([q.lambda]))
+}
+
+/// d of the full model (Fig. 8: E3, slipping contact, reaches v_rel = 0 and E4, pure
+/// rolling, begins) as a boundary curve in (ω, k_b) from the paper's k_b = 50 to 200: it
+/// ends where Fig. 8 computed at k_b = 200 locates d (1e-8 in ω; both located to 1e-10 or
+/// better, Newton to 1e-11). On the way ω_d, the stiff-wall limit k_b → ∞, is approached at
+/// first order in 1/k_b: the observed order between k_b = 50, 100, 200 is 1 ± 0.2.
+#[test]
+fn the_curve_of_d_of_the_full_model_in_k_b_ends_at_fig8s_d() {
+    let base = Params::default();
+    let make = move |omega, p| {
+        with(&base, "k_b", p).map(|params| Filippov::exact(FullPolar { params, omega }))
+    };
+    let d0 = fig8_point(&base, "d");
+    let (mode, surface) = piece(&make(1.0, base.k_b).unwrap(), &d0);
+    let curve = BoundaryCurve {
+        field: ModeField::new(make, mode).unwrap(),
+        surface: ModeSurface::new(make, mode, surface.expect("d is a boundary point")),
+    };
+    let n = FullPolar::NAMES.len();
+    let omega_at = |k_b: f64| {
+        let (end, _) = follow_to(&curve, &state_and_omega(&d0), base.k_b, k_b);
+        end.u[n]
+    };
+    let (w100, w200) = (omega_at(100.0), omega_at(200.0));
+    let params = with(&base, "k_b", 200.0).unwrap();
+    let d1 = fig8_point(&params, "d");
+    let diff = (w200 - d1.detection.point.lambda).abs();
+    eprintln!(
+        "d at k_b = 200: curve {w200:.10}, Fig. 8 {:.10}, difference {diff:e}",
+        d1.detection.point.lambda
+    );
+    assert!(diff < 1e-8, "{diff:e}");
+    // The same kind of point: d is still the end of E3's slipping piece at k_b = 200.
+    assert_eq!(d1.kind, d0.kind);
+    let limit = an::omega_d(&whirl_parameters(&base)).unwrap();
+    let w50 = d0.detection.point.lambda;
+    let e = [w50 - limit, w100 - limit, w200 - limit];
+    let order = [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()];
+    eprintln!("omega_d = {limit:.10}: errors {e:?}, observed orders {order:?}");
+    assert!(order.iter().all(|p| (p - 1.0).abs() < 0.2), "{order:?}");
+}
+
+/// The fold of e3 at the shipped `stable-e3` parameters (c = 3: e3 starts stable at f and
+/// turns back at a smooth fold, Section 7.4) as a fold curve in (ω, c) from c = 3 to 3.5:
+/// it ends where Fig. 6 computed at c = 3.5 locates e3's fold (1e-8 in ω). The fold's ω is
+/// quadratic in an arclength error there, so the one-parameter point is located to far
+/// better than 1e-8 by the loop's 1e-13 location tolerance.
+#[test]
+fn the_fold_curve_of_e3_in_c_ends_at_fig6s_fold() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let base = stickwhirl::session::load(&root.join("sessions/stable-e3.yaml"))
+        .unwrap()
+        .params;
+    let fold_of_e3 = |params: &Params| {
+        let mut s = EquilibriumSettings::default();
+        s.continuation.locate_tol = 1e-13;
+        let (_, located) = figure6_labelled(params, &s, &Watch::default()).unwrap();
+        // e3 is the piece Fig. 6 enters at f: the fold on it is the one on the piece of f.
+        let f = located.iter().find(|l| l.label == "f").unwrap().clone();
+        let on_e3 = |l: &&Labelled| l.detection.change == Change::Fold && l.kind != f.kind;
+        let folds: Vec<_> = located.iter().filter(on_e3).cloned().collect();
+        assert_eq!(
+            folds.len(),
+            1,
+            "{:?}",
+            located.iter().map(|l| &l.label).collect::<Vec<_>>()
+        );
+        folds.into_iter().next().unwrap()
+    };
+    let make = whirl_polar("c", base);
+    let f0 = fold_of_e3(&base);
+    let (mode, _) = piece(&make(1.0, base.c).unwrap(), &f0);
+    let curve = FoldCurve::new(
+        ModeField::new(make, mode).unwrap(),
+        &f0.detection.point.u,
+        f0.detection.point.lambda,
+        base.c,
+    );
+    check_jacobian(&curve, &state_and_omega(&f0), base.c);
+    let (end, points) = follow_to(&curve, &state_and_omega(&f0), base.c, 3.5);
+    let f1 = fold_of_e3(&with(&base, "c", 3.5).unwrap());
+    let diff = (end.u[3] - f1.detection.point.lambda).abs();
+    eprintln!(
+        "e3's fold at c = 3.5: curve {:.10}, Fig. 6 {:.10}, difference {diff:e}; \
+         from omega = {:.10} at c = 3",
+        end.u[3], f1.detection.point.lambda, f0.detection.point.lambda
+    );
+    assert!(diff < 1e-8, "{diff:e}");
+    assert!((end.u.rows(0, 3) - &f1.detection.point.u).amax() < 1e-6);
+    assert!(points.len() > 3);
 }

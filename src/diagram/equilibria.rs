@@ -73,7 +73,8 @@ pub struct Recipe {
 /// Compute an equilibrium diagram: the engine ([`explore`]) follows the trivial branch of
 /// `trivial` in `trivial_mode` from ω = 0.05, and the [`EquilibriumRules`] switch onto the
 /// whirl branch of `polar` at c (started from `polar_start(u_c, Ω_c, ε)`) and through each
-/// of its boundary points; the figure is a view of the engine's diagram.
+/// of its boundary points; the figure is a view of the engine's diagram, returned with the
+/// typed detections behind its labels ([`Labelled`]).
 #[allow(clippy::too_many_arguments)]
 pub fn equilibria<FS, FP, MS, MP, St, const NS: usize, const NP: usize>(
     recipe: &Recipe,
@@ -84,7 +85,7 @@ pub fn equilibria<FS, FP, MS, MP, St, const NS: usize, const NP: usize>(
     polar_start: St,
     s: &EquilibriumSettings,
     watch: &super::Watch,
-) -> Result<Figure, DiagramError>
+) -> Result<(Figure, Vec<Labelled>), DiagramError>
 where
     FS: Form<NS>,
     FP: Form<NP>,
@@ -106,9 +107,27 @@ where
         start_radius: s.start_radius,
     };
     let diagram = from_the_trivial_branch(&rules, trivial_mode, NS, &cont, &watch.observer());
-    let fig = rules.view(recipe, &diagram, s.omega_max).map_err(fail)?;
+    let (fig, labelled) = rules
+        .view_labelled(recipe, &diagram, s.omega_max)
+        .map_err(fail)?;
     watch.computed(&fig.branches);
-    Ok(fig)
+    Ok((fig, labelled))
+}
+
+/// A point an equilibrium figure labels (c, f, d, g, h, H1, F1, …), as the continuation
+/// located it: the typed result behind the figure's label, for code that goes on from a
+/// labelled point (a curve of it in a second parameter) without reading the label back
+/// out of the figure.
+#[derive(Clone, Debug)]
+pub struct Labelled {
+    /// The label the figure gives the point.
+    pub label: String,
+    /// The piece the detection is on: its coordinates and mode (for a junction f, d, …,
+    /// the piece that ends there).
+    pub kind: EquilibriumKind,
+    /// The located detection (for a junction, `Change::Boundary(i)` with the index of the
+    /// region value of `kind`'s mode that reached zero).
+    pub detection: Detection,
 }
 
 /// The whirl branch and the pieces it passes into at its boundary points (f, d, g): at
@@ -284,6 +303,17 @@ where
         diagram: &Diagram<EquilibriumKind>,
         omega_max: f64,
     ) -> Result<Figure, String> {
+        Ok(self.view_labelled(recipe, diagram, omega_max)?.0)
+    }
+
+    /// [`Self::view`] with the detection behind each label: recorded where the label is
+    /// given, so the two cannot disagree.
+    pub(super) fn view_labelled(
+        &self,
+        recipe: &Recipe,
+        diagram: &Diagram<EquilibriumKind>,
+        omega_max: f64,
+    ) -> Result<(Figure, Vec<Labelled>), String> {
         let p = recipe.prefix;
         let trivial = diagram.branches.first().ok_or_else(|| {
             format!(
@@ -331,8 +361,19 @@ where
             events_after: None,
             details: NamedValues(vec![("whirl_speed".into(), whirl_speed)]),
         }];
+        let mut labelled = vec![Labelled {
+            label: "c".into(),
+            kind: trivial.kind,
+            detection: c.clone(),
+        }];
         for d in b1.detections.iter().filter(|d| !std::ptr::eq(*d, c)) {
-            push_smooth(&mut bifurcations, d, &format!("{p}1"), 0.0);
+            if let Some(label) = push_smooth(&mut bifurcations, d, &format!("{p}1"), 0.0) {
+                labelled.push(Labelled {
+                    label,
+                    kind: trivial.kind,
+                    detection: d.clone(),
+                });
+            }
         }
         let labels: Vec<String> = (2..=6).map(|k| format!("{p}{k}")).collect();
         let junction_labels = ["f", "d", "g", "h"];
@@ -363,7 +404,7 @@ where
                 Change::Boundary(index) => junction(self.polar, mode, index, &d.point),
                 _ => None,
             });
-            add_piece(
+            let given = add_piece(
                 &mut branches,
                 &mut bifurcations,
                 (mode, &piece.halves[0], junction.as_ref()),
@@ -373,8 +414,22 @@ where
                 junction_labels.get(k).copied(),
                 &labels[k + 1],
             )?;
+            labelled.extend(given.into_iter().map(|(label, d)| Labelled {
+                label,
+                kind: piece.kind,
+                detection: d.clone(),
+            }));
+            // The junction's label goes with the boundary detection the next piece was
+            // born at.
+            if let (Some(_), Some(jl), Some(d)) = (junction.as_ref(), junction_labels.get(k), end) {
+                labelled.push(Labelled {
+                    label: (*jl).into(),
+                    kind: piece.kind,
+                    detection: d.clone(),
+                });
+            }
         }
-        Ok(Figure {
+        let figure = Figure {
             figure: recipe.figure,
             title: recipe.title.into(),
             x_label: "rotary speed ω [rad/s]".into(),
@@ -383,7 +438,8 @@ where
             window: None,
             branches,
             bifurcations,
-        })
+        };
+        Ok((figure, labelled))
     }
 }
 
@@ -429,7 +485,13 @@ fn lateral_hopf<'a, F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Copy, const N: us
         })
 }
 
-fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str, y: f64) {
+/// Push the smooth bifurcation of `d` (none for the other changes) and return its label.
+fn push_smooth(
+    bifurcations: &mut Vec<Bifurcation>,
+    d: &Detection,
+    branch: &str,
+    y: f64,
+) -> Option<String> {
     let kind = match d.change {
         Change::Fold => BifurcationType::Fold,
         Change::Hopf => BifurcationType::Hopf,
@@ -437,7 +499,7 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         Change::NeimarkSacker => BifurcationType::NeimarkSacker,
         Change::PeriodDoubling => BifurcationType::Flip,
         Change::RealCrossing | Change::Boundary(_) | Change::Signature | Change::Test(_) => {
-            return;
+            return None;
         }
     };
     let n = bifurcations.iter().filter(|b| b.kind == kind).count() + 1;
@@ -453,8 +515,9 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         BifurcationType::Flip => "PD",
         _ => "BP",
     };
+    let label = format!("{short}{n}");
     bifurcations.push(Bifurcation {
-        label: format!("{short}{n}"),
+        label: label.clone(),
         kind,
         discontinuous: false,
         omega: d.point.lambda,
@@ -468,26 +531,32 @@ fn push_smooth(bifurcations: &mut Vec<Bifurcation>, d: &Detection, branch: &str,
         events_after: None,
         details,
     });
+    Some(label)
 }
 
+/// Add one whirl piece's branches and bifurcations; return the labels of its smooth
+/// bifurcations with their detections.
 #[allow(clippy::too_many_arguments)]
-fn add_piece<const N: usize>(
+fn add_piece<'a, const N: usize>(
     branches: &mut Vec<BranchData>,
     bifurcations: &mut Vec<Bifurcation>,
-    (mode, branch, junction): (Mode, &Branch, Option<&Junction<N>>),
+    (mode, branch, junction): (Mode, &'a Branch, Option<&Junction<N>>),
     names: &[&str],
     lyapunov: &dyn Fn(Mode, &crate::continuation::Point, f64) -> Option<f64>,
     label: &str,
     junction_label: Option<&str>,
     next_label: &str,
-) -> Result<(), String> {
+) -> Result<Vec<(String, &'a Detection)>, String> {
     let points = with_detections(branch)
         .iter()
         .map(|q| equilibrium_point(q, names, q.u[0], q.lambda))
         .collect();
     branches.extend(split_by_stability(label, &mode.describe(), branch, points));
+    let mut given = Vec::new();
     for d in &branch.detections {
-        push_smooth(bifurcations, d, label, d.point.u[0]);
+        if let Some(l) = push_smooth(bifurcations, d, label, d.point.u[0]) {
+            given.push((l, d));
+        }
         if d.change == Change::Hopf
             && let Some(last) = bifurcations.last_mut()
         {
@@ -530,7 +599,7 @@ fn add_piece<const N: usize>(
             ]),
         });
     }
-    Ok(())
+    Ok(given)
 }
 
 fn to_s<const N: usize>(u: &DVector<f64>) -> SVector<f64, N> {

@@ -2,7 +2,9 @@
 //! Whirl Model's e1–e4 with the twist φ of (9.2) added; the torsional eigenvalues change
 //! their stability (E1 totally unstable, a Hopf point on E2).
 
-use super::equilibria::{DiagramError, EquilibriumRules, EquilibriumSettings, Recipe, equilibria};
+use super::equilibria::{
+    DiagramError, EquilibriumRules, EquilibriumSettings, Labelled, Recipe, equilibria,
+};
 use super::{Figure, Watch};
 use crate::dynamics::{Filippov, Friction, Mode, Wall};
 use crate::model::{FullPolar, FullStationary, Params, Sign};
@@ -78,6 +80,17 @@ pub fn figure8(
     s: &EquilibriumSettings,
     watch: &Watch,
 ) -> Result<Figure, DiagramError> {
+    Ok(figure8_labelled(params, s, watch)?.0)
+}
+
+/// Fig. 8 with the located detections behind its labels (see [`figure6_labelled`]).
+///
+/// [`figure6_labelled`]: super::fig6::figure6_labelled
+pub fn figure8_labelled(
+    params: &Params,
+    s: &EquilibriumSettings,
+    watch: &Watch,
+) -> Result<(Figure, Vec<Labelled>), DiagramError> {
     let r = rules(params, s.start_radius);
     equilibria(
         &RECIPE,
