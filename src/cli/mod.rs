@@ -5,6 +5,7 @@
 
 mod analytics;
 mod continue_cmd;
+mod curve;
 mod diagram;
 pub mod out;
 mod simulate;
@@ -19,6 +20,7 @@ use std::path::{Path, PathBuf};
 
 pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
 pub use continue_cmd::{ContinueArgs, continue_command};
+pub use curve::{CurveArgs, curve_command};
 pub use diagram::{DiagramArgs, diagram};
 pub use simulate::{SimulateArgs, simulate};
 pub use sweep::{SweepArgs, sweep_command};
@@ -54,6 +56,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Continue a periodic motion that a simulation settles onto, both ways in ω.
     Continue(ContinueArgs),
+    /// Follow a bifurcation of an equilibrium figure in a second parameter, ω free.
+    Curve(CurveArgs),
 }
 
 /// Size and font of a written SVG figure (every command that writes one takes these).
@@ -152,6 +156,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Check(args) => check_command(&session, &args),
         Command::Sweep(args) => sweep_command(&session, &args),
         Command::Continue(args) => continue_command(&session, &args),
+        Command::Curve(args) => curve_command(&session, &args),
     }?;
     out::finish()
 }

@@ -3,6 +3,7 @@
 //! stability per point, bifurcations with their spectra on both sides and the set-valued
 //! jump between them — that the YAML writer, the SVG writer and the TUI all draw.
 
+pub mod curve;
 pub mod doubled;
 pub mod equilibria;
 pub mod fig6;

@@ -7,6 +7,7 @@
 
 mod annotate;
 mod axes;
+mod curve;
 mod diagram;
 mod key;
 pub mod labels;
@@ -17,6 +18,7 @@ pub mod text;
 mod timeseries;
 
 use annotate::{draw_labels, finish};
+pub use curve::curve_svg;
 pub use diagram::{figure_svg, marker_of};
 pub use key::key_path;
 pub use legend::Marker;

@@ -1,0 +1,73 @@
+//! The figure of a curve of bifurcations in two parameters: the curve in the (ω, p) plane
+//! (ω across, as in the one-parameter diagrams), its codimension-2 points marked and named.
+
+use super::annotate::titled;
+use super::axes::axes;
+use super::style::FigureStyle;
+use crate::diagram::curve::Curve;
+use plotters::prelude::*;
+
+const CURVE: RGBColor = RGBColor(31, 119, 180);
+const POINT: RGBColor = RGBColor(214, 39, 40);
+
+fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    if !lo.is_finite() || !hi.is_finite() {
+        return 0.0..1.0;
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9 * hi.abs().max(1.0));
+    (lo - pad)..(hi + pad)
+}
+
+/// The SVG text of the curve's figure at `style`'s size, with its size in millimetres
+/// (the caller writes it, atomically).
+pub fn curve_svg(curve: &Curve, style: &FigureStyle) -> Result<String, String> {
+    let mut svg = String::new();
+    draw(curve, style, &mut svg).map_err(|e| e.to_string())?;
+    Ok(style.in_millimetres(&svg))
+}
+
+fn draw(
+    curve: &Curve,
+    style: &FigureStyle,
+    svg: &mut String,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let full = SVGBackend::with_string(svg, style.pixels()).into_drawing_area();
+    full.fill(&WHITE)?;
+    let title = format!(
+        "Fig. {}: the {:?} curve of {} in (ω, {}), {} → {}",
+        curve.figure, curve.kind, curve.label, curve.param, curve.from, curve.to
+    );
+    let root = titled(&full, style, &title)?;
+    let omega = range(curve.points.iter().map(|q| q.omega));
+    let p = range(curve.points.iter().map(|q| q.p));
+    let mut c = axes(
+        &root,
+        style,
+        omega,
+        p,
+        "rotary speed ω [rad/s]",
+        &[curve.param],
+    )?;
+    c.draw_series(LineSeries::new(
+        curve.points.iter().map(|q| (q.omega, q.p)),
+        CURVE.stroke_width(2),
+    ))?;
+    let font = style.font(1.0).into_font().color(&BLACK);
+    for d in &curve.codim2 {
+        c.draw_series(std::iter::once(Circle::new(
+            (d.omega, d.p),
+            (0.4 * style.font_px()) as i32,
+            POINT.filled(),
+        )))?;
+        c.draw_series(std::iter::once(Text::new(
+            d.name.to_string(),
+            (d.omega, d.p),
+            font.clone(),
+        )))?;
+    }
+    full.present()?;
+    Ok(())
+}
