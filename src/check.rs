@@ -10,9 +10,15 @@
 //!   stiff-wall results ω_d, F_bN, F_bT as k_b → ∞ (first order in 1/k_b), and the
 //!   small-damping approximation (7.27) against the exact ω_d as the damping → 0
 //!   (second order).
+//! * Along curves ([`crate::diagram::curve`], the project's own two-parameter
+//!   continuation): ω_c against the Hopf curve of c and ω_f against the boundary curve of f,
+//!   both in D over [D, 3D], the largest relative difference over every point of the
+//!   curve (exact: 1e-8); ω_d against the boundary curve of d in k_b, solved at k_b = 1e2,
+//!   1e3, 1e4 (first order in 1/k_b); r_p against every point of e4 (B1 = 0).
 
 use crate::continuation::equilibrium::Equilibrium;
 use crate::continuation::{Quiet, Settings, StopReason, continue_branch};
+use crate::diagram::curve::{Curve, Request, follow};
 use crate::diagram::equilibria::{DiagramError, EquilibriumSettings};
 use crate::diagram::fig6::figure6;
 use crate::diagram::{Bifurcation, Figure};
@@ -94,6 +100,87 @@ fn with(p: &Params, field: &str, value: f64) -> Result<Params, CheckError> {
         key: field.into(),
         message: e.to_string(),
     })
+}
+
+/// (relative difference, parameter, closed form, numerical) of a curve's worst point.
+type Worst = (f64, f64, f64, f64);
+
+/// The largest relative difference between the ω of the curve of Fig. 6's `label` in
+/// `param` over [value, `to`] and `closed` at each point's parameters: (difference, the
+/// parameter, closed form, curve's ω there) and the number of points.
+fn along_curve(
+    p: &Params,
+    label: &str,
+    param: &str,
+    to: f64,
+    closed: impl Fn(&an::WhirlParameters) -> Result<f64, an::Undefined>,
+) -> Result<(Worst, usize), CheckError> {
+    let curve = follow_curve(p, label, param, to)?;
+    let mut worst = (0.0, f64::NAN, f64::NAN, f64::NAN);
+    for q in &curve.points {
+        let w = whirl_parameters(&with(p, param, q.p)?);
+        let c = closed(&w).map_err(|e| CheckError::Missing {
+            key: label.into(),
+            message: e.to_string(),
+        })?;
+        let d = rel(q.omega, c);
+        // A NaN difference is the worst (it fails the row).
+        if d.is_nan() || d > worst.0 {
+            worst = (d, q.p, c, q.omega);
+        }
+    }
+    Ok((worst, curve.points.len()))
+}
+
+/// The curve of Fig. 6's `label` in `param` from `p`'s value to `to`; it must get there.
+fn follow_curve(p: &Params, label: &str, param: &str, to: f64) -> Result<Curve, CheckError> {
+    let from = p
+        .fields()
+        .iter()
+        .find(|(k, _)| *k == param)
+        .map(|(_, v)| *v)
+        .unwrap_or(f64::NAN);
+    let request = Request {
+        figure: 6,
+        label,
+        param,
+        from,
+        to,
+    };
+    let missing = |message: String| CheckError::Missing {
+        key: label.into(),
+        message,
+    };
+    let curve = follow(p, &request, &crate::diagram::Watch::default())
+        .map_err(|e| missing(e.to_string()))?;
+    if curve.omega_at_to.is_none() {
+        return Err(missing(format!(
+            "the curve in {param} did not reach {to}: {:?}",
+            curve.stop
+        )));
+    }
+    Ok(curve)
+}
+
+/// The exact row of a closed form along its curve (see [`along_curve`]).
+fn curve_row(
+    key: &str,
+    equation: &str,
+    (label, param, to): (&str, &str, f64),
+    p: &Params,
+    closed: impl Fn(&an::WhirlParameters) -> Result<f64, an::Undefined>,
+) -> Result<CheckRow, CheckError> {
+    let ((_, at, c, numerical), n) = along_curve(p, label, param, to, closed)?;
+    Ok(exact_row(
+        key,
+        equation,
+        c,
+        numerical,
+        "none",
+        &format!(
+            "largest difference over the {n} points of the curve of {label} in ({param}, omega) to {param} = {to:.4} (at {param} = {at:.4})"
+        ),
+    ))
 }
 
 fn exact_row(
@@ -295,7 +382,6 @@ pub fn check(p: &Params) -> Result<Vec<CheckRow>, CheckError> {
         .collect();
     let worst = e4
         .iter()
-        .step_by((e4.len() / 8).max(1))
         .filter_map(|q| {
             an::r_p(&w0, q.omega)
                 .ok()
@@ -309,9 +395,45 @@ pub fn check(p: &Params) -> Result<Vec<CheckRow>, CheckError> {
             rp,
             r,
             "B1 = 0",
-            &format!("e4 with B1 = 0, worst of 8 points (omega = {omega:.4})"),
+            &format!(
+                "e4 with B1 = 0, worst of its {} points (omega = {omega:.4})",
+                e4.len()
+            ),
         ));
     }
+
+    rows.push(curve_row(
+        "omega_c_curve",
+        "7.9",
+        ("c", "D", 3.0 * p.d),
+        p,
+        an::omega_c,
+    )?);
+    rows.push(curve_row(
+        "omega_f_curve",
+        "7.8 at r = R_c",
+        ("f", "D", 3.0 * p.d),
+        p,
+        an::omega_f,
+    )?);
+    let mut sc = Vec::new();
+    for k_b in [1e2, 1e3, 1e4] {
+        let q = with(p, "k_b", k_b)?;
+        let end = follow_curve(p, "d", "k_b", k_b)?.omega_at_to;
+        sc.push((
+            1.0 / k_b,
+            closed("omega_d", an::omega_d(&whirl_parameters(&q)))?,
+            end.unwrap_or(f64::NAN),
+        ));
+    }
+    rows.push(asymptotic_row(
+        "omega_d_curve",
+        "root of 7.26",
+        &sc,
+        1.0,
+        "stiff wall: k_b -> inf",
+        "the curve of d in (k_b, omega) from the session's k_b, solved at k_b = 1e2, 1e3, 1e4",
+    ));
 
     // ω_b is where the rolling equilibrium's normal force vanishes, i.e. r = R_c: there the
     // finite-k_b equilibrium coincides with the stiff-wall one, so (7.25) is exact for any k_b.

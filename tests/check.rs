@@ -15,7 +15,25 @@ fn run(p: &Params) {
     }
     let failed: Vec<_> = rows.iter().filter(|r| !r.pass).map(|r| &r.key).collect();
     assert!(failed.is_empty(), "failed: {failed:?}");
-    assert_eq!(rows.len(), 11);
+    assert_eq!(rows.len(), 14);
+    // The closed forms along their curves: every point of a curve that reached its end
+    // (at least 10 of them) compared, not only the one-parameter point.
+    for key in ["omega_c_curve", "omega_f_curve"] {
+        let r = rows.iter().find(|r| r.key == key).unwrap();
+        let n: usize = r
+            .method
+            .split("over the ")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(n >= 10, "{key}: {}", r.method);
+    }
+    let d = rows.iter().find(|r| r.key == "omega_d_curve").unwrap();
+    assert!((d.observed_order.unwrap() - 1.0).abs() < 0.2);
 }
 
 #[test]

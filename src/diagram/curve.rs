@@ -359,13 +359,15 @@ impl Job<'_> {
     }
 }
 
-/// Continuation settings for a curve from `from` to `to`: steps scaled to the span (1%
-/// to 5% of it, at least 0.01 to 0.05, as Figs. 6 and 8 step in ω), at most 2000 steps.
+/// Continuation settings for a curve from `from` to `to`: steps scaled to the span (taken
+/// as at least 1), at most 2% of it, starting at 0.1%: the step grows where the corrector
+/// converges fast, while a first step as large as the last can land on another solution
+/// (d's curve in k_b from 50 to 1e4 with c = 3 did, at ω < 0, with a first step of 100).
 pub fn settings(from: f64, to: f64) -> Settings {
     let span = (to - from).abs().max(1.0);
     Settings {
-        ds: 0.01 * span,
-        ds_max: 0.05 * span,
+        ds: 1e-3 * span,
+        ds_max: 0.02 * span,
         max_steps: 2000,
         lambda_min: from.min(to),
         lambda_max: from.max(to),
