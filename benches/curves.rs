@@ -2,7 +2,9 @@
 //! points (issue 14's target: a smooth curve of 200 points on equilibria in under 0.2 s),
 //! in wall time (group `curves`) and in the process's CPU time (group `curves_cpu`, see
 //! common/cpu_time.rs). The start (Fig. 8 and the Hopf point solved on the curve) is set up
-//! once, outside the measurement.
+//! once, outside the measurement. `curve_h1_b2` is the whole of `stickwhirl curve --figure
+//! 8 --bifurcation H1 --param B2 --from 0.001 --to 1` without its output: Fig. 8, the
+//! label resolved, the curve followed and its two generalised Hopf points located.
 
 #[path = "common/cpu_time.rs"]
 mod cpu_time;
@@ -13,8 +15,9 @@ use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use stickwhirl::continuation::curves::model::ModeField;
 use stickwhirl::continuation::curves::{HopfCurve, hopf};
 use stickwhirl::continuation::{Point, Problem, Quiet, Settings, continue_branch, solve_at};
+use stickwhirl::diagram::curve::{self, Request};
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
-use stickwhirl::diagram::fig8;
+use stickwhirl::diagram::{Watch, fig8};
 use stickwhirl::dynamics::Filippov;
 use stickwhirl::model::{FullPolar, Params};
 
@@ -68,6 +71,16 @@ fn group<M: Measurement>(g: &mut BenchmarkGroup<'_, M>) {
     .unwrap();
     eprintln!("E2 Hopf curve in T0: {} points", follow(&curve, &start));
     g.bench_function("e2_hopf_t0_200", |b| b.iter(|| follow(&curve, &start)));
+    let request = Request {
+        figure: 8,
+        label: "H1",
+        param: "B2",
+        from: 0.001,
+        to: 1.0,
+    };
+    let whole = || curve::follow(&base, &request, &Watch::default()).unwrap();
+    eprintln!("H1 in B2: {} codimension-2 points", whole().codim2.len());
+    g.bench_function("curve_h1_b2", |b| b.iter(whole));
 }
 
 fn wall(c: &mut Criterion) {
