@@ -813,3 +813,39 @@ fn the_fold_curve_of_e3_in_c_ends_at_fig6s_fold() {
     assert!((end.u.rows(0, 3) - &f1.detection.point.u).amax() < 1e-6);
     assert!(points.len() > 3);
 }
+
+/// Where a smooth bifurcation curve meets a boundary curve: E2's Hopf curve (H1 of Fig. 8)
+/// in (ω, T0) ends where the Hopf equilibrium reaches the wall, r = R_c — there it is f,
+/// whose ω is the exact ω_f of (7.8) at r = R_c (T0 enters only the torsion, so ω_f does not
+/// depend on it). The loop locates the boundary as a codimension-2 point of the curve; its ω
+/// agrees with ω_f to 1e-9 relative (f = 0 and r = R_c solved to Newton's 1e-11, the
+/// boundary located to 1e-13 in arclength).
+#[test]
+fn e2s_hopf_curve_in_t0_meets_the_wall_at_omega_f() {
+    use stickwhirl::diagram::curve::{Request, follow};
+    let base = Params::default();
+    let request = Request {
+        figure: 8,
+        label: "H1",
+        param: "T0",
+        from: base.t0,
+        to: 2.0,
+    };
+    let curve = follow(&base, &request, &Watch::default()).unwrap();
+    let walls: Vec<_> = curve
+        .codim2
+        .iter()
+        .filter(|d| d.name == "boundary")
+        .collect();
+    assert_eq!(walls.len(), 1, "{:?}", curve.codim2);
+    let meet = walls[0];
+    assert!(meet.located);
+    let omega_f = an::omega_f(&whirl_parameters(&base)).unwrap();
+    let diff = (meet.omega - omega_f).abs() / omega_f;
+    eprintln!(
+        "H1 meets the wall at T0 = {:.10}, omega = {:.12}; omega_f = {omega_f:.12}, relative difference {diff:e}",
+        meet.p, meet.omega
+    );
+    assert!(diff < 1e-9, "{diff:e}");
+    assert!(curve.omega_at_to.is_none(), "the curve ends at the wall");
+}
