@@ -156,5 +156,5 @@ fn the_hopf_curve_of_h1_in_b2_is_written_with_its_generalised_hopf_points() {
     eprintln!("H1 at B2 = 1: curve {end:.12}, Fig. 8 {:.12}", h.lambda);
     assert!((end - h.lambda).abs() < 1e-8);
     let drawn = std::fs::read_to_string(&svg).unwrap();
-    assert!(drawn.starts_with("<svg width=\"170mm\"") && drawn.contains("generalised_hopf"));
+    assert!(drawn.starts_with("<svg width=\"170mm\"") && drawn.matches(" GH ").count() == 2);
 }

@@ -6,6 +6,7 @@ use super::axes::axes;
 use super::style::FigureStyle;
 use crate::diagram::curve::Curve;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 const CURVE: RGBColor = RGBColor(31, 119, 180);
 const POINT: RGBColor = RGBColor(214, 39, 40);
@@ -19,6 +20,19 @@ fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     }
     let pad = ((hi - lo) * 0.05).max(1e-9 * hi.abs().max(1.0));
     (lo - pad)..(hi + pad)
+}
+
+/// The usual short name of a codimension-2 point (GH generalised Hopf, BT
+/// Bogdanov–Takens, CP cusp, LP a turn of the curve in p, wall: the curve leaves its piece).
+fn short(name: &str) -> &str {
+    match name {
+        "generalised_hopf" => "GH",
+        "bogdanov_takens" => "BT",
+        "cusp" => "CP",
+        "turning_point" => "LP",
+        "boundary" => "wall",
+        other => other,
+    }
 }
 
 /// The SVG text of the curve's figure at `style`'s size, with its size in millimetres
@@ -41,12 +55,12 @@ fn draw(
         curve.figure, curve.kind, curve.label, curve.param, curve.from, curve.to
     );
     let root = titled(&full, style, &title)?;
-    let omega = range(curve.points.iter().map(|q| q.omega));
+    let omega_range = range(curve.points.iter().map(|q| q.omega));
     let p = range(curve.points.iter().map(|q| q.p));
     let mut c = axes(
         &root,
         style,
-        omega,
+        omega_range.clone(),
         p,
         "rotary speed ω [rad/s]",
         &[curve.param],
@@ -56,16 +70,24 @@ fn draw(
         CURVE.stroke_width(2),
     ))?;
     let font = style.font(1.0).into_font().color(&BLACK);
+    let middle = 0.5 * (omega_range.start + omega_range.end);
     for d in &curve.codim2 {
         c.draw_series(std::iter::once(Circle::new(
             (d.omega, d.p),
             (0.4 * style.font_px()) as i32,
             POINT.filled(),
         )))?;
+        // Written on the side of the point towards the middle, so that it stays inside.
+        let side = if d.omega > middle {
+            HPos::Right
+        } else {
+            HPos::Left
+        };
+        let name = format!(" {} ", short(d.name));
         c.draw_series(std::iter::once(Text::new(
-            d.name.to_string(),
+            name,
             (d.omega, d.p),
-            font.clone(),
+            font.clone().pos(Pos::new(side, VPos::Top)),
         )))?;
     }
     full.present()?;
