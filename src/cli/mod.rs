@@ -6,6 +6,7 @@
 mod analytics;
 mod continue_cmd;
 mod diagram;
+mod map;
 pub mod out;
 mod simulate;
 mod sweep;
@@ -20,6 +21,7 @@ use std::path::{Path, PathBuf};
 pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
 pub use continue_cmd::{ContinueArgs, continue_command};
 pub use diagram::{DiagramArgs, diagram};
+pub use map::{MapArgs, map_command};
 pub use simulate::{SimulateArgs, simulate};
 pub use sweep::{SweepArgs, sweep_command};
 pub use table::{Align, Table, TableFormat};
@@ -54,6 +56,8 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Continue a periodic motion that a simulation settles onto, both ways in ω.
     Continue(ContinueArgs),
+    /// Map the attractors over ω and a second parameter (rows of sweeps); shards, Slurm.
+    Map(MapArgs),
 }
 
 /// Size and font of a written SVG figure (every command that writes one takes these).
@@ -152,6 +156,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Check(args) => check_command(&session, &args),
         Command::Sweep(args) => sweep_command(&session, &args),
         Command::Continue(args) => continue_command(&session, &args),
+        Command::Map(args) => map_command(&session, cli.session.as_deref(), &args),
     }?;
     out::finish()
 }

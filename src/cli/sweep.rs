@@ -45,15 +45,8 @@ pub struct SweepArgs {
     /// ω step [rad/s].
     #[arg(long, value_name = "DW", default_value_t = SweepSettings::default().step)]
     pub step: f64,
-    /// Measured window of each step [s].
-    #[arg(long, value_name = "T", default_value_t = SweepSettings::default().dwell)]
-    pub dwell: f64,
-    /// Unmeasured transient of each step, before the window [s].
-    #[arg(long, value_name = "T", default_value_t = SweepSettings::default().transient)]
-    pub transient: f64,
-    /// Lateral imperfection seeded at each step [m].
-    #[arg(long, value_name = "EPS", default_value_t = SweepSettings::default().imperfection)]
-    pub imperfection: f64,
+    #[command(flatten)]
+    pub steps: StepArgs,
     /// Start state of each direction: `name=value` pairs of x, y, xdot, ydot, phi, phidot
     /// (unnamed ones 0) or all six in order (default: rest, seeded).
     #[arg(long, value_name = "STATE", allow_hyphen_values = true)]
@@ -61,12 +54,6 @@ pub struct SweepArgs {
     /// Which way to sweep.
     #[arg(long, value_enum, default_value = "both")]
     pub direction: DirectionArg,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = SweepSettings::default().options.rtol)]
-    pub rtol: f64,
-    /// Absolute tolerance of the integrator.
-    #[arg(long, default_value_t = SweepSettings::default().options.atol)]
-    pub atol: f64,
     /// Do not compute Fig. 9 to match the jumps against.
     #[arg(long)]
     pub no_match: bool,
@@ -87,6 +74,42 @@ pub struct SweepArgs {
     pub force: bool,
 }
 
+/// How each step of a sweep (or of a map's rows) is integrated and measured.
+#[derive(Clone, Copy, Debug, Args)]
+pub struct StepArgs {
+    /// Measured window of each step [s].
+    #[arg(long, value_name = "T", default_value_t = SweepSettings::default().dwell)]
+    pub dwell: f64,
+    /// Unmeasured transient of each step, before the window [s].
+    #[arg(long, value_name = "T", default_value_t = SweepSettings::default().transient)]
+    pub transient: f64,
+    /// Lateral imperfection seeded at each step [m].
+    #[arg(long, value_name = "EPS", default_value_t = SweepSettings::default().imperfection)]
+    pub imperfection: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = SweepSettings::default().options.rtol)]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value_t = SweepSettings::default().options.atol)]
+    pub atol: f64,
+}
+
+impl StepArgs {
+    /// Every number checked, its flag named.
+    pub fn check(&self) -> anyhow::Result<()> {
+        check_number("--dwell", self.dwell, |v| v > 0.0, "> 0")?;
+        check_number("--transient", self.transient, |v| v >= 0.0, ">= 0")?;
+        check_number("--imperfection", self.imperfection, |v| v > 0.0, "> 0")?;
+        check_number(
+            "--rtol",
+            self.rtol,
+            |v| (1e-15..1.0).contains(&v),
+            "in [1e-15, 1)",
+        )?;
+        check_number("--atol", self.atol, |v| v > 0.0, "> 0")
+    }
+}
+
 /// The most simulated time a sweep runs without `--force` [s]: steps × (transient +
 /// dwell); the default sweep simulates 27 500 s.
 pub const MAX_SIMULATED_SECONDS: f64 = 1e6;
@@ -97,16 +120,7 @@ impl SweepArgs {
         check_number("--from", self.from, |v| v >= 0.0, ">= 0")?;
         check_number("--to", self.to, |v| v >= 0.0, ">= 0")?;
         check_number("--step", self.step, |v| v > 0.0, "> 0")?;
-        check_number("--dwell", self.dwell, |v| v > 0.0, "> 0")?;
-        check_number("--transient", self.transient, |v| v >= 0.0, ">= 0")?;
-        check_number("--imperfection", self.imperfection, |v| v > 0.0, "> 0")?;
-        check_number(
-            "--rtol",
-            self.rtol,
-            |v| (1e-15..1.0).contains(&v),
-            "in [1e-15, 1)",
-        )?;
-        check_number("--atol", self.atol, |v| v > 0.0, "> 0")?;
+        self.steps.check()?;
         let limit = crate::session::OMEGA_LIMIT;
         if self.to > limit {
             bail!(
@@ -131,17 +145,17 @@ impl SweepArgs {
             from: self.from,
             to: self.to,
             step: self.step,
-            dwell: self.dwell,
-            transient: self.transient,
-            imperfection: self.imperfection,
+            dwell: self.steps.dwell,
+            transient: self.steps.transient,
+            imperfection: self.steps.imperfection,
             direction: match self.direction {
                 DirectionArg::Up => Direction::Up,
                 DirectionArg::Down => Direction::Down,
                 DirectionArg::Both => Direction::Both,
             },
             options: Options {
-                rtol: self.rtol,
-                atol: self.atol,
+                rtol: self.steps.rtol,
+                atol: self.steps.atol,
                 ..SweepSettings::default().options
             },
         };

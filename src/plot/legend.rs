@@ -49,6 +49,10 @@ pub enum Symbol {
     /// A line in a colour of its own (sweep up/down, a time history).
     Colored(RGBColor),
     Marker(Marker),
+    /// A filled square (the classes of a map).
+    Swatch(RGBColor),
+    /// An open square cut by its diagonal (a map's cells where up and down disagree).
+    Diagonal,
 }
 
 /// Width in pixels of a symbol.
@@ -112,6 +116,24 @@ pub fn legend_strip<DB: DrawingBackend>(
                 Symbol::Dashed => line(true, BLACK, 1)?,
                 Symbol::Colored(c) => line(false, *c, 2)?,
                 Symbol::Marker(m) => m.draw(area, ((x0 + x1) / 2.0, cy), (0.3 * f).max(3.0))?,
+                Symbol::Swatch(c) => area.draw(&Rectangle::new(
+                    [
+                        (x0 as i32, (cy - 0.4 * f) as i32),
+                        (x1 as i32, (cy + 0.4 * f) as i32),
+                    ],
+                    c.filled(),
+                ))?,
+                Symbol::Diagonal => {
+                    let (a, b) = (
+                        (x0 as i32, (cy - 0.4 * f) as i32),
+                        (x1 as i32, (cy + 0.4 * f) as i32),
+                    );
+                    area.draw(&Rectangle::new([a, b], BLACK.stroke_width(1)))?;
+                    area.draw(&PathElement::new(
+                        [(a.0, b.1), (b.0, a.1)],
+                        BLACK.stroke_width(2),
+                    ))?;
+                }
             }
             let font = style.font(1.0).into_font().color(&BLACK);
             let font = font.pos(Pos::new(HPos::Left, VPos::Top));

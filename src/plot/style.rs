@@ -73,16 +73,20 @@ impl FigureStyle {
         ("sans-serif", self.font_px() * scale * 1.24)
     }
 
-    /// Write an SVG drawn at [`Self::pixels`] with its size stated in millimetres.
-    pub fn write(&self, svg: &str, path: &Path) -> Result<(), PlotError> {
+    /// An SVG drawn at [`Self::pixels`] with its size stated in millimetres.
+    pub fn sized(&self, svg: &str) -> String {
         let (w, h) = self.pixels();
         let from = format!("<svg width=\"{w}\" height=\"{h}\" ");
         let to = format!(
             "<svg width=\"{}mm\" height=\"{}mm\" ",
             self.width_mm, self.height_mm
         );
-        let text = svg.replacen(&from, &to, 1);
-        std::fs::write(path, text).map_err(|e| PlotError {
+        svg.replacen(&from, &to, 1)
+    }
+
+    /// Write an SVG drawn at [`Self::pixels`] with its size stated in millimetres.
+    pub fn write(&self, svg: &str, path: &Path) -> Result<(), PlotError> {
+        std::fs::write(path, self.sized(svg)).map_err(|e| PlotError {
             path: path.to_owned(),
             message: e.to_string(),
         })

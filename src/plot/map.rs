@@ -1,0 +1,147 @@
+//! An attractor map ([`MapFile`]) as SVG: a cell per (ω, second parameter), filled with
+//! the colour of the class its sweep ended in. With both directions, a cell where the
+//! sweep up and the sweep down disagree (coexisting attractors) is cut along its
+//! diagonal: the upper-left half in the class of the sweep up, the lower-right half in that
+//! of the sweep down, the diagonal drawn in black, so that coexistence reads without
+//! colour. The classes' colours are the Okabe–Ito palette (told apart with the common
+//! colour-vision deficiencies) and differ in lightness, so the map also reads in grey.
+//! Cells not computed yet (a shard's file) stay white.
+
+use super::annotate::titled;
+use super::axes::axes;
+use super::legend::{Symbol, legend_height, legend_strip};
+use super::style::FigureStyle;
+use super::{PlotError, Written};
+use crate::map::MapFile;
+use crate::sweep::{Direction, MotionClass};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// The colour of a class.
+pub fn class_color(c: MotionClass) -> RGBColor {
+    match c {
+        MotionClass::StickSlip => RGBColor(230, 159, 0),
+        MotionClass::ForwardWhirl => RGBColor(86, 180, 233),
+        MotionClass::BackwardRollingWhirl => RGBColor(0, 114, 178),
+        MotionClass::WhirlWithSlip => RGBColor(0, 158, 115),
+        MotionClass::StickSlipWhirl => RGBColor(213, 94, 0),
+        MotionClass::QuasiPeriodicOrChaotic => RGBColor(204, 121, 167),
+        MotionClass::Equilibrium => RGBColor(240, 228, 66),
+        MotionClass::GrowingOscillation => RGBColor(110, 110, 110),
+    }
+}
+
+/// Write the map as SVG at `style`'s size (atomically).
+pub fn map_svg(map: &MapFile, path: &Path, style: &FigureStyle) -> Result<Written, PlotError> {
+    let mut svg = String::new();
+    draw(map, style, &mut svg).map_err(|e| PlotError {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    crate::session::write_atomically(path, style.sized(&svg).as_bytes()).map_err(|e| {
+        PlotError {
+            path: path.to_owned(),
+            message: e.to_string(),
+        }
+    })?;
+    Ok(Written {
+        files: vec![path.to_owned()],
+        numbered: 0,
+        key_only: 0,
+    })
+}
+
+/// The classes of a cell: the sweep up's (or the only direction's) and, when the other
+/// direction disagrees, the sweep down's.
+fn cell_classes(
+    map: &MapFile,
+    row: usize,
+    col: usize,
+) -> Option<(MotionClass, Option<MotionClass>)> {
+    let up = map.cell(row, col, Direction::Up).map(|c| c.class);
+    let down = map.cell(row, col, Direction::Down).map(|c| c.class);
+    match (up, down) {
+        (Some(u), Some(d)) if u != d => Some((u, Some(d))),
+        (Some(u), _) => Some((u, None)),
+        (None, Some(d)) => Some((d, None)),
+        (None, None) => None,
+    }
+}
+
+fn draw(
+    map: &MapFile,
+    style: &FigureStyle,
+    svg: &mut String,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let spec = &map.map;
+    let (o, v) = (&spec.omega, &spec.values);
+    let dx = o.spacing();
+    let dy = if v.count > 1 {
+        v.spacing()
+    } else {
+        (0.2 * v.from.abs()).max(0.1)
+    };
+    let full = SVGBackend::with_string(svg, style.pixels()).into_drawing_area();
+    full.fill(&WHITE)?;
+    let title = format!(
+        "Attractor map over ω and {}: the class each sweep step ends in",
+        spec.param
+    );
+    let root = titled(&full, style, &title)?;
+    let present: Vec<MotionClass> = MotionClass::ALL
+        .into_iter()
+        .filter(|c| map.cells.iter().any(|k| k.class == *c))
+        .collect();
+    let mut items: Vec<(Symbol, &str)> = present
+        .iter()
+        .map(|&c| (Symbol::Swatch(class_color(c)), c.name()))
+        .collect();
+    if spec.direction == Direction::Both {
+        items.push((
+            Symbol::Diagonal,
+            "up (upper left) ≠ down (lower right): coexistence",
+        ));
+    }
+    let width = style.pixels().0 as f64;
+    let (strip, body) = root.split_vertically(legend_height(&items, style, width));
+    legend_strip(&strip, style, &items)?;
+    let y_name = format!("{} (second parameter)", spec.param);
+    let mut chart = axes(
+        &body,
+        style,
+        (o.from - dx / 2.0)..(o.to + dx / 2.0),
+        (v.from.min(v.to) - dy.abs() / 2.0)..(v.from.max(v.to) + dy.abs() / 2.0),
+        "ω [rad/s]",
+        &[&y_name, &spec.param],
+    )?;
+    for row in 0..v.count {
+        let y = v.value(row);
+        for col in 0..o.count {
+            let Some((first, second)) = cell_classes(map, row, col) else {
+                continue;
+            };
+            let x = o.value(col);
+            let (l, r, b, t) = (x - dx / 2.0, x + dx / 2.0, y - dy / 2.0, y + dy / 2.0);
+            match second {
+                None => {
+                    chart.draw_series(std::iter::once(Rectangle::new(
+                        [(l, b), (r, t)],
+                        class_color(first).filled(),
+                    )))?;
+                }
+                Some(down) => {
+                    chart.draw_series([
+                        Polygon::new(vec![(l, t), (r, t), (l, b)], class_color(first).filled()),
+                        Polygon::new(vec![(r, t), (r, b), (l, b)], class_color(down).filled()),
+                    ])?;
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(l, b), (r, t)],
+                        BLACK.stroke_width(1),
+                    )))?;
+                }
+            }
+        }
+    }
+    full.present()?;
+    Ok(())
+}

@@ -1,0 +1,265 @@
+//! The attractor map against itself computed another way: split into shards and merged
+//! (N = 1, 3, 7) it must equal the map computed in one piece, cell for cell and byte for
+//! byte; killed halfway and started again, it must equal the map run straight through,
+//! having computed only the rows it lacked. The merge must refuse, naming the file, a
+//! missing shard, a duplicated one, one of another grid, an unfinished one and an edited
+//! one. And the map through a real single-node Slurm (scripts/slurm-local.sh) must equal
+//! the local run, when Slurm can be installed here.
+//!
+//! The maps are tiny (3 × 7 cells, 5 s transient and 5 s window, 2 starts per cell) so that
+//! the file runs in seconds; the mechanisms tested do not depend on the size.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use stickwhirl::dynamics::Options;
+use stickwhirl::map::{Axis, MapError, MapFile, MapSpec, ShardId, Starts, file, merge, run_map};
+use stickwhirl::model::Params;
+use stickwhirl::sweep::Direction;
+
+fn spec() -> MapSpec {
+    MapSpec {
+        omega: Axis {
+            from: 0.5,
+            to: 2.5,
+            count: 3,
+        },
+        param: "T0".into(),
+        values: Axis {
+            from: 0.1,
+            to: 0.4,
+            count: 7,
+        },
+        direction: Direction::Both,
+        dwell: 5.0,
+        transient: 5.0,
+        imperfection: 0.01,
+        options: Options {
+            variational: false,
+            ..Options::default()
+        },
+        samples: 2,
+        seed: 2026,
+        starts: Starts::default(),
+        params: Params::leine2002(),
+    }
+}
+
+fn never() -> AtomicBool {
+    AtomicBool::new(false)
+}
+
+/// Compute `shard` of `spec` into `path`.
+fn shard(spec: &MapSpec, s: ShardId, path: &Path) -> MapFile {
+    run_map(spec, s, path, &never(), &|| {}, &|_| {}).expect("the shard runs")
+}
+
+/// The map in one piece, and its file's text.
+fn whole() -> &'static (MapFile, String, tempfile::TempDir) {
+    static WHOLE: OnceLock<(MapFile, String, tempfile::TempDir)> = OnceLock::new();
+    WHOLE.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("whole.yaml");
+        let f = shard(&spec(), ShardId::WHOLE, &path);
+        let text = std::fs::read_to_string(&path).unwrap();
+        (f, text, dir)
+    })
+}
+
+/// The shard files of an N-shard run of `spec` in a fresh folder.
+fn shards(spec: &MapSpec, n: usize) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for i in 0..n {
+        let s = ShardId { index: i, count: n };
+        shard(spec, s, &dir.path().join(format!("shard-{i}.yaml")));
+    }
+    dir
+}
+
+fn refusal(dir: &Path) -> String {
+    match merge(dir) {
+        Ok(_) => panic!("the merge of {} was not refused", dir.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn name(p: &Path) -> String {
+    p.display().to_string()
+}
+
+#[test]
+fn the_whole_map_has_every_cell_of_both_directions_and_its_basins() {
+    let (f, _, _) = whole();
+    assert!(f.complete());
+    assert_eq!(f.cells.len(), 7 * 3 * 2);
+    assert_eq!(f.basins.len(), 7 * 3);
+    assert!(
+        f.basins
+            .iter()
+            .all(|b| b.runs == 2 && b.shares.iter().map(|s| s.count).sum::<u32>() == 2)
+    );
+    // The cells hold the row's parameter value under its name, and their ω is the column's.
+    for c in &f.cells {
+        assert_eq!(c.at.name, "T0");
+        assert_eq!(c.at.value, f.map.values.value(c.row));
+        assert!((c.omega - f.map.omega.value(c.column)).abs() < 1e-12);
+    }
+    // Not one class throughout: the map has something to tell apart.
+    let first = f.cells[0].class;
+    assert!(f.cells.iter().any(|c| c.class != first), "{:?}", first);
+}
+
+#[test]
+fn sharded_and_merged_equals_the_map_in_one_piece_for_1_3_and_7_shards() {
+    let (whole, text, _) = whole();
+    for n in [1, 3, 7] {
+        let dir = shards(&spec(), n);
+        let merged = merge(dir.path()).unwrap_or_else(|e| panic!("{n} shards: {e}"));
+        for (a, b) in merged.cells.iter().zip(&whole.cells) {
+            assert_eq!(a, b, "{n} shards: cell ({}, {})", b.row, b.column);
+        }
+        assert_eq!(&merged, whole, "{n} shards");
+        let out = tempfile::tempdir().unwrap();
+        let path = out.path().join("merged.yaml");
+        merged.save(&path).unwrap();
+        assert_eq!(&std::fs::read_to_string(&path).unwrap(), text, "{n} shards");
+    }
+}
+
+#[test]
+fn a_map_killed_halfway_and_started_again_equals_the_map_run_straight_through() {
+    let (whole, text, _) = whole();
+    let s = spec();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("map.yaml");
+    // Killed after the first row is saved: the rows in progress stop at their next
+    // integrator step.
+    let cancel = never();
+    let stopped = run_map(&s, ShardId::WHOLE, &path, &cancel, &|| {}, &|_| {
+        cancel.store(true, Ordering::Relaxed)
+    });
+    assert!(matches!(stopped, Err(MapError::Cancelled)), "{stopped:?}");
+    let partial = file::load(&path).unwrap();
+    let kept = partial.rows_done.len();
+    assert!(kept >= 1 && kept < 7, "{kept} rows kept");
+    // Started again: only the missing rows are computed.
+    let runs = AtomicU64::new(0);
+    let again = run_map(
+        &s,
+        ShardId::WHOLE,
+        &path,
+        &never(),
+        &|| {
+            runs.fetch_add(1, Ordering::Relaxed);
+        },
+        &|_| {},
+    )
+    .unwrap();
+    assert_eq!(
+        runs.load(Ordering::Relaxed),
+        (7 - kept) as u64 * s.runs_per_row(),
+        "the restart computed rows it had"
+    );
+    assert_eq!(&again, whole);
+    assert_eq!(&std::fs::read_to_string(&path).unwrap(), text);
+}
+
+#[test]
+fn a_file_of_another_map_is_refused_and_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("map.yaml");
+    let mut small = spec();
+    small.values.count = 1;
+    shard(&small, ShardId::WHOLE, &path);
+    let before = std::fs::read(&path).unwrap();
+    let e = run_map(&spec(), ShardId::WHOLE, &path, &never(), &|| {}, &|_| {}).unwrap_err();
+    let e = e.to_string();
+    assert!(e.contains(&name(&path)) && e.contains("another map"), "{e}");
+    assert_eq!(std::fs::read(&path).unwrap(), before);
+}
+
+#[test]
+fn merge_refuses_a_missing_shard_naming_the_folder_and_the_files() {
+    let dir = shards(&spec(), 3);
+    let gone = dir.path().join("shard-1.yaml");
+    std::fs::remove_file(&gone).unwrap();
+    let e = refusal(dir.path());
+    assert!(e.contains("shards [1] of 3 are missing"), "{e}");
+    assert!(
+        e.contains(&name(dir.path())) && e.contains("shard-1.yaml"),
+        "{e}"
+    );
+    assert!(e.contains(&name(&dir.path().join("shard-2.yaml"))), "{e}");
+}
+
+#[test]
+fn merge_refuses_a_duplicated_shard_naming_both_files() {
+    let dir = shards(&spec(), 3);
+    let copy = dir.path().join("shard-2-again.yaml");
+    std::fs::copy(dir.path().join("shard-2.yaml"), &copy).unwrap();
+    let e = refusal(dir.path());
+    assert!(e.contains("is shard 2 of 3 again"), "{e}");
+    assert!(e.contains(&name(&dir.path().join("shard-2.yaml"))), "{e}");
+    assert!(e.contains(&name(&copy)), "{e}");
+}
+
+#[test]
+fn merge_refuses_a_shard_of_another_grid_naming_it() {
+    let dir = shards(&spec(), 3);
+    let mut other = spec();
+    other.omega.count = 4;
+    let foreign = dir.path().join("shard-1.yaml");
+    std::fs::remove_file(&foreign).unwrap();
+    shard(&other, ShardId { index: 1, count: 3 }, &foreign);
+    let e = refusal(dir.path());
+    assert!(e.contains("belongs to another map"), "{e}");
+    assert!(e.contains(&name(&foreign)), "{e}");
+}
+
+#[test]
+fn merge_refuses_an_unfinished_and_an_edited_shard_naming_it() {
+    let s = spec();
+    let dir = shards(&s, 3);
+    let path = dir.path().join("shard-0.yaml");
+    let mut f = file::load(&path).unwrap();
+    let complete = f.clone();
+    f.rows_done.retain(|&r| r != 3);
+    f.cells.retain(|c| c.row != 3);
+    f.save(&path).unwrap();
+    let e = refusal(dir.path());
+    assert!(
+        e.contains(&name(&path)) && e.contains("rows [3] are missing"),
+        "{e}"
+    );
+    let mut edited = complete;
+    edited.map.seed += 1;
+    edited.save(&path).unwrap();
+    let e = refusal(dir.path());
+    assert!(e.contains(&name(&path)) && e.contains("was edited"), "{e}");
+}
+
+/// scripts/slurm-local.sh brings up munged, slurmctld and slurmd on this machine, runs a
+/// small map as a job array of 3 shards and its merge, and compares the merged file with
+/// the local run byte for byte. It exits 77 when Slurm is absent and cannot be installed
+/// (no root, no network): then this test says so and passes without running anything else.
+#[test]
+fn a_map_through_a_single_node_slurm_equals_the_local_run() {
+    let script: PathBuf = [env!("CARGO_MANIFEST_DIR"), "scripts", "slurm-local.sh"]
+        .iter()
+        .collect();
+    let out = std::process::Command::new("bash")
+        .arg(&script)
+        .arg(env!("CARGO_BIN_EXE_stickwhirl"))
+        .output()
+        .expect("bash runs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    match out.status.code() {
+        Some(0) => assert!(text.contains("merged map equals the local run"), "{text}"),
+        Some(77) => eprintln!("SKIPPED the Slurm test: {text}"),
+        code => panic!("scripts/slurm-local.sh failed ({code:?}):\n{text}"),
+    }
+}
