@@ -141,7 +141,7 @@ fn a_map_killed_halfway_and_started_again_equals_the_map_run_straight_through() 
     assert!(matches!(stopped, Err(MapError::Cancelled)), "{stopped:?}");
     let partial = file::load(&path).unwrap();
     let kept = partial.rows_done.len();
-    assert!(kept >= 1 && kept < 7, "{kept} rows kept");
+    assert!((1..7).contains(&kept), "{kept} rows kept");
     // Started again: only the missing rows are computed.
     let runs = AtomicU64::new(0);
     let again = run_map(
