@@ -263,3 +263,20 @@ fn a_map_through_a_single_node_slurm_equals_the_local_run() {
         code => panic!("scripts/slurm-local.sh failed ({code:?}):\n{text}"),
     }
 }
+
+/// Cancelled while its random starts run (after every sweep step of the row), a row stops
+/// as cancelled, not as a failed integration: the map keeps its rows and can go on.
+#[test]
+fn a_row_cancelled_during_its_random_starts_stops_as_cancelled() {
+    let s = spec();
+    let cancel = never();
+    let runs = AtomicU64::new(0);
+    let steps = 2 * s.omega.count as u64;
+    let r = stickwhirl::map::run::run_row(&s, 0, &cancel, &|| {
+        if runs.fetch_add(1, Ordering::Relaxed) + 1 == steps {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    });
+    assert!(matches!(r, Err(MapError::Cancelled)), "{r:?}");
+    assert_eq!(runs.load(Ordering::Relaxed), steps, "no start finished");
+}

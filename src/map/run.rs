@@ -85,15 +85,17 @@ pub fn run_row(
             let classes = (0..spec.samples)
                 .map(|k| {
                     let z0 = start(spec, row, column, k);
-                    let class = sample(&params, omega, z0, spec, cancel).map_err(|error| {
-                        failed(SweepError::Integration {
-                            omega,
-                            direction: Direction::Up,
-                            error,
-                        })
-                    });
+                    let class =
+                        sample(&params, omega, z0, spec, cancel).map_err(|error| match error {
+                            IntegrationError::Cancelled { .. } => MapError::Cancelled,
+                            error => failed(SweepError::Integration {
+                                omega,
+                                direction: Direction::Up,
+                                error,
+                            }),
+                        })?;
                     on_run();
-                    class
+                    Ok(class)
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             basins.push(Basin {
