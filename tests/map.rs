@@ -280,3 +280,194 @@ fn a_row_cancelled_during_its_random_starts_stops_as_cancelled() {
     assert!(matches!(r, Err(MapError::Cancelled)), "{r:?}");
     assert_eq!(runs.load(Ordering::Relaxed), steps, "no start finished");
 }
+
+// The command line: the same map through `stickwhirl map`, its shards and `map merge`.
+
+fn stickwhirl(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("binary runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+const TINY: [&str; 12] = [
+    "map",
+    "--omega",
+    "0.5:2.5:3",
+    "--param",
+    "T0=0.1:0.4:3",
+    "--dwell",
+    "5",
+    "--transient",
+    "5",
+    "--samples",
+    "1",
+    "--quiet",
+];
+
+fn with<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    TINY.iter().copied().chain(extra.iter().copied()).collect()
+}
+
+#[test]
+fn the_command_line_shards_merges_and_draws_the_map_of_one_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).display().to_string();
+    std::fs::create_dir(dir.path().join("shards")).unwrap();
+    let (ok, out, err) = stickwhirl(&with(&["--yaml", &p("whole.yaml"), "--svg", &p("w.svg")]));
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("3 rows of shard 0 of 1 done") && out.contains("both"),
+        "{out}"
+    );
+    for i in ["0", "1"] {
+        let f = p(&format!("shards/shard-{i}.yaml"));
+        let (ok, _, err) = stickwhirl(&with(&["--shards", "2", "--shard", i, "--yaml", &f]));
+        assert!(ok, "{err}");
+    }
+    let args = ["map", "merge", &p("shards"), "--yaml", &p("merged.yaml")];
+    let (ok, out, err) = stickwhirl(&[&args[..], &["--svg", &p("m.svg")]].concat());
+    assert!(ok, "{err}");
+    assert!(out.contains("wrote"), "{out}");
+    let read = |n: &str| std::fs::read_to_string(dir.path().join(n)).unwrap();
+    assert_eq!(read("merged.yaml"), read("whole.yaml"));
+    assert_eq!(read("m.svg"), read("w.svg"));
+    assert!(read("m.svg").contains("coexistence"));
+    // A foreign file among the shards: refused, named.
+    std::fs::copy(
+        dir.path().join("whole.yaml"),
+        dir.path().join("shards/x.yaml"),
+    )
+    .unwrap();
+    let (ok, _, err) = stickwhirl(&args);
+    assert!(
+        !ok && err.contains("x.yaml") && err.contains("another map"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_map_flags_are_refused_with_the_flag_named() {
+    for (extra, says) in [
+        (vec!["--param", "Q=0.1:0.2:2"], "there is no parameter `Q`"),
+        (
+            vec!["--param", "T0=0.1:0.2"],
+            "--param `0.1:0.2`: give FROM:TO:COUNT",
+        ),
+        (vec!["--param", "k=0:1:2"], "parameter `k` = 0"),
+        (
+            vec!["--shards", "2", "--shard", "2"],
+            "--shard 2 of --shards 2",
+        ),
+        (vec!["--start-twist", "-1"], "--start-twist"),
+    ] {
+        let mut args: Vec<&str> = vec!["map", "--omega", "0.5:2.5:3", "--yaml", "/tmp/x.yaml"];
+        if !extra.contains(&"--param") {
+            args.extend(["--param", "T0=0.1:0.2:2"]);
+        }
+        args.extend(extra.iter());
+        let (ok, _, err) = stickwhirl(&args);
+        assert!(!ok && err.contains(says), "{args:?}: {err}");
+    }
+    let (ok, out, _) = stickwhirl(&["map", "--help"]);
+    assert!(ok && out.contains("--samples") && out.contains("--slurm") && out.contains("merge"));
+}
+
+#[test]
+fn slurm_scripts_are_written_and_not_submitted_without_submit() {
+    let dir = tempfile::tempdir().unwrap();
+    let job = dir.path().join("job");
+    let j = job.display().to_string();
+    let (ok, out, err) = stickwhirl(&with(&[
+        "--shards",
+        "3",
+        "--slurm",
+        &j,
+        "--partition",
+        "short",
+        "--time",
+        "0:10:00",
+    ]));
+    assert!(ok, "{err}");
+    assert!(out.contains("not submitted"), "{out}");
+    let array = std::fs::read_to_string(job.join("map-array.sbatch")).unwrap();
+    for line in [
+        "#SBATCH --array=0-2",
+        "#SBATCH --partition=short",
+        "#SBATCH --time=0:10:00",
+        "--shards 3 --shard \"$SLURM_ARRAY_TASK_ID\"",
+        "shard-%a.out",
+        "'--param' 'T0=0.1:0.4:3'",
+    ] {
+        assert!(array.contains(line), "{line} in\n{array}");
+    }
+    let submit = std::fs::read_to_string(job.join("submit.sh")).unwrap();
+    assert!(
+        submit.contains("--dependency=afterok:\"$array\""),
+        "{submit}"
+    );
+    let merge = std::fs::read_to_string(job.join("map-merge.sbatch")).unwrap();
+    assert!(
+        merge.contains("map merge") && merge.contains("map.yaml"),
+        "{merge}"
+    );
+    assert!(job.join("shards").is_dir() && job.join("logs").is_dir());
+}
+
+/// Ctrl-C (SIGINT) stops a running map with its finished rows saved and a non-zero exit;
+/// the same command then finishes it, equal to the map run straight through.
+#[test]
+fn ctrl_c_keeps_the_finished_rows_and_the_same_command_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("map.yaml");
+    let f = path.display().to_string();
+    let args = [
+        "map",
+        "--omega",
+        "0.5:2.5:3",
+        "--param",
+        "T0=0.1:0.4:8",
+        "--dwell",
+        "50",
+        "--transient",
+        "50",
+        "--samples",
+        "30",
+        "--quiet",
+        "--yaml",
+        &f,
+    ];
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !path.exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // SAFETY: kill(2) on the child's pid, which is alive (not yet waited for).
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("cancelled"), "{err}");
+    let kept = file::load(&path).unwrap().rows_done.len();
+    assert!((1..8).contains(&kept), "{kept} rows kept");
+    let (ok, _, err) = stickwhirl(&args);
+    assert!(ok, "{err}");
+    let straight = dir.path().join("straight.yaml");
+    let s = straight.display().to_string();
+    let (ok, _, err) = stickwhirl(&[&args[..13], &[&s]].concat());
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        std::fs::read(&straight).unwrap()
+    );
+}
