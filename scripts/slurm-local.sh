@@ -115,12 +115,14 @@ t0=$(now)
 "$BIN" "${MAP[@]}" --yaml "$T/local.yaml" --quiet >/dev/null
 t1=$(now)
 "$BIN" "${MAP[@]}" --shards 3 --slurm "$T/job" --submit --time 00:10:00 --mem 200M
+# Until the queue is empty: the array's tasks and the merge have run (or failed).
 for _ in $(seq 600); do
-  [ -z "$(squeue -h 2>/dev/null)" ] && [ -f "$T/job/map.yaml" ] && break
+  [ -z "$(squeue -h 2>/dev/null)" ] && break
   sleep 0.2
 done
 t2=$(now)
-[ -f "$T/job/map.yaml" ] || { echo "slurm-local: no merged map after 120 s"; squeue; exit 1; }
+[ -z "$(squeue -h 2>/dev/null)" ] || { echo "slurm-local: jobs still queued after 120 s"; squeue; exit 1; }
+[ -f "$T/job/map.yaml" ] || { echo "slurm-local: the jobs ended without a merged map"; exit 1; }
 if ! cmp -s "$T/local.yaml" "$T/job/map.yaml"; then
   echo "slurm-local: the merged map differs from the local run:"
   diff "$T/local.yaml" "$T/job/map.yaml" | head -n 40

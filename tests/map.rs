@@ -443,7 +443,7 @@ fn ctrl_c_keeps_the_finished_rows_and_the_same_command_goes_on() {
         "--yaml",
         &f,
     ];
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
         .args(args)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
