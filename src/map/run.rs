@@ -78,36 +78,45 @@ pub fn run_row(
         }
     }
     cells.sort_by_key(|c| (c.column, c.direction == Direction::Down));
-    let mut basins = Vec::new();
-    if spec.samples > 0 {
+    // The cells' starts in parallel (one cell's starts one after the other): a task with
+    // more cores than rows still uses them all.
+    let basins = if spec.samples > 0 {
+        use rayon::prelude::*;
         let up = omegas(&settings, Direction::Up);
-        for (column, &omega) in up.iter().enumerate() {
-            let classes = (0..spec.samples)
-                .map(|k| {
-                    let z0 = start(spec, row, column, k);
-                    let class =
-                        sample(&params, omega, z0, spec, cancel).map_err(|error| match error {
-                            IntegrationError::Cancelled { .. } => MapError::Cancelled,
-                            error => failed(SweepError::Integration {
-                                omega,
-                                direction: Direction::Up,
-                                error,
-                            }),
-                        })?;
-                    on_run();
-                    Ok(class)
+        up.par_iter()
+            .enumerate()
+            .map(|(column, &omega)| {
+                let classes = (0..spec.samples)
+                    .map(|k| {
+                        let z0 = start(spec, row, column, k);
+                        let class =
+                            sample(&params, omega, z0, spec, cancel).map_err(
+                                |error| match error {
+                                    IntegrationError::Cancelled { .. } => MapError::Cancelled,
+                                    error => failed(SweepError::Integration {
+                                        omega,
+                                        direction: Direction::Up,
+                                        error,
+                                    }),
+                                },
+                            )?;
+                        on_run();
+                        Ok(class)
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                Ok(Basin {
+                    row,
+                    column,
+                    omega,
+                    at: at.clone(),
+                    runs: spec.samples,
+                    shares: Basin::shares_of(&classes),
                 })
-                .collect::<Result<Vec<_>, _>>()?;
-            basins.push(Basin {
-                row,
-                column,
-                omega,
-                at: at.clone(),
-                runs: spec.samples,
-                shares: Basin::shares_of(&classes),
-            });
-        }
-    }
+            })
+            .collect::<Result<Vec<_>, MapError>>()?
+    } else {
+        Vec::new()
+    };
     Ok(RowResult { row, cells, basins })
 }
 
