@@ -471,3 +471,16 @@ fn ctrl_c_keeps_the_finished_rows_and_the_same_command_goes_on() {
         std::fs::read(&straight).unwrap()
     );
 }
+
+/// A map file goes through the input gate: a device or a deeply nested text is refused with
+/// the file named, before any parsing.
+#[test]
+fn a_map_file_that_is_not_a_regular_text_is_refused_by_the_gate() {
+    let e = file::load(Path::new("/dev/zero")).unwrap_err().to_string();
+    assert!(e.contains("/dev/zero"), "{e}");
+    let dir = tempfile::tempdir().unwrap();
+    let deep = dir.path().join("deep.yaml");
+    std::fs::write(&deep, "[".repeat(100_000)).unwrap();
+    let e = file::load(&deep).unwrap_err().to_string();
+    assert!(e.contains(&name(&deep)) && e.contains("nested deeper"), "{e}");
+}

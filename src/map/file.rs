@@ -125,10 +125,28 @@ impl MapFile {
     }
 }
 
-/// Read a map file, checking its version and that its hash is its spec's.
+/// The largest map file read [bytes]: a file holds about 0.9 kB a cell (both directions
+/// and the basins), so 2 GiB is a map of two million cells, a hundred times the 200 × 100
+/// map of issue 15; what bounds the time and memory of a load on any input.
+pub const MAX_MAP_BYTES: u64 = 2 << 30;
+
+/// The deepest nesting of a map file: it has four levels; a deeper file is not one.
+pub const MAX_MAP_NESTING: usize = 16;
+
+/// Read a map file through the input gate (a regular file, at most [`MAX_MAP_BYTES`],
+/// nesting at most [`MAX_MAP_NESTING`]), checking its version and that its hash is its
+/// spec's.
 pub fn load(path: &Path) -> Result<MapFile, MapError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| file_error(path, format!("cannot be read: {e}")))?;
+    use crate::session::gate::{Refusal, check_nesting, read_text};
+    let refused = |r: Refusal| match r {
+        Refusal::Io(e) => file_error(path, format!("cannot be read: {e}")),
+        Refusal::Invalid { line, message } => match line {
+            Some(l) => file_error(path, format!("line {l}: {message}")),
+            None => file_error(path, message),
+        },
+    };
+    let text = read_text(path, MAX_MAP_BYTES).map_err(refused)?;
+    check_nesting(&text, MAX_MAP_NESTING).map_err(refused)?;
     let f: MapFile = yaml_serde::from_str(&text)
         .map_err(|e| file_error(path, format!("is not a map file: {e}")))?;
     if f.version != MAP_VERSION {
