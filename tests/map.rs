@@ -339,7 +339,13 @@ fn the_command_line_shards_merges_and_draws_the_map_of_one_run() {
     assert_eq!(read("merged.yaml"), read("whole.yaml"));
     assert_eq!(read("m.svg"), read("w.svg"));
     assert!(read("m.svg").contains("coexistence"));
-    // A foreign file among the shards: refused, named.
+    // The merged file may not go among the shards; a foreign file there is refused, named.
+    let inside = p("shards/merged.yaml");
+    let (ok, _, err) = stickwhirl(&["map", "merge", &p("shards"), "--yaml", &inside]);
+    assert!(
+        !ok && err.contains("lies in the folder of the shards"),
+        "{err}"
+    );
     std::fs::copy(
         dir.path().join("whole.yaml"),
         dir.path().join("shards/x.yaml"),
@@ -482,5 +488,8 @@ fn a_map_file_that_is_not_a_regular_text_is_refused_by_the_gate() {
     let deep = dir.path().join("deep.yaml");
     std::fs::write(&deep, "[".repeat(100_000)).unwrap();
     let e = file::load(&deep).unwrap_err().to_string();
-    assert!(e.contains(&name(&deep)) && e.contains("nested deeper"), "{e}");
+    assert!(
+        e.contains(&name(&deep)) && e.contains("nested deeper"),
+        "{e}"
+    );
 }

@@ -116,7 +116,7 @@ pub enum MapVerb {
 pub struct MergeArgs {
     /// The folder of the shard files (every *.yaml in it).
     pub dir: PathBuf,
-    /// The merged map file.
+    /// The merged map file (outside DIR).
     #[arg(long, value_name = "FILE")]
     pub yaml: PathBuf,
     /// SVG file of the merged map.
@@ -303,6 +303,15 @@ fn cancel_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
 
 fn merge_command(m: &MergeArgs) -> anyhow::Result<()> {
     super::check_outputs(&[("--yaml", Some(&m.yaml)), ("--svg", m.svg.as_deref())])?;
+    let folder = |p: &Path| std::fs::canonicalize(p).ok();
+    let parent = m.yaml.parent().filter(|d| !d.as_os_str().is_empty());
+    if folder(parent.unwrap_or(Path::new("."))) == folder(&m.dir) {
+        bail!(
+            "--yaml {}: lies in the folder of the shards, where the next merge would read it as a \
+             shard; write it elsewhere",
+            m.yaml.display()
+        );
+    }
     let style = m.figure.style()?;
     let file = merge(&m.dir).context("the shards could not be merged")?;
     file.save(&m.yaml)?;
