@@ -493,3 +493,32 @@ fn a_map_file_that_is_not_a_regular_text_is_refused_by_the_gate() {
         "{e}"
     );
 }
+
+/// The SVG: a circle (white disc and black rim) on each cell whose starts reached more than
+/// one class, one more in the legend, and the coexistence diagonal on each cell where up
+/// and down disagree.
+#[test]
+fn the_svg_marks_mixed_basins_and_coexistence_cell_by_cell() {
+    let (f, _, _) = whole();
+    let mixed = f.basins.iter().filter(|b| b.shares.len() > 1).count();
+    assert!(mixed > 0, "the reference map has no mixed basin to draw");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("map.svg");
+    stickwhirl::plot::map_svg(f, &path, &stickwhirl::plot::FigureStyle::default()).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(svg.matches("<circle").count(), 2 * mixed + 1);
+    let disagree = (0..7)
+        .flat_map(|r| (0..3).map(move |c| (r, c)))
+        .filter(|&(r, c)| {
+            f.cell(r, c, Direction::Up).map(|k| k.class)
+                != f.cell(r, c, Direction::Down).map(|k| k.class)
+        })
+        .count();
+    assert!(disagree > 0, "the reference map has no coexistence to draw");
+    // Each such cell: two triangles; the legend has none.
+    assert_eq!(
+        svg.matches("<polygon").count(),
+        2 * disagree,
+        "{disagree} cells disagree"
+    );
+}

@@ -5,7 +5,9 @@
 //! of the sweep down, the diagonal drawn in black, so that coexistence reads without
 //! colour. The classes' colours are the Okabe–Ito palette (told apart with the common
 //! colour-vision deficiencies) and differ in lightness, so the map also reads in grey.
-//! Cells not computed yet (a shard's file) stay white.
+//! With random starts, a cell whose starts ended in more than one class carries a circle
+//! that grows with the share of the starts outside the most frequent class. Cells not
+//! computed yet (a shard's file) stay white.
 
 use super::annotate::titled;
 use super::axes::axes;
@@ -96,6 +98,12 @@ fn draw(
         .iter()
         .map(|&c| (Symbol::Swatch(class_color(c)), c.name()))
         .collect();
+    if !map.basins.is_empty() {
+        items.push((
+            Symbol::Marker(super::Marker::Smooth),
+            "random starts end in several classes (larger: more mixed)",
+        ));
+    }
     if spec.direction == Direction::Both {
         items.push((
             Symbol::Diagonal,
@@ -141,6 +149,24 @@ fn draw(
                 }
             }
         }
+    }
+    // The basins: a cell whose random starts reached more than one class carries a
+    // circle, larger the more mixed the starts (radius ∝ 1 − the largest share, 0.35 of
+    // the cell from an even split on), white with a black rim so that it reads on every
+    // colour.
+    let cell_px = {
+        let (a, b) = (
+            chart.backend_coord(&(0.0, 0.0)),
+            chart.backend_coord(&(dx, dy)),
+        );
+        ((b.0 - a.0).abs().min((b.1 - a.1).abs())) as f64
+    };
+    for b in map.basins.iter().filter(|b| b.shares.len() > 1) {
+        let mixed = 1.0 - b.shares[0].fraction;
+        let (u, w) = chart.backend_coord(&(b.omega, b.at.value));
+        let r = (0.35 * cell_px * (mixed / 0.5).min(1.0)).max(2.0) as i32;
+        full.draw(&Circle::new((u, w), r, WHITE.filled()))?;
+        full.draw(&Circle::new((u, w), r, BLACK.stroke_width(1)))?;
     }
     full.present()?;
     Ok(())
