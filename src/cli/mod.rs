@@ -7,6 +7,7 @@ mod analytics;
 mod continue_cmd;
 mod curve;
 mod diagram;
+mod map;
 pub mod out;
 mod simulate;
 mod sweep;
@@ -22,6 +23,7 @@ pub use analytics::{AnalyticsArgs, CheckArgs, analytics, check_command};
 pub use continue_cmd::{ContinueArgs, continue_command};
 pub use curve::{CurveArgs, curve_command};
 pub use diagram::{DiagramArgs, diagram};
+pub use map::{MapArgs, map_command};
 pub use simulate::{SimulateArgs, simulate};
 pub use sweep::{SweepArgs, sweep_command};
 pub use table::{Align, Table, TableFormat};
@@ -58,6 +60,8 @@ pub enum Command {
     Continue(ContinueArgs),
     /// Follow a bifurcation of an equilibrium figure in a second parameter, ω free.
     Curve(CurveArgs),
+    /// Map the attractors over ω and a second parameter (rows of sweeps); shards, Slurm.
+    Map(MapArgs),
 }
 
 /// Size and font of a written SVG figure (every command that writes one takes these).
@@ -157,6 +161,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(args) => sweep_command(&session, &args),
         Command::Continue(args) => continue_command(&session, &args),
         Command::Curve(args) => curve_command(&session, &args),
+        Command::Map(args) => map_command(&session, cli.session.as_deref(), &args),
     }?;
     out::finish()
 }
