@@ -209,7 +209,7 @@ fn notebook(path: Option<PathBuf>) -> anyhow::Result<()> {
     );
     let _ = writeln!(
         out,
-        "Not a terminal, so the notebook is not opened. Run `stickwhirl [--session FILE]` in a terminal for the notebook (? shows its keys); `stickwhirl --help` lists the commands (simulate, diagram, continue, sweep, analytics, check)."
+        "Not a terminal, so the notebook is not opened. Run `stickwhirl [--session FILE]` in a terminal for the notebook (? shows its keys); `stickwhirl --help` lists the commands (simulate, diagram, continue, sweep, map, curve, analytics, check)."
     );
     Ok(())
 }
