@@ -993,6 +993,11 @@ fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
 /// to count as cycling.
 const CYCLE: f64 = 1e-12;
 
+/// How many Newton iterations a locator's trial gets from the interpolated start before
+/// it starts again from the tangent's predictor: from a start that close, Newton that has
+/// not converged in that many will not (it is beside a corner of the branch).
+const INTERPOLATED_ITERATIONS: usize = 4;
+
 /// How small (relative to |x|∞) a Newton step must be for the iterate it was computed at
 /// to count as the solution itself ([`Converged::Evaluated`]): a thousandth of
 /// `newton_tol`'s default, near the rounding of the residual.
@@ -1383,20 +1388,24 @@ impl<'a, P: Problem> Line<'a, P> {
     /// from there failed beside P4c.2, where the predictor's start converges.)
     fn solve(&self, sigma: f64, start: DVector<f64>) -> Option<DVector<f64>> {
         let anchor = &self.x_prev + &self.prev.tangent * sigma;
-        let from = |start: &DVector<f64>| {
+        let from = |start: &DVector<f64>, s: &Settings| {
             correct_from(
                 self.p,
                 start,
                 &anchor,
                 &self.prev.tangent,
-                self.s,
+                s,
                 self.max_move(),
                 Converged::Evaluated,
             )
             .ok()
             .map(|(x, _)| x)
         };
-        from(&start).or_else(|| from(&anchor))
+        let first = Settings {
+            newton_max_iter: INTERPOLATED_ITERATIONS,
+            ..*self.s
+        };
+        from(&start, &first).or_else(|| from(&anchor, self.s))
     }
 
     /// The point at a solution x: its direction (the secant from `prev` where there is no
