@@ -1260,8 +1260,7 @@ fn locate<P: Problem>(
 /// Locate where the event signature changes from `prev`'s within the step of length `ds`
 /// taken from it, by bisection on σ (a predicate has nothing to interpolate), also
 /// returning the bracket's end on the side of `prev`. A trial reads the signature only, so
-/// its solution is found by the chord method alone where it converges, and only the two
-/// points returned get a spectrum and a direction.
+/// only the two points returned get a spectrum and a direction.
 fn locate_structure_change<P: Problem>(
     p: &P,
     prev: &Point,
@@ -1336,10 +1335,11 @@ fn x_of(q: &Point) -> DVector<f64> {
 ///
 /// A trial starts from the interpolation between the bracket's ends ([`between`]), not
 /// from the tangent's predictor, so that late in a bisection it costs one or two shots
-/// instead of three or four ([`Converged::Evaluated`]). (A chord method with the residual alone — a shot without the variational
-/// equations costs a fifth — was tried and dropped: that shot's steps differ, so its flow
-/// map differs from the one with Φ by the integration error, ~2e-11, which the
-/// conditioning of the orbits magnifies to ~1e-9 in the located points.)
+/// instead of three or four ([`Converged::Evaluated`]). (A chord method with the residual
+/// alone — a shot without the variational equations costs a fifth — was tried and
+/// dropped: that shot's steps differ, so its flow map differs from the one with Φ by the
+/// integration error, ~2e-11, which the conditioning of the orbits magnifies to ~1e-9 in
+/// the located points.)
 struct Line<'a, P: Problem> {
     p: &'a P,
     prev: &'a Point,
