@@ -2,29 +2,13 @@
 //! what it knows, and writes a curve whose YAML and end agree with the one-parameter
 //! continuation at the end value (Fig. 8's own typed Hopf point, not its YAML).
 
-use std::process::Command;
 use stickwhirl::diagram::equilibria::EquilibriumSettings;
 use stickwhirl::diagram::fig8;
 use stickwhirl::model::Params;
 
-fn stickwhirl(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("stickwhirl-curve-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+#[path = "common/binary.rs"]
+mod binary;
+use binary::{stickwhirl, tmp};
 
 #[test]
 fn curve_help_documents_the_verb() {

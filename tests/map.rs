@@ -283,18 +283,9 @@ fn a_row_cancelled_during_its_random_starts_stops_as_cancelled() {
 
 // The command line: the same map through `stickwhirl map`, its shards and `map merge`.
 
-fn stickwhirl(args: &[&str]) -> (bool, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+#[path = "common/binary.rs"]
+mod binary;
+use binary::stickwhirl;
 
 const TINY: [&str; 12] = [
     "map",
