@@ -496,7 +496,7 @@ fn pitchfork_diagram(ds: f64) -> Diagram<Kind> {
         &settings(ds, -1.0, 2.0),
         &Limits::default(),
         &Quiet,
-        &mut |_| {},
+        &mut |_| Vec::new(),
     )
 }
 
@@ -646,7 +646,7 @@ fn explore_hopf_flip(seeds: Vec<(String, Seed<Kind>)>, ds: f64, limits: &Limits)
         &settings(ds, -0.5, 2.0),
         limits,
         &Quiet,
-        &mut |_| {},
+        &mut |_| Vec::new(),
     )
 }
 
@@ -782,23 +782,29 @@ fn the_engine_stops_at_its_depth_and_says_what_it_did_not_follow() {
     );
 }
 
+/// The Hopf–flip system's rules at ds = 0.05 on λ ∈ [−0.5, 2], and limits that follow the
+/// seeds only.
+fn seeds_only() -> (Textbook<'static, HopfFlip, 4, 5>, Settings, Limits) {
+    let rules = Textbook {
+        sys: &HopfFlip,
+        ds: 0.05,
+    };
+    let limits = Limits {
+        depth: 0,
+        ..Limits::default()
+    };
+    (rules, settings(0.05, -0.5, 2.0), limits)
+}
+
 /// The engine goes on from a diagram with more seeds (`explore_more`): a new seed's branch
 /// and what it gives birth to are added after the diagram's branches, which stay as they
 /// were; a new seed that lies on a branch of the diagram is that branch reached again.
 #[test]
 fn the_engine_goes_on_from_a_diagram_with_more_seeds() {
-    let rules = Textbook {
-        sys: &HopfFlip,
-        ds: 0.05,
-    };
-    let s = settings(0.05, -0.5, 2.0);
-    let seeds_only = Limits {
-        depth: 0,
-        ..Limits::default()
-    };
+    let (rules, s, seeds_only) = seeds_only();
     // The equilibria alone: the Hopf point's cycle is past the depth.
     let first = vec![equilibrium_seed([0.0; 4], -0.5)];
-    let eq = explore(&rules, first, &s, &seeds_only, &Quiet, &mut |_| {});
+    let eq = explore(&rules, first, &s, &seeds_only, &Quiet, &mut |_| Vec::new());
     assert_eq!(eq.branches.len(), 1, "{:?}", eq.unfollowed);
     let c = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
     let attractor = || vec![("attractor".to_string(), attractor_seed(&c, 1, 1, 0.5))];
@@ -810,7 +816,10 @@ fn the_engine_goes_on_from_a_diagram_with_more_seeds() {
         &s,
         &Limits::default(),
         &Quiet,
-        &mut |b| streamed.push(b.kind),
+        &mut |b| {
+            streamed.push(b.kind);
+            Vec::new()
+        },
     );
     let kinds: Vec<Kind> = more.branches.iter().map(|b| b.kind).collect();
     let cycles = [
@@ -834,6 +843,60 @@ fn the_engine_goes_on_from_a_diagram_with_more_seeds() {
     );
     assert_eq!(again.branches.len(), 3);
     assert_eq!(again.branches[1].origins.len(), 2);
+}
+
+/// A seed that the view answers a finished branch with is followed in the same run: the
+/// attractor's cycle, seeded when the equilibria are taken, is found as if it had been
+/// given with them (the same branches and points as `explore_more` from the equilibria),
+/// with its origin the view's name, at depth 0; answered again for a later branch, it is
+/// that cycle reached again.
+#[test]
+fn seeds_found_from_a_taken_branch_are_followed_in_the_same_run() {
+    let (rules, s, seeds_only) = seeds_only();
+    let c = simulate(&HopfFlip, [0.3, 0.1, 0.01, 0.0], 0.5, 1, 60.0, 2);
+    let attractor = || vec![("attractor".to_string(), attractor_seed(&c, 1, 1, 0.5))];
+    let first = || vec![equilibrium_seed([0.0; 4], -0.5)];
+    let mut answered = 0;
+    let at_once = explore(&rules, first(), &s, &seeds_only, &Quiet, &mut |_| {
+        answered += 1;
+        attractor()
+    });
+    let eq = explore(&rules, first(), &s, &seeds_only, &Quiet, &mut |_| {
+        Vec::new()
+    });
+    let after = explore_more(
+        &rules,
+        eq,
+        attractor(),
+        &s,
+        &seeds_only,
+        &Quiet,
+        &mut |_| Vec::new(),
+    );
+    let kinds = |d: &Diagram<Kind>| d.branches.iter().map(|b| b.kind).collect::<Vec<_>>();
+    assert_eq!(
+        kinds(&at_once),
+        [Kind::Equilibria, Kind::Cycles { k: 1, multiple: 1 }]
+    );
+    assert_eq!(kinds(&at_once), kinds(&after));
+    let points = |d: &Diagram<Kind>| {
+        d.branches
+            .iter()
+            .map(|b| b.points().map(|p| p.lambda).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(points(&at_once), points(&after));
+    let cycle = &at_once.branches[1];
+    assert_eq!(cycle.depth, 0);
+    // Seeded after the equilibria and again after the cycle itself: reached again.
+    assert_eq!(answered, 2);
+    assert_eq!(
+        cycle.origins,
+        [
+            Origin::Seed("attractor".into()),
+            Origin::Seed("attractor".into())
+        ]
+    );
 }
 
 #[test]

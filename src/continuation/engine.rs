@@ -219,9 +219,14 @@ const SAME_POINT: f64 = 1e-7;
 /// the start, which may sit at the bifurcation shared with the branch it was born on.
 const PROBE_STEPS: usize = 2;
 
+/// What [`explore`] hands each new branch to: it may answer with more seeds, named.
+pub type Finished<'a, K> = dyn FnMut(&DiagramBranch<K>) -> Vec<(String, Seed<K>)> + 'a;
+
 /// Explore the diagram of `rules` from `seeds`: the loop described in the module docs.
 /// `observer` watches every branch run (progress, cancellation; each run gets a clone);
-/// `finished` sees each new branch as soon as it is computed (to stream it).
+/// `finished` sees each new branch as soon as it is computed (to stream it), and may
+/// answer with more seeds, found from that branch (the attractors its losses of stability
+/// jump to): they are queued at once, at depth 0, after the children of that branch.
 ///
 /// The seeds are followed in parallel, each as soon as it is born (its parent taken) and a
 /// thread is free, against the branches taken when it began; their results are taken in
@@ -235,7 +240,7 @@ pub fn explore<R, O>(
     settings: &Settings,
     limits: &Limits,
     observer: &O,
-    finished: &mut dyn FnMut(&DiagramBranch<R::Kind>),
+    finished: &mut Finished<R::Kind>,
 ) -> Diagram<R::Kind>
 where
     R: Rules + Sync,
@@ -260,7 +265,7 @@ pub fn explore_more<R, O>(
     settings: &Settings,
     limits: &Limits,
     observer: &O,
-    finished: &mut dyn FnMut(&DiagramBranch<R::Kind>),
+    finished: &mut Finished<R::Kind>,
 ) -> Diagram<R::Kind>
 where
     R: Rules + Sync,
@@ -329,11 +334,18 @@ where
             first_new,
             done,
         );
+        let mut more = Vec::new();
         if let Some(branch) = born.as_ref().and_then(|_| diagram.branches.last()) {
-            finished(branch);
+            more = finished(branch);
             *taken.lock().unwrap_or_else(|e| e.into_inner()) = std::sync::Arc::new(diagram.clone());
         }
-        born.unwrap_or_default()
+        let mut born = born.unwrap_or_default();
+        born.extend(more.into_iter().map(|(name, seed)| Queued {
+            seed,
+            origin: Origin::Seed(name),
+            depth: 0,
+        }));
+        born
     });
     diagram
 }
@@ -653,7 +665,7 @@ impl Drop for OnPanic<'_> {
 /// What following a seed gave: its probe point and its runs, or why it has none.
 enum Followed {
     Runs {
-        probe: Point,
+        probe: Box<Point>,
         halves: Vec<Branch>,
         joins: Vec<Option<usize>>,
     },
@@ -685,7 +697,7 @@ where
         Ok(probe) => {
             let (halves, joins) = follow(rules, seed, settings, known, observer);
             Followed::Runs {
-                probe,
+                probe: Box::new(probe),
                 halves,
                 joins,
             }
@@ -979,6 +991,9 @@ impl<A: Problem, B: Problem> Problem for Either<A, B> {
     }
     fn margins(&self, u: &DVector<f64>, lambda: f64) -> Vec<f64> {
         either!(self, p => p.margins(u, lambda))
+    }
+    fn measured(&self, u: &DVector<f64>, lambda: f64) -> Vec<f64> {
+        either!(self, p => p.measured(u, lambda))
     }
     fn stability_matrix(&self, u: &DVector<f64>, lambda: f64) -> Option<DMatrix<f64>> {
         either!(self, p => p.stability_matrix(u, lambda))

@@ -102,6 +102,7 @@ mod tests {
             region: vec![region],
             signature: Vec::new(),
             tangent: DVector::zeros(2),
+            measured: Vec::new(),
         }
     }
 

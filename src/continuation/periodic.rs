@@ -27,6 +27,7 @@
 //! and the Jacobian a [`ProblemError`] that names the reason; a central-difference ω
 //! column whose shots fail makes the Jacobian alone one. No NaN stands in for a failure.
 
+use super::palc::Point;
 use super::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
 use super::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
 use crate::dynamics::{
@@ -49,6 +50,33 @@ pub struct Measures {
     /// How close the wall contact comes to rolling: min |v_rel| while it slips (∞ if it
     /// never does). It tends to zero where a rolling phase is about to appear.
     pub wall_slip_min: f64,
+}
+
+impl Measures {
+    /// As [`Point::measured`] holds them: period, w_min, r_max, size, wall_slip_min.
+    pub fn to_vec(&self) -> Vec<f64> {
+        vec![
+            self.period,
+            self.w_min,
+            self.r_max,
+            self.size,
+            self.wall_slip_min,
+        ]
+    }
+
+    /// Back from [`Measures::to_vec`]; `None` for any other length.
+    pub fn from_slice(v: &[f64]) -> Option<Measures> {
+        let &[period, w_min, r_max, size, wall_slip_min] = v else {
+            return None;
+        };
+        Some(Measures {
+            period,
+            w_min,
+            r_max,
+            size,
+            wall_slip_min,
+        })
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -340,6 +368,12 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Periodic<F
         self.shot(u, omega, false).ok().map(|s| s.measures)
     }
 
+    /// The measures of a point of a branch of this problem: those recorded with it, else
+    /// (a point made by hand) from a shot.
+    pub fn measures_of(&self, q: &Point) -> Option<Measures> {
+        Measures::from_slice(&q.measured).or_else(|| self.measures(&q.u, q.lambda))
+    }
+
     /// The monodromy matrix Φ(T) of the orbit through u.
     pub fn monodromy(&self, u: &DVector<f64>, omega: f64) -> Option<SMatrix<f64, N, N>> {
         self.shot(u, omega, false).ok().map(|s| s.phi)
@@ -444,6 +478,13 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
     fn margins(&self, u: &DVector<f64>, omega: f64) -> Vec<f64> {
         self.measures(u, omega)
             .map(|m| vec![m.wall_slip_min])
+            .unwrap_or_default()
+    }
+
+    /// The orbit's [`Measures`] (see [`Measures::to_vec`]).
+    fn measured(&self, u: &DVector<f64>, omega: f64) -> Vec<f64> {
+        self.measures(u, omega)
+            .map(|m| m.to_vec())
             .unwrap_or_default()
     }
 

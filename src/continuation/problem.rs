@@ -107,6 +107,12 @@ pub trait Problem {
     fn margins(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
         Vec::new()
     }
+    /// What a figure draws of a solution besides (u, λ) (a periodic orbit's period and
+    /// extremes), recorded in each [`Point`](super::Point) the loop makes, when the
+    /// solution's evaluation is still at hand.
+    fn measured(&self, _u: &DVector<f64>, _lambda: f64) -> Vec<f64> {
+        Vec::new()
+    }
     /// The problem's own test functions at a solution: a sign change of value `i` between
     /// two points is detected and located by the loop as [`Change::Test`]`(i)` (e.g. the
     /// codimension-2 points along a curve of bifurcations, see [`super::curves`]). A value

@@ -153,7 +153,7 @@ where
         ..Limits::default()
     };
     let seeds = vec![trivial_seed(mode, n)];
-    explore(rules, seeds, cont, &limits, observer, &mut |_| {})
+    explore(rules, seeds, cont, &limits, observer, &mut |_| Vec::new())
 }
 
 /// The seed of an equilibrium diagram: the trivial branch (state dimension `n`) in `mode`

@@ -140,6 +140,7 @@ pub fn figure7(
         if b.kind == Kind::Equilibrium {
             watch.computed(&equilibrium_branches(&rules, &b.halves[0]));
         }
+        Vec::new()
     };
     let limits = Limits::default();
     let diagram = explore(

@@ -11,11 +11,14 @@
 //!   junction f (named [`hopf_cycle_piece`]);
 //! * the period-doubled branches of the flips of both (`{piece}x2`).
 //!
-//! Then the engine goes on from that diagram with more seeds: the attractors that the
-//! motion jumps to where a periodic branch loses stability, found by simulation
-//! ([`super::seed::attractor_seeds`]), unless the diagram holds them already. Their
-//! branches switch by the same rules, and past a section tangency onto the section φ̇ = 0
-//! ([`super::full_rules::past_tangency`]). The junctions of branches met from two sides
+//! As each of these periodic branches is taken, the view seeds the engine with more: the
+//! attractors that the motion jumps to where the branch loses stability, found by
+//! simulation ([`super::seed::attractor_seeds`]), unless a branch taken already holds
+//! them. They are followed in the same run, while the rest of the diagram is still being
+//! computed (waiting for the whole diagram first put their branches on the critical path
+//! of the figure, a third of its time). Their branches switch by the same rules, and past
+//! a section tangency onto the section φ̇ = 0 ([`super::full_rules::past_tangency`]); their
+//! own losses of stability seed nothing. The junctions of branches met from two sides
 //! ([`super::junction`]) complete the figure.
 
 use super::doubled::{add_doubled, piece_at, truly_doubled};
@@ -28,7 +31,7 @@ use super::periodic_branches::{
 use super::segments::{Runs, add_periodic, name_segments};
 use super::{Bifurcation, BranchData, Figure, PointData, Watch, equilibrium_point};
 use crate::continuation::engine::{
-    Diagram, DiagramBranch, Either, Limits, Origin, Rules, Seed, explore, explore_more,
+    Diagram, DiagramBranch, Either, Finished, Limits, Origin, Rules, Seed, explore,
 };
 use crate::continuation::switch::Start;
 use crate::continuation::{Branch, Change, Quiet, Settings, StopReason, continue_branch};
@@ -44,20 +47,11 @@ pub fn figure9(
 ) -> Result<Figure, DiagramError> {
     let rules = full_rules(params, s);
     let mut taken = Taken::new(&rules, watch);
-    let diagram = first_diagram(&rules, s, &mut taken, watch)?;
-    // The motions the losses of stability jump to, where no branch above reaches them.
-    let before = taken.figure(&diagram, s.omega_max).map_err(fail)?;
-    let starts = taken.jump_starts(&diagram);
-    let seeds = super::seed::attractor_seeds(params, s, &starts, &before, watch);
-    let diagram = explore_more(
-        &rules,
-        diagram,
-        seeds,
-        &window(s),
-        &Limits::default(),
-        &watch.observer(),
-        &mut |b| taken.take(b),
-    );
+    // The motions the losses of stability jump to, where no branch taken reaches them.
+    let diagram = first_diagram(&rules, s, watch, &mut |b| {
+        taken.take(b);
+        taken.attractor_seeds(b, params, s)
+    })?;
     let mut fig = taken.figure(&diagram, s.omega_max).map_err(fail)?;
     // Branches that are one, met from two sides at a corner neither continuation passes.
     super::junction::join_ends(params, s.integration, &window(s), &mut fig);
@@ -89,7 +83,10 @@ pub fn add_attractor_branch(
         &window(s),
         &Limits::default(),
         &watch.observer(),
-        &mut |b| taken.take(b),
+        &mut |b| {
+            taken.take(b);
+            Vec::new()
+        },
     );
     taken.draw_into(&diagram, fig);
 }
@@ -107,19 +104,23 @@ pub fn engine_figure(
 ) -> Result<Figure, DiagramError> {
     let rules = full_rules(params, s);
     let mut taken = Taken::new(&rules, watch);
-    let diagram = first_diagram(&rules, s, &mut taken, watch)?;
+    let diagram = first_diagram(&rules, s, watch, &mut |b| {
+        taken.take(b);
+        Vec::new()
+    })?;
     let mut fig = taken.figure(&diagram, s.omega_max).map_err(fail)?;
     name_segments(&mut fig);
     Ok(fig)
 }
 
 /// The engine's diagram from the two seeds (the trivial branch, the simulated stick-slip
-/// cycle), each branch handed to `taken` as it is computed.
+/// cycle), each branch handed to `finished` as it is computed (which may answer with more
+/// seeds, see [`explore`]).
 fn first_diagram<MS, MP, St>(
     rules: &FullRules<MS, MP, St>,
     s: &PeriodicSettings,
-    taken: &mut Taken<'_, FullRules<MS, MP, St>>,
     watch: &Watch,
+    finished: &mut Finished<Kind>,
 ) -> Result<Diagram<Kind>, DiagramError>
 where
     MS: Fn(f64) -> Filippov<FullStationary, 6> + Copy + Sync,
@@ -139,7 +140,7 @@ where
         &window(s),
         &Limits::default(),
         &watch.observer(),
-        &mut |b| taken.take(b),
+        finished,
     ))
 }
 
@@ -416,39 +417,51 @@ where
             .collect()
     }
 
-    /// The starts of the jumps away from the drawn periodic branches in polar coordinates:
-    /// wherever one loses stability along the branch as it is drawn (with its located
-    /// points), the last stable orbit in stationary coordinates and the ω
-    /// [`super::seed::JUMP`] past the change, on the side where it is unstable.
-    fn jump_starts(&self, diagram: &Diagram<Kind>) -> Vec<(f64, SVector<f64, 6>)> {
-        let polar = |i: &usize| {
-            matches!(
-                self.branches[*i].kind,
-                Kind::Periodic {
-                    coordinates: Coordinates::Polar,
-                    ..
-                }
-            )
+    /// The attractors that the motion jumps to from `b`, the branch taken last, where no
+    /// branch taken so far holds them (see [`super::seed::attractor_seeds`]): none if `b`
+    /// is not drawn in polar coordinates or descends from an attractor.
+    fn attractor_seeds(
+        &self,
+        b: &DiagramBranch<Kind>,
+        params: &Params,
+        s: &PeriodicSettings,
+    ) -> Vec<(String, Seed<Kind>)> {
+        let last = self.branches.len() - 1;
+        let polar = matches!(
+            b.kind,
+            Kind::Periodic {
+                coordinates: Coordinates::Polar,
+                ..
+            }
+        );
+        if !polar || self.drawn[last].is_none() || self.through_attractor(last) {
+            return Vec::new();
+        }
+        let Some(runs) = runs(b) else {
+            return Vec::new();
         };
-        let mut starts = Vec::new();
-        for i in self.drawing_order().into_iter().filter(polar) {
-            let Some(runs) = runs(&diagram.branches[i]) else {
-                continue;
-            };
-            let points = super::segments::points_along(runs);
-            for w in points.windows(2) {
-                let loses_stability = w[0].spectrum.stable() && !w[1].spectrum.stable();
-                if !loses_stability {
-                    continue;
-                }
-                let u = &w[0].u;
-                let (r, rd, om) = (u[0], u[1], u[2]);
-                let z = SVector::from([r, 0.0, rd, r * om, u[3], u[4]]);
-                let dir = (w[1].lambda - w[0].lambda).signum();
-                starts.push((w[0].lambda + dir * super::seed::JUMP, z));
+        let starts = jump_starts(&super::segments::points_along(runs));
+        if starts.is_empty() {
+            return Vec::new();
+        }
+        let mut known = Figure::empty(9);
+        for d in self.drawn.iter().flatten() {
+            super::segments::merge(&mut known, d.branches.clone(), d.bifurcations.clone());
+        }
+        super::seed::attractor_seeds(params, s, &starts, &known, self.watch)
+    }
+
+    /// Whether branch `i` is a branch through an attractor or was born on one.
+    fn through_attractor(&self, mut i: usize) -> bool {
+        loop {
+            if self.branches[i].kind == ATTRACTOR {
+                return true;
+            }
+            match self.branches[i].origin {
+                Some(Origin::Switch { branch, .. }) => i = branch,
+                _ => return false,
             }
         }
-        starts
     }
 
     /// The periodic branches drawn, in the figure's order: P1, then the roots of each
@@ -605,6 +618,26 @@ where
             bifurcations: part.bifurcations,
         })
     }
+}
+
+/// The starts of the jumps away from a periodic branch in polar coordinates, whose points
+/// as it is drawn (with its located points) are `points`: wherever it loses stability, the
+/// last stable orbit in stationary coordinates and the ω [`super::seed::JUMP`] past the
+/// change, on the side where it is unstable.
+fn jump_starts(points: &[crate::continuation::Point]) -> Vec<(f64, SVector<f64, 6>)> {
+    let mut starts = Vec::new();
+    for w in points.windows(2) {
+        let loses_stability = w[0].spectrum.stable() && !w[1].spectrum.stable();
+        if !loses_stability {
+            continue;
+        }
+        let u = &w[0].u;
+        let (r, rd, om) = (u[0], u[1], u[2]);
+        let z = SVector::from([r, 0.0, rd, r * om, u[3], u[4]]);
+        let dir = (w[1].lambda - w[0].lambda).signum();
+        starts.push((w[0].lambda + dir * super::seed::JUMP, z));
+    }
+    starts
 }
 
 /// What the view keeps of a branch the engine took (the engine's [`Diagram`] holds the

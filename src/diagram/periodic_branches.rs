@@ -110,7 +110,7 @@ pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N:
     points
         .iter()
         .map(|q| {
-            let m = problem.measures(&q.u, q.lambda);
+            let m = problem.measures_of(q);
             PointData {
                 omega: q.lambda,
                 r: None,
@@ -337,12 +337,7 @@ pub fn measured<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N: usize>
     problem: &Periodic<F, N, M>,
     pick: fn(&Measures) -> f64,
 ) -> impl Fn(&Point) -> f64 + '_ {
-    move |q| {
-        problem
-            .measures(&q.u, q.lambda)
-            .map(|m| pick(&m))
-            .unwrap_or(f64::NAN)
-    }
+    move |q| problem.measures_of(q).map(|m| pick(&m)).unwrap_or(f64::NAN)
 }
 
 /// The largest r of an orbit (the height of a periodic point in Figs. 9–12).
