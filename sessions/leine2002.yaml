@@ -1,6 +1,6 @@
 # The set-up of Leine, van Campen & Keultjes (2002), "Stick-slip Whirl Interaction in
 # Drillstring Dynamics", J. Vib. Acoust. 124, 209-220: the parameter values of Appendix C.
-schema_version: 2
+schema_version: 3
 name: leine2002
 description: "Leine, van Campen & Keultjes (2002), Appendix C"
 params:

@@ -1,6 +1,6 @@
 # A variant the paper discusses (Section 7.4): with mu_b omega m_f / c < 1 the slipping branch
 # e3 starts at f with a positive slope, as a stable branch, and turns back later.
-schema_version: 2
+schema_version: 3
 name: stable-e3
 description: "Appendix C with c = 3: mu_b omega m_f / c < 1 at f, so e3 starts stable with positive slope (Section 7.4)"
 params:

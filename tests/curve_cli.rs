@@ -92,23 +92,14 @@ fn unknown_labels_and_parameters_are_refused_with_what_there_is() {
 #[test]
 fn the_hopf_curve_of_h1_in_b2_is_written_with_its_generalised_hopf_points() {
     let (yaml, svg) = (tmp("h1.yaml"), tmp("h1.svg"));
-    let (ok, out, err) = stickwhirl(&[
-        "curve",
-        "--figure",
-        "8",
-        "--bifurcation",
-        "H1",
-        "--param",
-        "B2",
-        "--from",
-        "0.001",
-        "--to",
-        "1",
+    let mut args = h1_in_b2();
+    args.extend([
         "--yaml",
         yaml.to_str().unwrap(),
         "--svg",
         svg.to_str().unwrap(),
     ]);
+    let (ok, out, err) = stickwhirl(&args);
     assert!(ok, "{err}");
     assert!(out.contains("generalised_hopf: B2 = 0.26"), "{out}");
     let doc: yaml_serde::Value =
@@ -157,4 +148,133 @@ fn the_hopf_curve_of_h1_in_b2_is_written_with_its_generalised_hopf_points() {
     assert!((end - h.lambda).abs() < 1e-8);
     let drawn = std::fs::read_to_string(&svg).unwrap();
     assert!(drawn.starts_with("<svg width=\"170mm\"") && drawn.matches(" GH ").count() == 2);
+}
+
+#[path = "common/own_session.rs"]
+mod own_session;
+
+/// The user's own copy of the default session, in the test's folder.
+fn own_session(name: &str) -> std::path::PathBuf {
+    let path = tmp(name);
+    std::fs::write(&path, own_session::own_copy_text()).unwrap();
+    path
+}
+
+/// E2's Hopf point H1 of Fig. 8 followed in B2 from 0.001 to 1.
+fn h1_in_b2() -> Vec<&'static str> {
+    "curve --figure 8 --bifurcation H1 --param B2 --from 0.001 --to 1"
+        .split(' ')
+        .collect()
+}
+
+fn curve_into(session: &std::path::Path, extra: &[&str]) -> (bool, String, String) {
+    let mut args = vec!["--session", session.to_str().unwrap()];
+    args.extend(h1_in_b2());
+    args.extend(extra);
+    stickwhirl(&args)
+}
+
+/// `curve --session S` stores the curve in S: the points and codimension-2 points of the
+/// `--yaml` file, each once; the same request again replaces it rather than adding a copy;
+/// the notes already in the file are kept.
+#[test]
+fn curve_with_a_session_stores_the_curve_there() {
+    let path = own_session("store.yaml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(
+        &path,
+        format!("{text}notes:\n- time: 2026-12-18T10:00:00Z\n  text: kept\n"),
+    )
+    .unwrap();
+    let yaml = tmp("store-curve.yaml");
+    let (ok, out, err) = curve_into(&path, &["--yaml", yaml.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("stored the curve in") && out.contains("(1 curve there)"),
+        "{out}"
+    );
+    let s = stickwhirl::session::load(&path).unwrap();
+    assert_eq!(s.notes.len(), 1, "the file's notes are kept");
+    assert_eq!(s.curves.len(), 1);
+    let c = &s.curves[0];
+    assert_eq!(
+        (c.figure, c.bifurcation.as_str(), c.param.as_str()),
+        (8, "H1", "B2")
+    );
+    let doc: yaml_serde::Value =
+        yaml_serde::from_str(&std::fs::read_to_string(&yaml).unwrap()).unwrap();
+    let points = doc["points"].as_sequence().unwrap();
+    assert_eq!(c.points.len(), points.len());
+    for (q, y) in c.points.iter().zip(points) {
+        assert_eq!(q.omega, y["omega"].as_f64().unwrap());
+        assert_eq!(q.p, y["B2"].as_f64().unwrap());
+        assert_eq!(
+            q.eigenvalues.len(),
+            y["eigenvalues"].as_sequence().unwrap().len()
+        );
+    }
+    let kinds: Vec<&str> = c.codim2_points.iter().map(|d| d.kind.as_str()).collect();
+    assert_eq!(kinds, ["generalised_hopf", "generalised_hopf"]);
+    assert_eq!(c.omega_at_to, doc["omega_at_to"].as_f64());
+    // Again: replaced, not added.
+    let (ok, out, err) = curve_into(&path, &[]);
+    assert!(ok && out.contains("(1 curve there)"), "{out}{err}");
+    assert_eq!(stickwhirl::session::load(&path).unwrap().curves.len(), 1);
+    assert!(
+        !stickwhirl::session::lock::path_for(&path).exists(),
+        "the lock is released"
+    );
+}
+
+/// A session that cannot take the curve is refused before the work and left as it is: a
+/// file of a later version, a shipped template, one a notebook holds.
+#[test]
+fn curve_never_writes_a_session_it_may_not() {
+    let v4 = own_session("v4.yaml");
+    let text = std::fs::read_to_string(&v4)
+        .unwrap()
+        .replace("schema_version: 3", "schema_version: 4");
+    std::fs::write(&v4, &text).unwrap();
+    let (ok, _, err) = curve_into(&v4, &[]);
+    assert!(
+        !ok && err.contains("schema_version 4 is not supported"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&v4).unwrap(),
+        text,
+        "not overwritten"
+    );
+
+    let shipped = tmp("shipped.yaml");
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
+    )
+    .unwrap();
+    std::fs::write(&shipped, &text).unwrap();
+    let (ok, out, err) = curve_into(&shipped, &[]);
+    assert!(!ok && err.contains("shipped session"), "{err}");
+    assert!(
+        !out.contains("generalised_hopf"),
+        "refused before the work: {out}"
+    );
+    assert_eq!(std::fs::read_to_string(&shipped).unwrap(), text);
+
+    // Held by a notebook that runs: this test's own process, on this host.
+    let held = own_session("held.yaml");
+    let text = std::fs::read_to_string(&held).unwrap();
+    let lock = stickwhirl::session::lock::path_for(&held);
+    std::fs::write(
+        &lock,
+        format!(
+            "{} {}\n",
+            std::process::id(),
+            stickwhirl::session::lock::host()
+        ),
+    )
+    .unwrap();
+    let (ok, _, err) = curve_into(&held, &[]);
+    assert!(!ok && err.contains("open in a notebook"), "{err}");
+    assert_eq!(std::fs::read_to_string(&held).unwrap(), text);
+    assert!(lock.exists(), "the notebook's lock is left alone");
 }

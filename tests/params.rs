@@ -106,7 +106,7 @@ fn yaml_errors_name_the_field_and_line() {
     let e = session::parse(&bad, path).unwrap_err().to_string();
     assert!(e.contains("unknown field `colour`"), "{e}");
 
-    let bad = shipped_text().replace("schema_version: 2", "schema_version: 7");
+    let bad = shipped_text().replace("schema_version: 3", "schema_version: 7");
     let e = session::parse(&bad, path).unwrap_err().to_string();
     assert!(e.contains("schema_version 7 is not supported"), "{e}");
 

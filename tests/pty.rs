@@ -118,22 +118,15 @@ impl Tui {
     }
 }
 
+#[path = "common/own_session.rs"]
+mod own_session;
+
 /// A temporary folder with the user's own copy of the default session, `paper.yaml`
 /// (the `shipped: true` marker taken out: a plain copy stays a template).
 fn copy_of_the_default_session() -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let session = dir.path().join("paper.yaml");
-    let shipped = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("sessions/leine2002.yaml"),
-    )
-    .unwrap();
-    let own: String = shipped
-        .lines()
-        .filter(|l| !l.starts_with("shipped:"))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    assert_ne!(own, shipped, "the shipped session carries its marker");
-    std::fs::write(&session, own).unwrap();
+    std::fs::write(&session, own_session::own_copy_text()).unwrap();
     (dir, session)
 }
 

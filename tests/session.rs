@@ -97,8 +97,8 @@ fn a_session_with_a_sweep_round_trips_and_one_without_loads_unchanged() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("sweep:") && text.contains("backward_rolling_whirl"));
     assert!(
-        text.contains("schema_version: 2"),
-        "an optional field: still version 2"
+        text.contains("schema_version: 3"),
+        "the version this build writes"
     );
     let back = session::load(&path).unwrap();
     assert_eq!(back, s);
@@ -177,14 +177,14 @@ fn the_shipped_sessions_load_and_hold_no_figures() {
 #[test]
 fn a_version_1_file_is_migrated() {
     let v1 = shipped("leine2002.yaml")
-        .replace("schema_version: 2", "schema_version: 1")
+        .replace("schema_version: 3", "schema_version: 1")
         .replace("continuation:\n", "")
         .lines()
         .filter(|l| !l.trim_start().starts_with("omega_max") && !l.starts_with("shipped:"))
         .collect::<Vec<_>>()
         .join("\n");
     let s = session::parse(&v1, Path::new("old.yaml")).unwrap();
-    assert_eq!(s.schema_version, 2);
+    assert_eq!(s.schema_version, 3);
     assert_eq!(s, Session::leine2002());
 }
 
@@ -213,13 +213,13 @@ fn hostile_yaml_is_refused_with_a_clear_error() {
     assert!(e.contains("missing field") || e.contains("line"), "{e}");
     assert!(refused("").contains("empty"));
     // Wrong versions.
-    let e = refused(&good.replace("schema_version: 2", "schema_version: 3"));
-    assert!(e.contains("schema_version 3 is not supported"), "{e}");
-    let e = refused(&good.replace("schema_version: 2", "schema_version: 99999999999999999999"));
+    let e = refused(&good.replace("schema_version: 3", "schema_version: 4"));
+    assert!(e.contains("schema_version 4 is not supported"), "{e}");
+    let e = refused(&good.replace("schema_version: 3", "schema_version: 99999999999999999999"));
     assert!(e.contains("schema_version"), "{e}");
-    let e = refused(&good.replace("schema_version: 2", "schema_version: two"));
+    let e = refused(&good.replace("schema_version: 3", "schema_version: two"));
     assert!(e.contains("schema_version") && e.contains("line"), "{e}");
-    let e = refused(&good.replace("schema_version: 2\n", ""));
+    let e = refused(&good.replace("schema_version: 3\n", ""));
     assert!(e.contains("missing field `schema_version`"), "{e}");
     // Deep nesting: a stack-safe refusal, not a crash.
     let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
@@ -489,5 +489,118 @@ fn an_open_removes_the_temporaries_of_dead_saves_only() {
     assert!(
         left(&names[2]) && left(&names[3]),
         "other names are not touched"
+    );
+}
+
+#[path = "common/handmade_curve.rs"]
+mod handmade_curve;
+
+fn with_curves() -> Session {
+    let mut s = Session::leine2002();
+    s.curves = vec![handmade_curve::hopf_c(), handmade_curve::boundary_f()];
+    s
+}
+
+/// A version-2 file (the shipped session as the last build wrote it) loads as version 3
+/// with no curves; one that has `curves` is refused at that line (the field came with 3).
+#[test]
+fn a_version_2_file_is_migrated_to_version_3_without_curves() {
+    let v2 = shipped("leine2002.yaml").replace("schema_version: 3", "schema_version: 2");
+    assert!(v2.contains("schema_version: 2"));
+    let s = session::parse(&v2, Path::new("v2.yaml")).unwrap();
+    assert_eq!(s.schema_version, 3);
+    assert!(s.curves.is_empty());
+    let shipped_v3 = session::parse(&shipped("leine2002.yaml"), Path::new("v3.yaml")).unwrap();
+    assert_eq!(s, shipped_v3);
+    assert!(s.to_yaml().unwrap().contains("schema_version: 3"));
+    let with = with_curves()
+        .to_yaml()
+        .unwrap()
+        .replace("schema_version: 3", "schema_version: 2");
+    let line = with.lines().position(|l| l == "curves:").unwrap() + 1;
+    let e = refused(&with);
+    assert!(
+        e.contains("version-2 file holds no curves") && e.contains(&format!("line {line}")),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_version_3_session_with_curves_round_trips_through_a_file() {
+    let s = with_curves();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.yaml");
+    session::save(&s, &path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("schema_version: 3") && text.contains("curves:"));
+    assert!(text.contains("generalised_hopf") && text.contains("param: D"));
+    let back = session::load(&path).unwrap();
+    assert_eq!(back, s);
+    assert_eq!(back.curves.len(), 2);
+    assert_eq!(back.to_yaml().unwrap(), text);
+    // A session without curves writes no `curves` key.
+    assert!(!Session::leine2002().to_yaml().unwrap().contains("curves"));
+}
+
+/// Each bad value of a curve entry is refused with its field and its line.
+#[test]
+fn a_bad_curve_field_is_refused_with_its_name_and_line() {
+    let text = with_curves().to_yaml().unwrap();
+    let cases = [
+        ("- figure: 6", "- figure: 7", "curves[].figure = 7"),
+        (
+            "  param: D",
+            "  param: Dee",
+            "curves[].param = \"Dee\" is not a parameter",
+        ),
+        (
+            "  from: 0.1",
+            "  from: .nan",
+            "curves[].from = NaN must be a finite number",
+        ),
+        (
+            "  - omega: 1.2",
+            "  - omega: 1e308",
+            "the curve point's omega = 1e308 must be a finite number in [-100, 100]",
+        ),
+        (
+            "    p: 0.1",
+            "    p: .inf",
+            "the curve point's p = inf must be a finite number",
+        ),
+        (
+            "      generalised_hopf: 0.19999999999999998",
+            "      generalised_hopf: .nan",
+            "a value of curves[].points[] = NaN",
+        ),
+        (
+            "  curve: hopf",
+            "  curve: spiral",
+            "unknown variant `spiral`",
+        ),
+        ("    located: true", "    located: maybe", "located"),
+    ];
+    for (what, by, want) in cases {
+        assert!(text.contains(what), "{what} not in\n{text}");
+        refused_at(&text.replacen(what, by, 1), by, want);
+    }
+    // A rule no single value breaks, named with the curve.
+    let same = text.replacen("  to: 0.5", "  to: 0.1", 1);
+    let e = refused(&same);
+    assert!(e.contains("Fig. 6 c in D: from = to = 0.1"), "{e}");
+}
+
+/// A file of a later version is refused, naming the versions this build reads, and is
+/// left as it was.
+#[test]
+fn a_version_4_file_is_refused_and_left_as_it_is() {
+    let v4 = with_curves()
+        .to_yaml()
+        .unwrap()
+        .replace("schema_version: 3", "schema_version: 4");
+    let e = refused(&v4);
+    assert!(
+        e.contains("schema_version 4 is not supported") && e.contains("reads versions 1, 2 and 3"),
+        "{e}"
     );
 }

@@ -8,12 +8,12 @@
 use crate::continuation::{Control, StopReason};
 use crate::diagram::Watch;
 use crate::diagram::curve::{Codim2, Curve, CurvePoint, Request, follow};
-use crate::session::Session;
+use crate::session::{Session, StoredCurve};
 use anyhow::{Context, bail};
 use clap::Args;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Follow a bifurcation of an equilibrium figure in a second parameter, ω free.
 ///
@@ -24,6 +24,11 @@ use std::path::PathBuf;
 /// codimension-2 points located on the curve (cusp, Bogdanov–Takens, generalised Hopf,
 /// turning points, where the curve leaves its smooth piece); --yaml writes every point
 /// with ω, the parameter under its own name, the test functions and the eigenvalues.
+///
+/// With --session FILE the curve is also stored in that session (the notebook's
+/// two-parameter view, key `6`), replacing a curve of the same point, parameter and range;
+/// the file is checked before the work (it loads, it is not a shipped template, no
+/// notebook has it open) and saved atomically.
 #[derive(Clone, Debug, Args)]
 pub struct CurveArgs {
     /// Which equilibrium figure: 6 (Whirl Model) or 8 (full model).
@@ -51,9 +56,17 @@ pub struct CurveArgs {
     pub figure_style: super::FigureArgs,
 }
 
-/// `stickwhirl curve`.
-pub fn curve_command(session: &Session, a: &CurveArgs) -> anyhow::Result<()> {
+/// `stickwhirl curve`; `session_path` is the --session given, where the curve is stored.
+pub fn curve_command(
+    session: &Session,
+    session_path: Option<&Path>,
+    a: &CurveArgs,
+) -> anyhow::Result<()> {
     super::check_outputs(&[("--yaml", a.yaml.as_deref()), ("--svg", a.svg.as_deref())])?;
+    let writer = session_path
+        .map(crate::session::Writer::open)
+        .transpose()
+        .context("--session: the curve could not be stored there")?;
     let style = a.figure_style.style()?;
     let from = match a.from {
         Some(v) => v,
@@ -89,6 +102,19 @@ pub fn curve_command(session: &Session, a: &CurveArgs) -> anyhow::Result<()> {
         crate::session::write_atomically(path, svg.as_bytes())
             .with_context(|| format!("--svg: cannot write {}", path.display()))?;
         writeln!(out, "wrote {}", path.display())?;
+    }
+    if let Some(w) = writer {
+        let path = w.path().to_owned();
+        let stored = w
+            .apply(|s| crate::session::curves::store(&mut s.curves, StoredCurve::from(&curve)))
+            .context("--session: the curve could not be stored there")?;
+        let n = stored.curves.len();
+        let plural = if n == 1 { "" } else { "s" };
+        writeln!(
+            out,
+            "stored the curve in {} ({n} curve{plural} there)",
+            path.display()
+        )?;
     }
     Ok(())
 }

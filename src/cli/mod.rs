@@ -160,7 +160,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Check(args) => check_command(&session, &args),
         Command::Sweep(args) => sweep_command(&session, &args),
         Command::Continue(args) => continue_command(&session, &args),
-        Command::Curve(args) => curve_command(&session, &args),
+        Command::Curve(args) => curve_command(&session, cli.session.as_deref(), &args),
         Command::Map(args) => map_command(&session, cli.session.as_deref(), &args),
     }?;
     out::finish()

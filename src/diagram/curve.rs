@@ -23,7 +23,7 @@ use crate::model::{Form, FullPolar, FullStationary, Params, WhirlPolar, WhirlSta
 use nalgebra::{Complex, DVector};
 
 /// Which kind of curve a labelled point is followed as.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CurveKind {
     Hopf,

@@ -141,3 +141,161 @@ pub fn figure<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
     })?;
     Ok(v as u32)
 }
+
+/// A number that only has to be finite (a state component, a test function, an
+/// eigenvalue, a curve's parameter value), checked where it stands.
+struct Finite {
+    what: &'static str,
+}
+
+impl Visitor<'_> for Finite {
+    type Value = f64;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "a number for {}", self.what)
+    }
+    fn visit_f64<E: Error>(self, v: f64) -> Result<f64, E> {
+        match v.is_finite() {
+            true => Ok(v),
+            false => Err(E::custom(format!(
+                "{} = {} must be a finite number",
+                self.what,
+                shown(v)
+            ))),
+        }
+    }
+    fn visit_i64<E: Error>(self, v: i64) -> Result<f64, E> {
+        Ok(v as f64)
+    }
+    fn visit_u64<E: Error>(self, v: u64) -> Result<f64, E> {
+        Ok(v as f64)
+    }
+}
+
+/// A finite number of a curve entry, for the lists below.
+struct FiniteValue(f64);
+
+impl<'de> serde::Deserialize<'de> for FiniteValue {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_f64(Finite {
+            what: "a value of curves[].points[]",
+        })
+        .map(FiniteValue)
+    }
+}
+
+/// The figure of a stored curve: an equilibrium figure, 6 or 8.
+pub fn curve_figure<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+    let v = d.deserialize_any(Whole {
+        what: "curves[].figure",
+        lo: 6,
+        hi: 8,
+    })?;
+    match v {
+        6 | 8 => Ok(v as u32),
+        _ => Err(D::Error::custom(format!(
+            "curves[].figure = {v}: curves follow points of the equilibrium figures 6 and 8"
+        ))),
+    }
+}
+
+/// The second parameter of a stored curve: one of the model's parameters (checked in
+/// the visitor, so that the refusal carries the value's line).
+pub fn param_name<'de, D: Deserializer<'de>>(d: D) -> Result<String, D::Error> {
+    struct Name;
+    impl Visitor<'_> for Name {
+        type Value = String;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a parameter name for curves[].param")
+        }
+        fn visit_str<E: Error>(self, name: &str) -> Result<String, E> {
+            let fields = crate::model::Params::leine2002().fields();
+            match fields.iter().any(|(k, _)| *k == name) {
+                true => Ok(name.to_owned()),
+                false => Err(E::custom(format!(
+                    "curves[].param = {name:?} is not a parameter of the model; the parameters are {}",
+                    fields.map(|(k, _)| k).join(", ")
+                ))),
+            }
+        }
+    }
+    d.deserialize_str(Name)
+}
+
+/// `curves[].from`.
+pub fn curve_from<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Finite {
+        what: "curves[].from",
+    })
+}
+
+/// `curves[].to`.
+pub fn curve_to<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Finite {
+        what: "curves[].to",
+    })
+}
+
+/// ω of a point on a stored curve, as the points of a figure: finite in [−100, 100].
+pub fn curve_omega<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Real {
+        what: "the curve point's omega",
+        lo: -OMEGA_LIMIT,
+        hi: OMEGA_LIMIT,
+    })
+}
+
+/// The second parameter's value at a point of a stored curve.
+pub fn curve_p<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    d.deserialize_f64(Finite {
+        what: "the curve point's p",
+    })
+}
+
+/// `curves[].omega_at_to`, when present.
+pub fn some_curve_omega<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    curve_omega(d).map(Some)
+}
+
+/// A curve point's Hopf frequency, when present.
+pub fn some_frequency<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    d.deserialize_f64(Finite {
+        what: "the curve point's frequency",
+    })
+    .map(Some)
+}
+
+/// A list of finite numbers (a curve point's state).
+pub fn finite_list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let v = <Vec<FiniteValue> as serde::Deserialize>::deserialize(d)?;
+    Ok(v.into_iter().map(|x| x.0).collect())
+}
+
+/// `[re, im]` pairs of finite numbers (a curve point's eigenvalues).
+pub fn finite_pairs<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+    let v = <Vec<[FiniteValue; 2]> as serde::Deserialize>::deserialize(d)?;
+    Ok(v.into_iter().map(|[a, b]| [a.0, b.0]).collect())
+}
+
+/// Names and finite numbers, in their order (a curve point's test functions).
+pub fn finite_named<'de, D: Deserializer<'de>>(
+    d: D,
+) -> Result<crate::diagram::NamedValues, D::Error> {
+    struct Ordered;
+    impl<'de> Visitor<'de> for Ordered {
+        type Value = crate::diagram::NamedValues;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a map of test function names to numbers")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(
+            self,
+            mut m: A,
+        ) -> Result<Self::Value, A::Error> {
+            let mut v = Vec::new();
+            while let Some((k, x)) = m.next_entry::<String, FiniteValue>()? {
+                v.push((k, x.0));
+            }
+            Ok(crate::diagram::NamedValues(v))
+        }
+    }
+    d.deserialize_map(Ordered)
+}

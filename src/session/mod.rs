@@ -5,24 +5,29 @@
 //! Versioned by `schema_version`; read in two phases — the raw YAML is parsed with line
 //! numbers in its errors, then validated ([`Params`], ω, the settings, the figure keys) —
 //! so that a bad file says which field on which line is wrong. Version-1 files (parameters
-//! only) are migrated on reading; other versions are refused, never guessed at.
+//! only) and version-2 files (no two-parameter curves) are migrated on reading; other
+//! versions are refused, never guessed at.
 //!
 //! Saving is atomic ([`write_atomically`]); [`autosave`] keeps unsaved work in a sibling
 //! file so a crash or a dropped SSH connection loses nothing.
 
 pub mod autosave;
 mod checked;
+pub mod curves;
 pub mod gate;
 pub mod lock;
 mod merge;
 mod notebook;
 mod stamp;
+mod writer;
 
 pub use checked::OMEGA_LIMIT;
+pub use curves::{StoredCodim2, StoredCurve, StoredPoint};
 pub use merge::{Merged, merge_notes};
 pub(crate) use notebook::utc_string;
 pub use notebook::{Bookmark, Note, PointRef, Projection, Settings, ViewState, now_utc};
 pub use stamp::{Stamp, load_stamped, save_stamped, stamp};
+pub use writer::Writer;
 
 use crate::diagram::Figure;
 use crate::model::Params;
@@ -31,10 +36,13 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The schema version this build writes.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
-/// Older versions this build reads (and migrates).
-pub const READS_VERSIONS: [u32; 2] = [1, 2];
+/// The versions this build reads: 1 (parameters only) and 2 (no curves) are migrated.
+pub const READS_VERSIONS: [u32; 3] = [1, 2, 3];
+
+/// The first version whose files may hold `curves`.
+const CURVES_SINCE: u64 = 3;
 
 /// The shipped default session (the paper's set-up), relative to the repository root.
 pub const DEFAULT_SESSION: &str = "sessions/leine2002.yaml";
@@ -79,11 +87,15 @@ pub struct Session {
     #[serde(default)]
     pub view: ViewState,
     /// The last quasi-static sweep (its settings, steps and jumps), the notebook's Fig. 5.
-    /// Optional with no default content, so version-2 files without it load unchanged and
-    /// the schema stays at version 2; a build older than the field refuses a file that has
+    /// Optional with no default content (it came within version 2, so version-2 files with
+    /// and without it load unchanged); a build older than the field refuses a file that has
     /// one with "unknown field `sweep`" rather than dropping it silently.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<crate::sweep::Sweep>,
+    /// Two-parameter curves of bifurcations in (ω, p) (`stickwhirl curve --session`),
+    /// the notebook's two-parameter view; version 3.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub curves: Vec<StoredCurve>,
 }
 
 impl PartialEq for Session {
@@ -102,6 +114,7 @@ impl PartialEq for Session {
             && self.bookmarks == o.bookmarks
             && self.view == o.view
             && self.sweep == o.sweep
+            && self.curves == o.curves
             && self.figures.keys().eq(o.figures.keys())
             && figs(self) == figs(o)
     }
@@ -123,6 +136,7 @@ impl Session {
             bookmarks: Vec::new(),
             view: ViewState::default(),
             sweep: None,
+            curves: Vec::new(),
         }
     }
 
@@ -169,9 +183,20 @@ pub enum SessionError {
         message: String,
     },
     #[error(
-        "{path}: schema_version {found} is not supported (this build reads versions 1 and {SCHEMA_VERSION})"
+        "{path}: schema_version {found} is not supported (this build reads versions {}; it writes {SCHEMA_VERSION})",
+        versions_read()
     )]
     Version { path: PathBuf, found: u64 },
+}
+
+/// The versions read, in words: `1, 2 and 3`.
+fn versions_read() -> String {
+    let v: Vec<String> = READS_VERSIONS.iter().map(u32::to_string).collect();
+    match v.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => String::new(),
+    }
 }
 
 /// Just the version field, read before the rest so that a file from another version gets
@@ -181,8 +206,10 @@ struct VersionOnly {
     schema_version: Option<u64>,
 }
 
-/// Read a session from YAML text; `path` names the source in errors. A version-1 text is
-/// migrated: it comes back as version 2 with default settings and an empty notebook.
+/// Read a session from YAML text; `path` names the source in errors. Older versions are
+/// migrated to [`SCHEMA_VERSION`]: a version-1 text comes back with default settings and
+/// an empty notebook, a version-2 text as it was, with no curves (a version-2 text that
+/// has `curves` is refused: that field came with version 3).
 pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
     let invalid_at = |line: Option<usize>, message: String| SessionError::Invalid {
         path: path.to_owned(),
@@ -196,8 +223,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
     check_indent(text).map_err(|(line, m)| invalid_at(Some(line), m))?;
     gate::check_shape(text, MAX_NESTING, MAX_TOKENS).map_err(|r| refusal(path, r))?;
     let version: VersionOnly = yaml_serde::from_str(text).map_err(invalid)?;
-    match version.schema_version {
-        Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => {}
+    let read = match version.schema_version {
+        Some(v) if READS_VERSIONS.iter().any(|&r| u64::from(r) == v) => v,
         Some(found) => {
             return Err(SessionError::Version {
                 path: path.to_owned(),
@@ -205,13 +232,21 @@ pub fn parse(text: &str, path: &Path) -> Result<Session, SessionError> {
             });
         }
         None => return Err(invalid_at(None, "missing field `schema_version`".into())),
-    }
+    };
     let mut session: Session = match yaml_serde::from_str(text) {
         Ok(s) => s,
         Err(e) => {
             return Err(clearance_error(text).map_or_else(|| invalid(e), |(l, m)| invalid_at(l, m)));
         }
     };
+    if read < CURVES_SINCE && !session.curves.is_empty() {
+        return Err(invalid_at(
+            line_of(text, &["curves"]),
+            format!(
+                "curves: a version-{read} file holds no curves (they came with version {CURVES_SINCE})"
+            ),
+        ));
+    }
     session.schema_version = SCHEMA_VERSION;
     validate(&session).map_err(|(key, m)| invalid_at(line_of(text, &key), m))?;
     Ok(session)
@@ -332,6 +367,9 @@ fn validate(s: &Session) -> Result<(), Located> {
     s.view.validate().map_err(at(&["view", "zoom"]))?;
     for n in &s.notes {
         n.validate().map_err(at(&["notes"]))?;
+    }
+    for c in &s.curves {
+        c.validate().map_err(at(&["curves"]))?;
     }
     Ok(())
 }
