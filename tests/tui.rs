@@ -21,6 +21,9 @@ use stickwhirl::tui::worker::Worker;
 #[path = "common/handmade_sweep.rs"]
 mod handmade_sweep;
 
+#[path = "common/handmade_curve.rs"]
+mod handmade_curve;
+
 const PLAIN: Theme = Theme { depth: Depth::None };
 
 fn figure(n: u32) -> Figure {
@@ -1066,7 +1069,7 @@ proptest::proptest! {
     fn random_keys_never_break_the_notebook(keys in proptest::collection::vec(0usize..40, 0..60)) {
         const CHARS: &[char] = &[
             'h', 'l', 'j', 'k', '[', ']', 'n', 'N', '+', '-', 'H', 'J', 'K', 'L', '0', '1', '3',
-            'v', 'a', 'b', 'p', '?', 'x', '9', '5', 'z', 'q', 'y',
+            'v', 'a', 'b', 'p', '?', 'x', '9', '5', 'z', 'q', 'y', '6',
         ];
         let (mut a, mut w) = (sweep_app(), Worker::new());
         for k in keys {
@@ -1136,4 +1139,157 @@ fn a_failed_save_says_it_could_not_write() {
     press(&mut a, &mut w, "qs");
     assert!(!a.quit, "stays after a failed save");
     assert!(a.status.1.contains("cannot write session file"));
+}
+
+/// The paper's session with Figs. 6 and 8 and the two hand-made curves in D stored.
+fn curves_app() -> App {
+    let mut s = session();
+    s.curves = vec![handmade_curve::hopf_c(), handmade_curve::boundary_f()];
+    App::with_session(s, None, PLAIN)
+}
+
+/// The screen at 80×24 shows each of `texts`.
+fn shows(a: &App, texts: &[&str]) {
+    let s = screen(a, 80, 24);
+    for text in texts {
+        assert!(s.contains(text), "{text} missing:\n{s}");
+    }
+}
+
+#[test]
+fn six_shows_the_curves_and_the_cursor_walks_along_and_between_them() {
+    let (mut a, mut w) = (curves_app(), Worker::new());
+    press(&mut a, &mut w, "6");
+    assert!(a.two_param);
+    shows(
+        &a,
+        &["curves in (ω, D)", "◆GH", "Fig. 6 c in D", "point 1/9", "✚"],
+    );
+    let at = |a: &App| {
+        let c = a.curve_cursor.unwrap();
+        (c.curve, c.point)
+    };
+    assert_eq!(at(&a), (0, 0));
+    shows(&a, &["ω = 1.20000  D = 0.10000"]);
+    // Along the curve: l and →, h and ←, stopping at the ends.
+    press(&mut a, &mut w, "lll");
+    dispatch(&mut a, &mut w, code(KeyCode::Right));
+    assert_eq!(at(&a), (0, 4));
+    shows(&a, &["◆ GH at D = 0.30000"]);
+    shows(&a, &["generalised_hopf = -5.551e-17"]);
+    press(&mut a, &mut w, "h");
+    dispatch(&mut a, &mut w, code(KeyCode::Left));
+    assert_eq!(at(&a), (0, 2));
+    press(&mut a, &mut w, "hhh");
+    assert_eq!(at(&a), (0, 0), "stops at the first point");
+    dispatch(&mut a, &mut w, code(KeyCode::PageDown));
+    assert_eq!(at(&a), (0, 8), "stops at the last point");
+    // Between curves (j and ↓, k and ↑): to the point nearest in D.
+    dispatch(&mut a, &mut w, code(KeyCode::PageUp));
+    press(&mut a, &mut w, "llll");
+    press(&mut a, &mut w, "j");
+    assert_eq!(at(&a), (1, 2), "f's point at D = 0.3");
+    shows(&a, &["Fig. 6 f in D · 2/2"]);
+    shows(&a, &["boundary curve"]);
+    dispatch(&mut a, &mut w, code(KeyCode::Down));
+    assert_eq!(at(&a), (0, 4), "round the list, back to c at D = 0.3");
+    dispatch(&mut a, &mut w, code(KeyCode::Up));
+    assert_eq!(at(&a), (1, 2));
+    press(&mut a, &mut w, "k");
+    assert_eq!(at(&a), (0, 4));
+    // n/N: the codimension-2 points of the curve.
+    press(&mut a, &mut w, "hhhhn");
+    assert_eq!(at(&a), (0, 4));
+    press(&mut a, &mut w, "n");
+    assert!(
+        a.status.1.contains("no codimension-2 point after"),
+        "{}",
+        a.status.1
+    );
+    // Diagram keys say where they work; 6 goes back to the diagram as it was.
+    press(&mut a, &mut w, "z");
+    assert!(
+        a.status.1.contains("works in the diagrams"),
+        "{}",
+        a.status.1
+    );
+    press(&mut a, &mut w, "6");
+    assert!(!a.two_param && a.figure == 6);
+    // Enter in the diagram says what it is for.
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(a.status.1.contains("6 shows the curves"), "{}", a.status.1);
+}
+
+/// Enter goes from the cursor's point to the figure the curve was followed from, with D
+/// set to the point's value: the session's parameters change, the stored figures are
+/// dropped and the figure is recomputed in the background (the parameter editor's path).
+#[test]
+fn enter_opens_the_diagram_at_the_cursors_parameter_value() {
+    let (mut a, mut w) = (curves_app(), Worker::new());
+    press(&mut a, &mut w, "3");
+    assert_eq!(a.figure, 8);
+    press(&mut a, &mut w, "6llll");
+    let want = a.session.curves[0].points[4].p;
+    assert!((want - 0.3).abs() < 1e-12);
+    let effects = stickwhirl::tui::update::update(&mut a, code(KeyCode::Enter));
+    assert_eq!(
+        effects,
+        vec![Effect::Compute(6)],
+        "the recompute of the parameter editor"
+    );
+    assert!(a.status.1.contains("Fig. 6 at D = 0.3"), "{}", a.status.1);
+    for e in effects {
+        if let Some(m) = stickwhirl::tui::effects::perform(&a, &mut w, e) {
+            dispatch(&mut a, &mut w, m);
+        }
+    }
+    assert!(!a.two_param);
+    assert_eq!(a.figure, 6, "the curve's own figure");
+    assert_eq!(a.session.params.values().fields()[4], ("D", want));
+    let others = Params::leine2002().with("D", want).unwrap();
+    assert_eq!(a.session.params, others, "only D changed");
+    assert!(a.dirty && a.session.figures.is_empty());
+    assert_eq!(a.job.as_ref().map(|j| j.figure), Some(6));
+    let done = w.wait(std::time::Duration::from_secs(60)).unwrap();
+    dispatch(&mut a, &mut w, done);
+    let fig = a.session.figures.get(&6).expect("Fig. 6 recomputed");
+    let direct = compute_figure(6, &others, 6.0, &Watch::default()).unwrap();
+    assert_eq!(
+        yaml_serde::to_string(fig).unwrap(),
+        yaml_serde::to_string(&direct).unwrap(),
+        "the figure at D = 0.3"
+    );
+    // The curves stay in the session and are saved with it.
+    assert_eq!(a.session_to_save().curves.len(), 2);
+}
+
+#[test]
+fn without_curves_six_says_how_to_compute_one() {
+    let (mut a, mut w) = (app(), Worker::new());
+    press(&mut a, &mut w, "6");
+    assert!(a.two_param);
+    shows(
+        &a,
+        &[
+            "No curves are stored",
+            "`stickwhirl --session FILE",
+            "curve --figure 8 --bifurcation H1",
+        ],
+    );
+    press(&mut a, &mut w, "l");
+    assert!(a.status.1.contains("no curves stored"), "{}", a.status.1);
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    assert!(a.job.is_none() && a.session.figures.contains_key(&6));
+    press(&mut a, &mut w, "3");
+    assert!(!a.two_param && a.figure == 8);
+}
+
+#[test]
+fn curves_snapshot() {
+    let (mut a, mut w) = (curves_app(), Worker::new());
+    press(&mut a, &mut w, "6llll");
+    assert_snapshot!("curves_80x24", screen(&a, 80, 24));
+    for (wd, h) in [(1, 1), (40, 12), (60, 15), (300, 100)] {
+        screen(&a, wd, h);
+    }
 }

@@ -24,7 +24,7 @@ fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 
 /// The usual short name of a codimension-2 point (GH generalised Hopf, BT
 /// Bogdanov–Takens, CP cusp, LP a turn of the curve in p, wall: the curve leaves its piece).
-fn short(name: &str) -> &str {
+pub fn codim2_short(name: &str) -> &str {
     match name {
         "generalised_hopf" => "GH",
         "bogdanov_takens" => "BT",
@@ -83,7 +83,7 @@ fn draw(
         } else {
             HPos::Left
         };
-        let name = format!(" {} ", short(d.name));
+        let name = format!(" {} ", codim2_short(d.name));
         c.draw_series(std::iter::once(Text::new(
             name,
             (d.omega, d.p),

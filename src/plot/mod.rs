@@ -19,7 +19,7 @@ pub mod text;
 mod timeseries;
 
 use annotate::{draw_labels, finish};
-pub use curve::curve_svg;
+pub use curve::{codim2_short, curve_svg};
 pub use diagram::{figure_svg, marker_of};
 pub use key::key_path;
 pub use legend::Marker;

@@ -51,9 +51,29 @@ pub enum Action {
     /// Continue the periodic motion of a sweep step, or of the simulation shown, as a
     /// branch of Fig. 9.
     ContinueHere,
+    /// The two-parameter view: the session's curves in (ω, p); again: back.
+    Curves,
+    /// In the two-parameter view: the one-parameter diagram at the cursor's p.
+    DiagramAtCursor,
 }
 
 impl Action {
+    /// Whether the action moves the cursor (along, between, to the next marked point):
+    /// each view moves its own cursor.
+    pub fn moves(self) -> bool {
+        matches!(
+            self,
+            Action::Left
+                | Action::Right
+                | Action::LeftFast
+                | Action::RightFast
+                | Action::PrevBranch
+                | Action::NextBranch
+                | Action::NextBifurcation
+                | Action::PrevBifurcation
+        )
+    }
+
     /// What the action does, for the help screen.
     pub fn description(self) -> String {
         match self {
@@ -91,6 +111,8 @@ impl Action {
             Action::Params => "edit parameters, recompute".into(),
             Action::Simulate => "simulate from the cursor point".into(),
             Action::ContinueHere => "step or simulation → Fig. 9".into(),
+            Action::Curves => "two-parameter curves / back".into(),
+            Action::DiagramAtCursor => "curves: the diagram at that p".into(),
         }
     }
 }
@@ -119,6 +141,8 @@ pub const KEYS: &[(&str, Action)] = &[
     ("3", Action::Figure(8)),
     ("4", Action::Figure(9)),
     ("5", Action::Figure(5)),
+    ("6", Action::Curves),
+    ("Enter", Action::DiagramAtCursor),
     ("z", Action::ZoomWindow),
     ("v", Action::Projection),
     ("r", Action::Recompute),
@@ -155,6 +179,7 @@ pub fn action_for(key: KeyEvent) -> Option<Action> {
         KeyCode::PageDown => Action::RightFast,
         KeyCode::Esc => Action::Cancel,
         KeyCode::Tab => Action::Notebook,
+        KeyCode::Enter => Action::DiagramAtCursor,
         KeyCode::Char(c) => match c {
             '?' => Action::Help,
             'q' => Action::Quit,
@@ -173,6 +198,7 @@ pub fn action_for(key: KeyEvent) -> Option<Action> {
             '0' => Action::ResetView,
             '1'..='4' => Action::Figure(5 + c as u32 - '0' as u32),
             '5' => Action::Figure(super::sweep::SWEEP_FIGURE),
+            '6' => Action::Curves,
             'z' => Action::ZoomWindow,
             'v' => Action::Projection,
             'r' => Action::Recompute,

@@ -236,6 +236,10 @@ pub struct App {
     pub cursor: Option<Cursor>,
     /// The step under the cursor on the sweep figure (the diagram cursor is none there).
     pub sweep_cursor: Option<SweepCursor>,
+    /// The two-parameter view (key `6`) is shown instead of the figure.
+    pub two_param: bool,
+    /// The point under the cursor in the two-parameter view.
+    pub curve_cursor: Option<super::curves::CurveCursor>,
     pub mode: Mode,
     pub status: (Level, String),
     /// Status messages said so far, and their count as of the running job's own last word
@@ -273,6 +277,8 @@ impl App {
             shown: None,
             cursor: None,
             sweep_cursor: None,
+            two_param: false,
+            curve_cursor: None,
             mode: Mode::Normal,
             status: (Level::Info, "? shows every key".into()),
             said: 0,
@@ -285,6 +291,7 @@ impl App {
             last_points: Default::default(),
         };
         app.refresh_figure();
+        app.curve_cursor = super::curves::home(&app.session.curves);
         if let Some(c) = app.session.view.cursor.clone() {
             app.place_cursor(&c);
         }

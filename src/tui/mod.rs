@@ -17,6 +17,7 @@
 
 pub mod action;
 pub mod app;
+pub mod curves;
 pub mod effects;
 pub mod navigate;
 pub mod projection;

@@ -4,6 +4,7 @@
 use super::super::action::Effect;
 use super::super::app::{App, Mode, OMEGA_MAX, ParamEditor, Prompt, PromptKind, editor_fields};
 use super::{missing_figure, prompt};
+use crate::model::Params;
 use crate::session::Note;
 use ratatui::crossterm::event::{KeyCode, KeyEvent};
 use std::path::PathBuf;
@@ -169,18 +170,24 @@ pub(super) fn accept(e: &mut ParamEditor, fields: &[&str]) -> Result<(), String>
 /// Close the editor: changed values replace the session's, and the stored figures (made
 /// for the old values) are dropped and the shown one is recomputed.
 pub(super) fn apply_params(app: &mut App, e: ParamEditor) -> Vec<Effect> {
-    let changed =
-        e.params != app.session.params || e.omega_max != app.session.continuation.omega_max;
+    change_params(app, e.params, e.omega_max)
+}
+
+/// New parameters and ω_max for the session: the stored figures (made for the old values)
+/// and the sweep are dropped and the shown figure is recomputed; nothing when they are
+/// the session's own.
+pub(super) fn change_params(app: &mut App, params: Params, omega_max: f64) -> Vec<Effect> {
+    let changed = params != app.session.params || omega_max != app.session.continuation.omega_max;
     if !changed {
         app.info("parameters unchanged");
         return vec![];
     }
-    if e.params != app.session.params {
+    if params != app.session.params {
         // A sweep belongs to the parameters it was run with.
         app.session.sweep = None;
     }
-    app.session.params = e.params;
-    app.session.continuation.omega_max = e.omega_max;
+    app.session.params = params;
+    app.session.continuation.omega_max = omega_max;
     app.session.figures.clear();
     app.touch();
     app.refresh_figure();

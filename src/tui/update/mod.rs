@@ -9,6 +9,7 @@
 //! notes-and-bookmarks list).
 
 mod cursor;
+mod curves;
 mod editing;
 mod notebook;
 mod saving;
@@ -308,6 +309,9 @@ fn key(app: &mut App, k: KeyEvent) -> Vec<Effect> {
 
 /// One user action in the diagram.
 pub fn action(app: &mut App, a: Action) -> Vec<Effect> {
+    if app.two_param {
+        return curves::action(app, a);
+    }
     if app.on_sweep() {
         match a {
             Action::Left => sweep::step(app, -1),
@@ -337,7 +341,7 @@ pub fn action(app: &mut App, a: Action) -> Vec<Effect> {
     vec![]
 }
 
-fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
+pub(super) fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
     match a {
         Action::Left
         | Action::Right
@@ -462,6 +466,21 @@ fn other_action(app: &mut App, a: Action) -> Vec<Effect> {
             }
         }
         Action::ContinueHere => return sweep::continue_here(app),
+        Action::Curves => {
+            app.two_param = true;
+            app.curve_cursor = super::curves::valid(&app.session.curves, app.curve_cursor);
+            app.show_simulation = false;
+            match app.session.curves.len() {
+                0 => app.info("no curves stored in this session: the view says how to compute one"),
+                n => app.info(format!(
+                    "{n} two-parameter curve{}: ←→ point, ↑↓ curve, Enter the diagram at p",
+                    if n == 1 { "" } else { "s" }
+                )),
+            }
+        }
+        Action::DiagramAtCursor => {
+            app.error("Enter goes from a point of a curve to its diagram: 6 shows the curves")
+        }
     }
     vec![]
 }

@@ -2,6 +2,7 @@
 //! the state. At 80×24 the diagram takes the left and the inspector 34 columns on the
 //! right; wider terminals give the inspector 38 % of the width.
 
+mod curves;
 mod diagram;
 mod inspector;
 mod popup;
@@ -49,7 +50,10 @@ pub fn draw(frame: &mut Frame, app: &App) {
     };
     let [left, right] =
         Layout::horizontal([Constraint::Min(20), Constraint::Length(side_width)]).areas(main);
-    if app.on_sweep() {
+    if app.two_param {
+        curves::render(frame, left, app);
+        curves::inspector(frame, right, app);
+    } else if app.on_sweep() {
         sweep::render(frame, left, app);
         sweep_inspector::render(frame, right, app);
     } else {

@@ -16,7 +16,9 @@ pub fn title(frame: &mut Frame, area: Rect, app: &App) {
         .map(|p| p.display().to_string())
         .unwrap_or_else(|| "(not saved to a file)".into());
     let dirty = if app.dirty { " [modified]" } else { "" };
-    let shown = if app.on_sweep() {
+    let shown = if app.two_param {
+        "two-parameter curves (ω, p)".to_string()
+    } else if app.on_sweep() {
         "sweep · y: mean r".to_string()
     } else {
         format!(
@@ -81,7 +83,9 @@ fn message(frame: &mut Frame, area: Rect, app: &App, (level, text): &(Level, Str
 }
 
 pub fn hints(frame: &mut Frame, area: Rect, app: &App) {
-    let text = if area.width >= 110 {
+    let text = if app.two_param {
+        "?help q ←→ point ↑↓ curve n/N codim-2 Enter diagram at p 6 back 1-5 fig s save"
+    } else if area.width >= 110 {
         "? help · q quit · ←→ point · [] branch · n/N bifurcation · 1-4 figure · 5 sweep · z zoom · v projection · r recompute · a note · b mark · Tab notebook · s save · e/E svg · p params · t sim"
     } else {
         "?help q ←→ [] n/N move 1-4 fig 5 sweep z zoom r run a note b Tab s e svg p t"

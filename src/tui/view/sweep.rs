@@ -133,7 +133,7 @@ fn class_short(c: MotionClass) -> &'static str {
 }
 
 /// A polyline clipped to the window.
-fn polyline(ctx: &mut Context, pts: &[(f64, f64)], w: [f64; 4], color: Color) {
+pub(super) fn polyline(ctx: &mut Context, pts: &[(f64, f64)], w: [f64; 4], color: Color) {
     for s in pts.windows(2) {
         if let Some(((x1, y1), (x2, y2))) = clip(s[0], s[1], w) {
             ctx.draw(&CLine {
