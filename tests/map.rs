@@ -504,7 +504,7 @@ fn the_svg_marks_mixed_basins_and_coexistence_cell_by_cell() {
     assert!(mixed > 0, "the reference map has no mixed basin to draw");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("map.svg");
-    stickwhirl::plot::map_svg(f, &path, &stickwhirl::plot::FigureStyle::default()).unwrap();
+    stickwhirl::plot::map_svg(f, &[], &path, &stickwhirl::plot::FigureStyle::default()).unwrap();
     let svg = std::fs::read_to_string(&path).unwrap();
     assert_eq!(svg.matches("<circle").count(), 2 * mixed + 1);
     let disagree = (0..7)
@@ -520,5 +520,46 @@ fn the_svg_marks_mixed_basins_and_coexistence_cell_by_cell() {
         svg.matches("<polygon").count(),
         2 * disagree,
         "{disagree} cells disagree"
+    );
+}
+
+#[path = "common/handmade_curve.rs"]
+mod handmade_curve;
+
+/// The session's curves in the map's parameter are drawn over the cells: one black line
+/// (and its label) per curve in T0, none for a curve in another parameter or without
+/// curves.
+#[test]
+fn the_svg_draws_the_sessions_curves_in_the_maps_parameter() {
+    let (f, _, _) = whole();
+    let mut in_t0 = handmade_curve::hopf_c();
+    in_t0.param = "T0".into();
+    in_t0.bifurcation = "H1".into();
+    for (i, q) in in_t0.points.iter_mut().enumerate() {
+        (q.omega, q.p) = (0.6 + 0.2 * i as f64, 0.12 + 0.03 * i as f64);
+    }
+    let in_d = handmade_curve::boundary_f();
+    let dir = tempfile::tempdir().unwrap();
+    let svg_of = |curves: &[stickwhirl::session::StoredCurve]| {
+        let path = dir.path().join("map.svg");
+        stickwhirl::plot::map_svg(f, curves, &path, &stickwhirl::plot::FigureStyle::default())
+            .unwrap();
+        std::fs::read_to_string(&path).unwrap()
+    };
+    let plain = svg_of(&[]);
+    let over = svg_of(&[in_t0.clone(), in_d.clone()]);
+    let only_d = svg_of(&[in_d]);
+    assert_eq!(only_d, plain, "a curve in D is not drawn over a map in T0");
+    let lines = |s: &str| s.matches("<polyline").count();
+    assert_eq!(
+        lines(&over),
+        lines(&plain) + 2,
+        "the curve and its legend line"
+    );
+    assert!(over.contains("curves of bifurcations: H1 (Fig. 6)"));
+    assert!(!plain.contains("curves of bifurcations"));
+    assert!(
+        over.contains(">\n H1\n<") || over.contains("> H1<"),
+        "the curve's label"
     );
 }

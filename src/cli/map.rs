@@ -228,7 +228,7 @@ pub fn map_command(
     a: &MapArgs,
 ) -> anyhow::Result<()> {
     if let Some(MapVerb::Merge(m)) = &a.verb {
-        return merge_command(m);
+        return merge_command(m, &session.curves);
     }
     let spec = a.spec(session)?;
     if let Some(dir) = &a.slurm {
@@ -283,7 +283,7 @@ pub fn map_command(
     let _ = print(&file, &mut out);
     let _ = writeln!(out, "wrote {}", path.display());
     if let Some(svg) = &a.svg {
-        map_svg(&file, svg, &style).context("--svg")?;
+        map_svg(&file, &session.curves, svg, &style).context("--svg")?;
         let _ = writeln!(out, "wrote {}", svg.display());
     }
     Ok(())
@@ -301,7 +301,7 @@ fn cancel_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
     Ok(flag)
 }
 
-fn merge_command(m: &MergeArgs) -> anyhow::Result<()> {
+fn merge_command(m: &MergeArgs, curves: &[crate::session::StoredCurve]) -> anyhow::Result<()> {
     super::check_outputs(&[("--yaml", Some(&m.yaml)), ("--svg", m.svg.as_deref())])?;
     let folder = |p: &Path| std::fs::canonicalize(p).ok();
     let parent = m.yaml.parent().filter(|d| !d.as_os_str().is_empty());
@@ -319,7 +319,7 @@ fn merge_command(m: &MergeArgs) -> anyhow::Result<()> {
     let _ = print(&file, &mut out);
     let _ = writeln!(out, "wrote {}", m.yaml.display());
     if let Some(svg) = &m.svg {
-        map_svg(&file, svg, &style).context("--svg")?;
+        map_svg(&file, curves, svg, &style).context("--svg")?;
         let _ = writeln!(out, "wrote {}", svg.display());
     }
     Ok(())

@@ -8,6 +8,11 @@
 //! With random starts, a cell whose starts ended in more than one class carries a circle
 //! that grows with the share of the starts outside the most frequent class. Cells not
 //! computed yet (a shard's file) stay white.
+//!
+//! The session's two-parameter curves in the map's parameter (`stickwhirl curve
+//! --session`, [`StoredCurve`]) are drawn over the cells as black lines, each labelled
+//! with the bifurcation it follows: the borders of the regions where each motion exists,
+//! against the motion the sweeps found.
 
 use super::annotate::titled;
 use super::axes::axes;
@@ -15,6 +20,7 @@ use super::legend::{Symbol, legend_height, legend_strip};
 use super::style::FigureStyle;
 use super::{PlotError, Written};
 use crate::map::MapFile;
+use crate::session::StoredCurve;
 use crate::sweep::{Direction, MotionClass};
 use plotters::prelude::*;
 use std::path::Path;
@@ -33,10 +39,17 @@ pub fn class_color(c: MotionClass) -> RGBColor {
     }
 }
 
-/// Write the map as SVG at `style`'s size (atomically).
-pub fn map_svg(map: &MapFile, path: &Path, style: &FigureStyle) -> Result<Written, PlotError> {
+/// Write the map as SVG at `style`'s size (atomically), with those of `curves` that lie in
+/// the map's parameter drawn over it.
+pub fn map_svg(
+    map: &MapFile,
+    curves: &[StoredCurve],
+    path: &Path,
+    style: &FigureStyle,
+) -> Result<Written, PlotError> {
     let mut svg = String::new();
-    draw(map, style, &mut svg).map_err(|e| PlotError {
+    let over: Vec<&StoredCurve> = curves.iter().filter(|c| c.param == map.map.param).collect();
+    draw(map, &over, style, &mut svg).map_err(|e| PlotError {
         path: path.to_owned(),
         message: e.to_string(),
     })?;
@@ -72,6 +85,7 @@ fn cell_classes(
 
 fn draw(
     map: &MapFile,
+    curves: &[&StoredCurve],
     style: &FigureStyle,
     svg: &mut String,
 ) -> Result<(), Box<dyn std::error::Error>> {
@@ -109,6 +123,17 @@ fn draw(
             Symbol::Diagonal,
             "up (upper left) ≠ down (lower right): coexistence",
         ));
+    }
+    let curves_item = format!(
+        "curves of bifurcations: {}",
+        curves
+            .iter()
+            .map(|c| format!("{} (Fig. {})", c.bifurcation, c.figure))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if !curves.is_empty() {
+        items.push((Symbol::Solid, &curves_item));
     }
     let width = style.pixels().0 as f64;
     let (strip, body) = root.split_vertically(legend_height(&items, style, width));
@@ -148,6 +173,22 @@ fn draw(
                     )))?;
                 }
             }
+        }
+    }
+    // The session's curves over the cells, each labelled at its middle point.
+    for c in curves {
+        let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.omega, q.p)).collect();
+        chart.draw_series(std::iter::once(PathElement::new(
+            pts,
+            BLACK.stroke_width(2),
+        )))?;
+        if let Some(mid) = c.points.get(c.points.len() / 2) {
+            let font = style.font(1.0).into_font().color(&BLACK);
+            chart.draw_series(std::iter::once(Text::new(
+                format!(" {}", c.bifurcation),
+                (mid.omega, mid.p),
+                font,
+            )))?;
         }
     }
     // The basins: a cell whose random starts reached more than one class carries a
