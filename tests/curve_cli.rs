@@ -216,6 +216,27 @@ fn curve_with_a_session_stores_the_curve_there() {
     let kinds: Vec<&str> = c.codim2_points.iter().map(|d| d.kind.as_str()).collect();
     assert_eq!(kinds, ["generalised_hopf", "generalised_hopf"]);
     assert_eq!(c.omega_at_to, doc["omega_at_to"].as_f64());
+    assert_eq!(
+        c.params,
+        stickwhirl::model::Params::leine2002(),
+        "followed at the session's"
+    );
+    // docs/sessions.md quotes this entry as this build writes it.
+    let docs = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/sessions.md"),
+    )
+    .unwrap();
+    let (d, q) = (&c.codim2_points[0], &c.points[0]);
+    for quoted in [
+        format!("omega_at_to: {}", c.omega_at_to.unwrap()),
+        format!("omega: {}", d.omega),
+        format!("p: {}", d.p),
+        format!("omega: {}", q.omega),
+        format!("p: {}", q.p),
+        format!("frequency: {}", q.frequency.unwrap()),
+    ] {
+        assert!(docs.contains(&quoted), "docs/sessions.md lacks `{quoted}`");
+    }
     // Again: replaced, not added.
     let (ok, out, err) = curve_into(&path, &[]);
     assert!(ok && out.contains("(1 curve there)"), "{out}{err}");

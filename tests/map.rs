@@ -527,8 +527,8 @@ fn the_svg_marks_mixed_basins_and_coexistence_cell_by_cell() {
 mod handmade_curve;
 
 /// The session's curves in the map's parameter are drawn over the cells: one black line
-/// (and its label) per curve in T0, none for a curve in another parameter or without
-/// curves.
+/// (and its label) per curve in T0 at the map's other parameters, none for a curve in
+/// another parameter, one followed at another D, or without curves.
 #[test]
 fn the_svg_draws_the_sessions_curves_in_the_maps_parameter() {
     let (f, _, _) = whole();
@@ -539,6 +539,9 @@ fn the_svg_draws_the_sessions_curves_in_the_maps_parameter() {
         (q.omega, q.p) = (0.6 + 0.2 * i as f64, 0.12 + 0.03 * i as f64);
     }
     let in_d = handmade_curve::boundary_f();
+    // In T0, but followed at another D: not in the map's plane.
+    let mut elsewhere = in_t0.clone();
+    elsewhere.params = elsewhere.params.with("D", 0.2).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let svg_of = |curves: &[stickwhirl::session::StoredCurve]| {
         let path = dir.path().join("map.svg");
@@ -550,6 +553,11 @@ fn the_svg_draws_the_sessions_curves_in_the_maps_parameter() {
     let over = svg_of(&[in_t0.clone(), in_d.clone()]);
     let only_d = svg_of(&[in_d]);
     assert_eq!(only_d, plain, "a curve in D is not drawn over a map in T0");
+    let other_d = svg_of(&[elsewhere]);
+    assert_eq!(
+        other_d, plain,
+        "a curve in T0 at another D is not drawn either"
+    );
     let lines = |s: &str| s.matches("<polyline").count();
     assert_eq!(
         lines(&over),

@@ -579,6 +579,7 @@ fn a_bad_curve_field_is_refused_with_its_name_and_line() {
             "unknown variant `spiral`",
         ),
         ("    located: true", "    located: maybe", "located"),
+        ("    k_b: 50.0", "    k_b: -50.0", "`k_b` = -50 must be > 0"),
     ];
     for (what, by, want) in cases {
         assert!(text.contains(what), "{what} not in\n{text}");

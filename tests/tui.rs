@@ -1293,3 +1293,23 @@ fn curves_snapshot() {
         screen(&a, wd, h);
     }
 }
+
+/// When the parameters were edited since the curve was computed, Enter opens the diagram
+/// at the parameters the curve was followed at (with D at the cursor's value), and says so.
+#[test]
+fn enter_uses_the_parameters_the_curve_was_followed_at() {
+    let (mut a, mut w) = (curves_app(), Worker::new());
+    a.session.params = a.session.params.with("mu_b", 0.4).unwrap();
+    press(&mut a, &mut w, "6ll");
+    let p = a.session.curves[0].points[2].p;
+    let effects = stickwhirl::tui::update::update(&mut a, code(KeyCode::Enter));
+    assert_eq!(effects, vec![Effect::Compute(6)]);
+    assert_eq!(a.session.params, Params::leine2002().with("D", p).unwrap());
+    assert!(
+        a.status
+            .1
+            .contains("the other parameters set to those the curve was computed at"),
+        "{}",
+        a.status.1
+    );
+}

@@ -106,7 +106,12 @@ pub fn curve_command(
     if let Some(w) = writer {
         let path = w.path().to_owned();
         let stored = w
-            .apply(|s| crate::session::curves::store(&mut s.curves, StoredCurve::from(&curve)))
+            .apply(|s| {
+                crate::session::curves::store(
+                    &mut s.curves,
+                    StoredCurve::new(&curve, session.params),
+                )
+            })
             .context("--session: the curve could not be stored there")?;
         let n = stored.curves.len();
         let plural = if n == 1 { "" } else { "s" };

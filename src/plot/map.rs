@@ -9,8 +9,9 @@
 //! that grows with the share of the starts outside the most frequent class. Cells not
 //! computed yet (a shard's file) stay white.
 //!
-//! The session's two-parameter curves in the map's parameter (`stickwhirl curve
-//! --session`, [`StoredCurve`]) are drawn over the cells as black lines, each labelled
+//! The session's two-parameter curves in the map's plane (`stickwhirl curve --session`,
+//! [`StoredCurve`]: in the map's parameter, followed at its values of the others) are
+//! drawn over the cells as black lines, each labelled
 //! with the bifurcation it follows: the borders of the regions where each motion exists,
 //! against the motion the sweeps found.
 
@@ -40,7 +41,8 @@ pub fn class_color(c: MotionClass) -> RGBColor {
 }
 
 /// Write the map as SVG at `style`'s size (atomically), with those of `curves` that lie in
-/// the map's parameter drawn over it.
+/// its plane drawn over it: curves in the map's parameter, followed at the map's values of
+/// the others.
 pub fn map_svg(
     map: &MapFile,
     curves: &[StoredCurve],
@@ -48,7 +50,10 @@ pub fn map_svg(
     style: &FigureStyle,
 ) -> Result<Written, PlotError> {
     let mut svg = String::new();
-    let over: Vec<&StoredCurve> = curves.iter().filter(|c| c.param == map.map.param).collect();
+    let over: Vec<&StoredCurve> = curves
+        .iter()
+        .filter(|c| c.lies_in(&map.map.param, &map.map.params))
+        .collect();
     draw(map, &over, style, &mut svg).map_err(|e| PlotError {
         path: path.to_owned(),
         message: e.to_string(),

@@ -11,6 +11,7 @@ use super::checked;
 use crate::continuation::StopReason;
 use crate::diagram::NamedValues;
 use crate::diagram::curve::{Codim2, Curve, CurveKind, CurvePoint};
+use crate::model::Params;
 use serde::{Deserialize, Serialize};
 
 /// A curve of bifurcations in (ω, p), as stored.
@@ -29,6 +30,10 @@ pub struct StoredCurve {
     /// The second parameter p, by its session name (`T0`, `mu_b`, …).
     #[serde(deserialize_with = "checked::param_name")]
     pub param: String,
+    /// The parameters the curve was followed at (the session's when it was computed):
+    /// every one but `param` holds along the curve. The diagram at a point of the curve is
+    /// computed at these with `param` set to the point's p.
+    pub params: Params,
     #[serde(deserialize_with = "checked::curve_from")]
     pub from: f64,
     #[serde(deserialize_with = "checked::curve_to")]
@@ -89,14 +94,16 @@ pub struct StoredCodim2 {
     pub located: bool,
 }
 
-impl From<&Curve> for StoredCurve {
-    fn from(c: &Curve) -> StoredCurve {
+impl StoredCurve {
+    /// The curve `c`, followed at `params` (its own parameter aside), as stored.
+    pub fn new(c: &Curve, params: Params) -> StoredCurve {
         StoredCurve {
             figure: c.figure,
             bifurcation: c.label.clone(),
             curve: c.kind,
             mode: c.mode.clone(),
             param: c.param.into(),
+            params,
             from: c.from,
             to: c.to,
             omega_at_to: c.omega_at_to,
@@ -132,6 +139,21 @@ impl From<&Codim2> for StoredCodim2 {
 }
 
 impl StoredCurve {
+    /// The parameters at a point of the curve: [`StoredCurve::params`] with the curve's
+    /// parameter set to `p`.
+    pub fn params_at(&self, p: f64) -> Result<Params, crate::model::ParamError> {
+        self.params.with(&self.param, p)
+    }
+
+    /// Whether the curve lies in the plane of `param` at `params`: its parameter is
+    /// `param` and every other parameter has the value it has in `params`.
+    pub fn lies_in(&self, param: &str, params: &Params) -> bool {
+        self.param == param
+            && params
+                .with(&self.param, self.from)
+                .is_ok_and(|p| self.params_at(self.from).is_ok_and(|q| p == q))
+    }
+
     /// A short name: `Fig. 6 c in T0`.
     pub fn title(&self) -> String {
         format!(

@@ -79,20 +79,27 @@ pub(super) fn action(app: &mut App, a: Action) -> Vec<Effect> {
     vec![]
 }
 
-/// The one-parameter diagram at the cursor: the figure the curve was followed from, with
-/// the curve's parameter set to the cursor's value (the other parameters as they are).
+/// The one-parameter diagram at the cursor: the figure the curve was followed from, at the
+/// parameters the curve was followed at with its parameter set to the cursor's value (the
+/// session's own, unless they were edited since).
 fn diagram_at(app: &mut App, c: CurveCursor) -> Vec<Effect> {
     let Some((curve, q)) = cv::at(&app.session.curves, c) else {
         return vec![];
     };
     let (figure, param, p, omega) = (curve.figure, curve.param.clone(), q.p, q.omega);
     let label = curve.bifurcation.clone();
-    let params = match app.session.params.with(&param, p) {
+    let params = match curve.params_at(p) {
         Ok(params) => params,
         Err(e) => {
             app.error(format!("{param} = {p}: {e}"));
             return vec![];
         }
+    };
+    // The session's other parameters are those the curve was followed at; a note when
+    // they were not (the parameters were edited since the curve was computed).
+    let others = match curve.lies_in(&param, &app.session.params) {
+        true => "",
+        false => "; the other parameters set to those the curve was computed at",
     };
     app.two_param = false;
     app.figure = figure;
@@ -106,7 +113,7 @@ fn diagram_at(app: &mut App, c: CurveCursor) -> Vec<Effect> {
         effects = missing_figure(app);
     }
     app.info(format!(
-        "Fig. {figure} at {param} = {} (the curve of {label} has ω = {} there)",
+        "Fig. {figure} at {param} = {} (the curve of {label} has ω = {} there){others}",
         crate::model::shown(p),
         crate::tui::view::num(omega)
     ));
