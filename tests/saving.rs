@@ -293,6 +293,29 @@ fn merge_keeps_every_note_and_bookmark_of_both_sides_once() {
     assert_eq!((took.notes, took.bookmarks), (0, 0));
 }
 
+#[path = "common/handmade_curve.rs"]
+mod handmade_curve;
+
+/// A curve stored in the file meanwhile (`curve --session`) is kept by a merge; of one
+/// computation on both sides the notebook's is kept, once.
+#[test]
+fn merge_keeps_the_curves_of_both_sides_once() {
+    let mut ours = Session::leine2002();
+    let mut theirs = Session::leine2002();
+    ours.curves = vec![handmade_curve::hopf_c()];
+    let mut recomputed = handmade_curve::hopf_c();
+    recomputed.omega_at_to = Some(2.5);
+    theirs.curves = vec![recomputed, handmade_curve::boundary_f()];
+    let (m, took) = session::merge_notes(&ours, &theirs);
+    assert_eq!(took.curves, 1);
+    assert_eq!(
+        m.curves,
+        vec![handmade_curve::hopf_c(), handmade_curve::boundary_f()]
+    );
+    let (again, took) = session::merge_notes(&m, &theirs);
+    assert_eq!((again, took.curves), (m, 0));
+}
+
 #[test]
 fn a_stamp_tells_a_changed_content_from_a_touched_file() {
     let dir = tempfile::tempdir().unwrap();

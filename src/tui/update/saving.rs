@@ -20,6 +20,9 @@ pub(super) fn saved(app: &mut App, saved: Saved) {
             "merged and saved: {} notes and {} bookmarks of the file added",
             took.notes, took.bookmarks
         );
+        if took.curves > 0 {
+            message += &format!(" and {} curves", took.curves);
+        }
         if took.params_differ {
             message += "; the file's parameters differed, these were kept";
         }
