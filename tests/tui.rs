@@ -1206,6 +1206,15 @@ fn six_shows_the_curves_and_the_cursor_walks_along_and_between_them() {
         "{}",
         a.status.1
     );
+    // A note in the view is a plain one (the diagram's cursor is not shown there).
+    press(&mut a, &mut w, "aon the curve");
+    dispatch(&mut a, &mut w, code(KeyCode::Enter));
+    let note = a.session.notes.last().unwrap();
+    assert_eq!(
+        (note.text.as_str(), note.point.is_none()),
+        ("on the curve", true)
+    );
+    assert!(a.two_param);
     // Diagram keys say where they work; 6 goes back to the diagram as it was.
     press(&mut a, &mut w, "z");
     assert!(

@@ -14,7 +14,6 @@ pub(super) fn action(app: &mut App, a: Action) -> Vec<Effect> {
     let cursor = cv::valid(&app.session.curves, app.curve_cursor);
     app.curve_cursor = cursor;
     let curves = &app.session.curves;
-    let moved = |c: CurveCursor| Some(c);
     let to = match (a, cursor) {
         (Action::Curves, _) => {
             app.two_param = false;
@@ -29,16 +28,16 @@ pub(super) fn action(app: &mut App, a: Action) -> Vec<Effect> {
             app.error("no curves stored: stickwhirl --session FILE curve … stores one");
             return vec![];
         }
-        (Action::Left, Some(c)) => moved(cv::step(curves, c, -1)),
-        (Action::Right, Some(c)) => moved(cv::step(curves, c, 1)),
-        (Action::LeftFast, Some(c)) => moved(cv::step(curves, c, -10)),
-        (Action::RightFast, Some(c)) => moved(cv::step(curves, c, 10)),
-        (Action::PrevBranch, Some(c)) => moved(cv::switch(curves, c, -1)),
-        (Action::NextBranch, Some(c)) => moved(cv::switch(curves, c, 1)),
+        (Action::Left, Some(c)) => cv::step(curves, c, -1),
+        (Action::Right, Some(c)) => cv::step(curves, c, 1),
+        (Action::LeftFast, Some(c)) => cv::step(curves, c, -10),
+        (Action::RightFast, Some(c)) => cv::step(curves, c, 10),
+        (Action::PrevBranch, Some(c)) => cv::switch(curves, c, -1),
+        (Action::NextBranch, Some(c)) => cv::switch(curves, c, 1),
         (Action::NextBifurcation | Action::PrevBifurcation, Some(c)) => {
             let forward = a == Action::NextBifurcation;
             match cv::jump_codim2(curves, c, forward) {
-                Some(to) => Some(to),
+                Some(to) => to,
                 None => {
                     let way = if forward { "after" } else { "before" };
                     app.error(format!(
@@ -75,7 +74,7 @@ pub(super) fn action(app: &mut App, a: Action) -> Vec<Effect> {
         }
         _ => return other_action(app, a),
     };
-    app.curve_cursor = to;
+    app.curve_cursor = Some(to);
     vec![]
 }
 

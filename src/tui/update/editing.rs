@@ -80,7 +80,8 @@ pub(super) fn submit(app: &mut App, p: Prompt) -> Vec<Effect> {
     let path = PathBuf::from(&text);
     match p.kind {
         PromptKind::Note => {
-            let point = app.cursor_ref();
+            // In the two-parameter view the diagram's cursor is not shown: a plain note.
+            let point = app.cursor_ref().filter(|_| !app.two_param);
             let at = point
                 .as_ref()
                 .map(|r| format!(" at {} ω = {:.5}", r.branch, r.omega))
