@@ -571,3 +571,44 @@ fn the_svg_draws_the_sessions_curves_in_the_maps_parameter() {
         "the curve's label"
     );
 }
+
+#[path = "common/own_session.rs"]
+mod own_session;
+
+/// From the command line: a curve stored with `curve --session S` in T0 is drawn over the
+/// map of `map --session S` in T0, and not over the same map without it.
+#[test]
+fn map_with_a_session_draws_its_curve_stored_by_curve() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).display().to_string();
+    std::fs::write(dir.path().join("s.yaml"), own_session::own_copy_text()).unwrap();
+    let curve = "curve --figure 8 --bifurcation H1 --param T0 --from 0.1 --to 0.4";
+    let s = p("s.yaml");
+    let args: Vec<&str> = ["--session", &s]
+        .into_iter()
+        .chain(curve.split(' '))
+        .collect();
+    let (ok, out, err) = stickwhirl(&args);
+    assert!(ok && out.contains("stored the curve"), "{out}{err}");
+    let (ok, _, err) = stickwhirl(
+        &[
+            &["--session", &s][..],
+            &with(&["--yaml", &p("a.yaml"), "--svg", &p("over.svg")]),
+        ]
+        .concat(),
+    );
+    assert!(ok, "{err}");
+    let (ok, _, err) = stickwhirl(&with(&["--yaml", &p("b.yaml"), "--svg", &p("plain.svg")]));
+    assert!(ok, "{err}");
+    let read = |n: &str| std::fs::read_to_string(dir.path().join(n)).unwrap();
+    assert_eq!(read("a.yaml"), read("b.yaml"), "the same map");
+    let (over, plain) = (read("over.svg"), read("plain.svg"));
+    assert!(over.contains("curves of bifurcations: H1 (Fig. 8)"));
+    assert!(!plain.contains("curves of bifurcations"));
+    let lines = |s: &str| s.matches("<polyline").count();
+    assert_eq!(
+        lines(&over),
+        lines(&plain) + 2,
+        "the curve and its legend line"
+    );
+}
