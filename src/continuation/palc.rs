@@ -390,17 +390,6 @@ fn correct<P: Problem>(
     correct_from(p, x_pred, x_pred, t, s, max_move, Converged::Stepped)
 }
 
-/// [`correct`] for a step of the predictor–corrector ([`Converged::Step`]), which is taken
-/// again shorter when it fails.
-fn correct_step<P: Problem>(
-    p: &P,
-    x_pred: &DVector<f64>,
-    t: &DVector<f64>,
-    s: &Settings,
-) -> Result<(DVector<f64>, usize), String> {
-    correct_from(p, x_pred, x_pred, t, s, f64::INFINITY, Converged::Step)
-}
-
 /// Which iterate Newton returns.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Converged {
@@ -415,12 +404,6 @@ enum Converged {
     /// `newton_tol` instead was tried: its error, ~1e-10, moved changes of event structure
     /// by up to 4e-8 in ω, through the margins of the events near them.)
     Evaluated,
-    /// A step of the predictor–corrector: as `Stepped`, but an iterate whose update is
-    /// below [`STEP_EVALUATED`] is returned itself (its error is about that update, and
-    /// the shot at the updated iterate would cost a fifth of the step), and Newton gives up
-    /// when an update from the [`CONTRACTING_FROM`]th on is larger than [`CONTRACTION`]
-    /// times the one before while the residual is above the tolerance.
-    Step,
 }
 
 /// [`correct`] on the hyperplane tᵀ(x − x_pred) = 0 from another `start` (e.g. one
@@ -448,7 +431,6 @@ fn correct_from<P: Problem>(
     let mut x = start.clone();
     // The iterates so far, x_0 = x_pred first (see the cycle below).
     let mut iterates = vec![x.clone()];
-    let mut last_step = f64::INFINITY;
     for it in 1..=s.newton_max_iter {
         let (u, l) = split(&x);
         let f = residual(p, &u, l).map_err(|e| e.to_string())?;
@@ -465,24 +447,6 @@ fn correct_from<P: Problem>(
         if returned == Converged::Evaluated && dx.amax() <= EXACT * x.amax().max(1.0) {
             return within(x, it);
         }
-        if returned == Converged::Step
-            && dx.amax() <= STEP_EVALUATED * x.amax().max(1.0)
-            && f.amax() <= 10.0 * s.newton_tol
-        {
-            return within(x, it);
-        }
-        if returned == Converged::Step
-            && it >= CONTRACTING_FROM
-            && dx.amax() > CONTRACTION * last_step
-            && f.amax() > 10.0 * s.newton_tol
-        {
-            return Err(format!(
-                "Newton stopped contracting at lambda = {l} (|F| = {:e}, update {:e} after {last_step:e})",
-                f.amax(),
-                dx.amax()
-            ));
-        }
-        last_step = dx.amax();
         // Far from a solution a full step can leave the problem's domain (a negative period,
         // a shot that fails): halve it until the residual is defined, at most 8 times. Still
         // undefined, the step is taken, and the next iteration ends with the reason.
@@ -818,7 +782,7 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
         let tried = self.ds;
         let (x, iters) = loop {
             let x_pred = &x_prev + &prev.tangent * self.ds;
-            match correct_step(p, &x_pred, &prev.tangent, s) {
+            match correct(p, &x_pred, &prev.tangent, s, f64::INFINITY) {
                 Ok(ok) => break ok,
                 Err(message) => {
                     self.ds *= 0.5;
@@ -1029,30 +993,6 @@ fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
         hb > ha && ha > 0.0 && ha * d / (hb - ha) <= tried
     })
 }
-
-/// The largest ratio of two successive Newton updates with which a predictor–corrector
-/// step goes on: an update larger than the one before means Newton is diverging or
-/// cycling (beside a kink of the residual), and in Fig. 9 such corrections failed after all
-/// their iterations, each a shot or more (1 130 of the figure's 8 385 shots went to failed
-/// corrections). A shorter step is the remedy either way. Only while the residual is above
-/// the tolerance: a Newton that has reached it but whose updates stall is ill-conditioned,
-/// not diverging. (A ratio of 0.5 saved a few more shots, but with the central-difference
-/// ω column, whose Jacobian is inexact, P5's run then took other steps and ended 5.8e-5
-/// short of f, where that Newton stalls at |F| ≈ 3e-11; the exact column's run was the
-/// same with either ratio.)
-const CONTRACTION: f64 = 1.0;
-
-/// The first Newton update that must contract (see [`CONTRACTION`]). The first ones from
-/// a predictor need not: it may lie outside the quadratic basin. Requiring it from the
-/// second update on (at a ratio of 0.5) stopped steps beside the corner at P3c.2 that converge slowly but do
-/// converge, and the branches ended 8e-7 short of it instead of 5e-10.
-const CONTRACTING_FROM: usize = 4;
-
-/// The update (relative to |x|∞) below which a predictor–corrector step returns the
-/// iterate it was computed at: that iterate is a solution to about this, two orders below
-/// `newton_tol` and far below what moves a located point (at 1e-12 the doubled branch
-/// P5x2, which ends at its step limit, lost two of its located points).
-const STEP_EVALUATED: f64 = 1e-13;
 
 /// How close (relative to |x|∞) an iterate must come back to an earlier one for Newton
 /// to count as cycling.
