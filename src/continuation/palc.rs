@@ -404,6 +404,10 @@ enum Converged {
     /// `newton_tol` instead was tried: its error, ~1e-10, moved changes of event structure
     /// by up to 4e-8 in ω, through the margins of the events near them.)
     Evaluated,
+    /// As `Stepped`, for a step of the predictor–corrector, which is taken again shorter
+    /// when its correction fails: a correction whose residual grows above [`DIVERGED`] times
+    /// its first is given up at once, rather than after `newton_max_iter` shots.
+    Step,
 }
 
 /// [`correct`] on the hyperplane tᵀ(x − x_pred) = 0 from another `start` (e.g. one
@@ -431,9 +435,19 @@ fn correct_from<P: Problem>(
     let mut x = start.clone();
     // The iterates so far, x_0 = x_pred first (see the cycle below).
     let mut iterates = vec![x.clone()];
+    let mut first = f64::INFINITY;
     for it in 1..=s.newton_max_iter {
         let (u, l) = split(&x);
         let f = residual(p, &u, l).map_err(|e| e.to_string())?;
+        if returned == Converged::Step && f.amax() > DIVERGED * first {
+            return Err(format!(
+                "Newton diverged at lambda = {l}: |F| = {:e} after {first:e} at the predictor",
+                f.amax()
+            ));
+        }
+        if it == 1 {
+            first = f.amax();
+        }
         let mut rhs = join(&f, t.dot(&(&x - x_pred)));
         rhs.neg_mut();
         let b = bordered(&jacobian(p, &u, l).map_err(|e| e.to_string())?, t);
@@ -782,7 +796,15 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
         let tried = self.ds;
         let (x, iters) = loop {
             let x_pred = &x_prev + &prev.tangent * self.ds;
-            match correct(p, &x_pred, &prev.tangent, s, f64::INFINITY) {
+            match correct_from(
+                p,
+                &x_pred,
+                &x_pred,
+                &prev.tangent,
+                s,
+                f64::INFINITY,
+                Converged::Step,
+            ) {
                 Ok(ok) => break ok,
                 Err(message) => {
                     self.ds *= 0.5;
@@ -993,6 +1015,16 @@ fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
         hb > ha && ha > 0.0 && ha * d / (hb - ha) <= tried
     })
 }
+
+/// The growth of the residual over its value at the predictor past which a step's
+/// correction counts as diverging. Newton near a solution shrinks the residual; a
+/// correction that has grown it tenfold is far from the solution it started beside, and
+/// its shots get dearer as the iterates wander (orbits with more events and longer
+/// periods: the 9 corrections of Fig. 9 that went beyond |F| = 1 cost 2 s of CPU before
+/// failing). In Fig. 9 the largest growth in a correction that converged is 5.3 times;
+/// 47 of the 133 that failed grew past 10 times, and stopping them there saves 60 % of
+/// the shots spent on failing corrections.
+const DIVERGED: f64 = 10.0;
 
 /// How close (relative to |x|∞) an iterate must come back to an earlier one for Newton
 /// to count as cycling.

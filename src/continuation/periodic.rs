@@ -148,11 +148,22 @@ fn refined_max(f: impl Fn(f64) -> f64, k: f64, iterations: usize) -> f64 {
     if (k == 0.0 && f(1e-3) <= at) || (k == 8.0 && f(8.0 - 1e-3) <= at) {
         return at;
     }
+    // Golden-section search: each iteration keeps one inner point and its value, so it
+    // costs one evaluation.
     let (mut a, mut b) = ((k - 1.0).max(0.0), (k + 1.0).min(8.0));
     let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
     for _ in 0..iterations {
-        let (c, d) = (b - g * (b - a), a + g * (b - a));
-        if f(c) > f(d) { b = d } else { a = c }
+        if fc > fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = f(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = f(d);
+        }
     }
     at.max(f(0.5 * (a + b)))
 }
