@@ -287,7 +287,7 @@ fn the_doubled_start_beside_a_fold_survives_rounding_of_the_flip_point() {
         .iter()
         .find(|d| d.change == Change::PeriodDoubling && (d.point.lambda - 2.0663).abs() < 1e-3)
         .expect("the flip P4b.3 on the seeded branch's lower half");
-    assert!(switches_at_flip(&b, flip), "a flip the rules switch at");
+    assert!(switches_at_flip(flip), "a flip the rules switch at");
     let settings = Settings {
         max_steps: DOUBLED_STEPS,
         ..cont

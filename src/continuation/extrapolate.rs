@@ -87,23 +87,10 @@ pub fn structure_change<P: Problem>(problem: &P, d: &Detection) -> Option<Locati
 #[cfg(test)]
 mod tests {
     use super::{EXTRAPOLATED_TOL, branch_end, extrapolate_zero};
-    use crate::continuation::{Location, Point, Spectrum, SpectrumKind};
-    use nalgebra::DVector;
+    use crate::continuation::{Location, Point};
 
     fn at(lambda: f64, region: f64) -> Point {
-        Point {
-            u: DVector::zeros(1),
-            lambda,
-            spectrum: Spectrum {
-                kind: SpectrumKind::Multipliers,
-                values: Vec::new(),
-                unstable: 0,
-            },
-            region: vec![region],
-            signature: Vec::new(),
-            tangent: DVector::zeros(2),
-            measured: Vec::new(),
-        }
+        Point::bare(lambda, vec![region])
     }
 
     #[test]

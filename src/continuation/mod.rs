@@ -11,6 +11,7 @@ pub mod engine;
 pub mod equilibrium;
 pub mod extrapolate;
 pub mod hopf;
+pub mod layer;
 pub mod palc;
 pub mod periodic;
 pub mod problem;

@@ -89,6 +89,27 @@ pub struct Point {
     pub measured: Vec<f64>,
 }
 
+#[cfg(test)]
+impl Point {
+    /// A point of a one-unknown problem at `lambda` with nothing else computed, for the
+    /// tests of what reads only λ and the region values.
+    pub(crate) fn bare(lambda: f64, region: Vec<f64>) -> Point {
+        Point {
+            u: DVector::zeros(1),
+            lambda,
+            spectrum: super::Spectrum {
+                kind: super::SpectrumKind::Multipliers,
+                values: Vec::new(),
+                unstable: 0,
+            },
+            region,
+            signature: Vec::new(),
+            tangent: DVector::zeros(2),
+            measured: Vec::new(),
+        }
+    }
+}
+
 /// What a comparison of two consecutive points found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -150,6 +171,12 @@ pub struct Detection {
     pub after_index: usize,
     /// For a signature change: the located point on the old side (the bracket's other end).
     pub before: Option<Point>,
+    /// For a located signature change: the point past its wall layer on the new side, where
+    /// the new side's spectrum is read (see [`super::layer`]).
+    pub past: Option<Box<Point>>,
+    /// A smooth detection inside the wall layer of the signature change next to it: part of
+    /// that discontinuous bifurcation, not one of its own (see [`super::layer::layers`]).
+    pub in_layer: bool,
 }
 
 impl Detection {
@@ -676,9 +703,11 @@ pub fn continue_branch<P: Problem, O: Observer>(
             message,
         },
     };
+    let mut detections = run.detections;
+    super::layer::absorb_layers(p, &mut detections, s);
     Branch {
         points: run.points,
-        detections: run.detections,
+        detections,
         stop,
     }
 }
@@ -850,6 +879,8 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
             location,
             after_index: self.points.len() - 1,
             before: None,
+            past: None,
+            in_layer: false,
         });
         self.record(pt);
         self.extrapolate_end(i);
@@ -904,6 +935,8 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
                 location,
                 after_index,
                 before,
+                past: None,
+                in_layer: false,
             });
         }
         for (from, to, len) in pieces {
@@ -987,6 +1020,8 @@ fn give_up(
             location: Location::Guess,
             after_index: points.len() - 1,
             before: None,
+            past: None,
+            in_layer: false,
         });
         return StopReason::Boundary {
             index: i,
@@ -1190,6 +1225,8 @@ fn smooth_changes<P: Problem>(
             location,
             after_index,
             before: None,
+            past: None,
+            in_layer: false,
         });
     }
     found
@@ -1226,6 +1263,8 @@ fn own_changes<P: Problem>(
                 location,
                 after_index,
                 before: None,
+                past: None,
+                in_layer: false,
             }
         })
         .collect()

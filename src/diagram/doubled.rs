@@ -8,7 +8,7 @@
 //! (v′\[k\] = 0), period 2T; the initial tangent is v′, so the corrector fixes the new
 //! orbit's amplitude and ω follows (see [`flip_start`]).
 
-use super::periodic_branches::{boundary_layers, measured, periodic_points, r_max};
+use super::periodic_branches::{measured, periodic_points, r_max};
 use super::segments::{Runs, add_periodic};
 use super::{Figure, PointData, Watch};
 use crate::continuation::periodic::Periodic;
@@ -41,11 +41,8 @@ pub const DOUBLED_MODE: &str = "periodic, polar coordinates, period doubled";
 /// Whether detection `d` of `b` is a flip from which a doubled branch is started: not one
 /// inside a grazing layer, which is the stiff-wall limit's discontinuous flip, whose
 /// doubled branch this smooth branch switch cannot start.
-pub fn switches_at_flip(b: &Branch, d: &Detection) -> bool {
-    let Some(i) = b.detections.iter().position(|x| std::ptr::eq(x, d)) else {
-        return false;
-    };
-    d.change == Change::PeriodDoubling && !boundary_layers(b).iter().any(|&(_, j)| j == i)
+pub fn switches_at_flip(d: &Detection) -> bool {
+    d.change == Change::PeriodDoubling && !d.in_layer
 }
 
 /// The piece (`class`) of the period-1 orbit at the flip point `at`.

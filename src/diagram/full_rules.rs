@@ -159,7 +159,7 @@ where
                 },
                 Either::B(periodic),
             ) => match (d.change, periodic) {
-                (Change::PeriodDoubling, _) if switches_at_flip(branch, d) => {
+                (Change::PeriodDoubling, _) if switches_at_flip(d) => {
                     // A problem of its own, with no upward-section rule: the doubled orbit
                     // crosses the section twice a period, once each way near a tangency.
                     let kind = Kind::Periodic {

@@ -134,96 +134,6 @@ pub fn periodic_points<F: Form<N>, M: Fn(f64) -> Filippov<F, N> + Sync, const N:
         .collect()
 }
 
-/// How far past a located boundary point (in arclength) the spectrum of the new side is
-/// taken. With a wall of finite stiffness k_b the vector field is continuous at r = R_c,
-/// and a grazing orbit's monodromy matrix changes continuously but like the square root of
-/// the penetration, with a large factor: past the point where P2 reaches the wall, a real
-/// multiplier runs from inside the unit circle (−0.8 at 3e-7 in ω) to −16 at 1.5e-3.
-/// That thin layer is the stiff-wall limit's jump, resolved; the located point lies at
-/// its start (within 1e-9), so the new side's spectrum is taken 1e-3 further — past the
-/// steep part, and short of the next change of event structure in this model.
-pub const PAST_BOUNDARY: f64 = 1e-3;
-
-/// The point `PAST_BOUNDARY` (arclength) beyond a located boundary point on its new side:
-/// one step along the located point's tangent where that lands in the same event
-/// structure; otherwise a march along the branch in steps that start at 1e-6 and grow
-/// fourfold (at most 16 tries). Inside the layer the branch may turn sharply — past P6's
-/// grazing point it folds back 3e-8 later in ω — and then the long step finds nothing.
-/// The march stops short where the event structure changes again; the located point
-/// itself is returned if not even its first step succeeds.
-fn past<P: Problem>(problem: &P, at: &Point) -> Point {
-    let s = crate::continuation::Settings::default();
-    let step = |from: &Point, ds: f64| crate::continuation::step_from(problem, from, ds, &s);
-    if let Ok(q) = step(at, PAST_BOUNDARY)
-        && q.signature == at.signature
-    {
-        return q;
-    }
-    let (mut here, mut walked, mut ds): (Point, f64, f64) = (at.clone(), 0.0, 1e-6);
-    for _ in 0..16 {
-        if walked >= PAST_BOUNDARY {
-            break;
-        }
-        let len = ds.min(PAST_BOUNDARY - walked);
-        match step(&here, len) {
-            Ok(q) if q.signature == at.signature => {
-                (here, walked, ds) = (q, walked + len, 4.0 * ds);
-            }
-            Ok(_) => break,
-            Err(_) => ds *= 0.25,
-        }
-    }
-    here
-}
-
-/// How close (in ω) to a boundary point a smooth bifurcation on its new side counts as
-/// part of it: inside the layer of a finite-stiffness wall (see [`PAST_BOUNDARY`]) a
-/// grazing orbit's multiplier passes −1 or +1 steeply — the stiff-wall limit's
-/// discontinuous flip or fold, resolved — and the jump path to the spectrum past the
-/// layer shows that crossing.
-pub const LAYER: f64 = 1e-3;
-
-/// Pairs (boundary detection, smooth detection after it within [`LAYER`]): every smooth
-/// bifurcation between a boundary point and the next change of event structure that lies
-/// that close (past P6's grazing point, a fold 3e-8 and a flip 6e-6 further in ω). Also an
-/// unlocated fold just before a boundary point: at a discontinuous fold
-/// the branch turns back at the boundary itself, and the tangent at the bracket's old end,
-/// computed beside a kink of the residual, can show that turn a little early (at the
-/// rolling onset on P4 with some step lengths).
-pub fn boundary_layers(b: &Branch) -> Vec<(usize, usize)> {
-    let d = &b.detections;
-    let near = |x: &crate::continuation::Detection, i: usize| {
-        (x.point.lambda - d[i].point.lambda).abs() < LAYER
-    };
-    (0..d.len())
-        .filter(|&i| d[i].change == Change::Signature)
-        .flat_map(|i| {
-            let after = d
-                .iter()
-                .enumerate()
-                .skip(i + 1)
-                .take_while(|(_, x)| x.change != Change::Signature)
-                .filter(move |(_, x)| {
-                    matches!(
-                        x.change,
-                        Change::PeriodDoubling | Change::Fold | Change::NeimarkSacker
-                    ) && near(x, i)
-                })
-                .map(move |(j, _)| (i, j));
-            let before = d[..i]
-                .iter()
-                .enumerate()
-                .rev()
-                .take_while(|(_, x)| x.change != Change::Signature)
-                .filter(move |(_, x)| {
-                    x.change == Change::Fold && x.location == Location::Guess && near(x, i)
-                })
-                .map(move |(j, _)| (i, j));
-            after.chain(before).collect::<Vec<_>>()
-        })
-        .collect()
-}
-
 /// The detections of a periodic branch as bifurcations of the figure, each with the index
 /// of its detection; unlabelled (the segments they lie on name them: see
 /// [`super::segments`]).
@@ -233,10 +143,9 @@ pub fn located_points<P: Problem>(
     y: impl Fn(&Point) -> f64,
 ) -> Vec<(usize, Bifurcation)> {
     let mut out = Vec::new();
-    let layers = boundary_layers(b);
     for (i, d) in b.detections.iter().enumerate() {
-        if layers.iter().any(|&(_, smooth)| smooth == i) {
-            continue; // part of the discontinuous bifurcation before it
+        if d.in_layer {
+            continue; // part of the discontinuous bifurcation beside it
         }
         let mut details = NamedValues::default();
         let (kind, before, after, path) = match d.change {
@@ -283,7 +192,7 @@ pub fn located_points<P: Problem>(
                     details.0.push(("omega_bracketed".into(), d.point.lambda));
                     details.0.push(("extrapolation_error".into(), error));
                 }
-                let after = past(problem, &d.point);
+                let after = d.past.as_deref().unwrap_or(&d.point);
                 let (Some(m0), Some(m1)) = (
                     problem.stability_matrix(&pb.u, pb.lambda),
                     problem.stability_matrix(&after.u, after.lambda),
