@@ -84,7 +84,7 @@ fn fig9_holds_the_oscillatory_whirl_the_sweep_lands_on() {
         seed::converge(&p, found, s.integration, &s.continuation, PERIOD_AGREEMENT).unwrap();
     let m = seeded.problem.measures(&seeded.point.u, 2.4).unwrap();
     assert!((m.r_max - 1.355).abs() < 0.01, "max r {}", m.r_max);
-    let (label, d) = seed::nearest_branch(fig9(), 2.4, m.period, m.r_max, p.clearance())
+    let (label, d) = seed::nearest_branch(&fig9().branches, 2.4, m.period, m.r_max, p.clearance())
         .expect("a branch spans ω = 2.4");
     assert!(d < ON_BRANCH, "nearest branch {label} is {d:e} away");
     let branch = fig9().branches.iter().find(|b| b.label == label).unwrap();

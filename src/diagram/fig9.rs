@@ -444,10 +444,12 @@ where
         if starts.is_empty() {
             return Vec::new();
         }
-        let mut known = Figure::empty(9);
-        for d in self.drawn.iter().flatten() {
-            super::segments::merge(&mut known, d.branches.clone(), d.bifurcations.clone());
-        }
+        let known: Vec<_> = self
+            .drawn
+            .iter()
+            .flatten()
+            .flat_map(|d| &d.branches)
+            .collect();
         super::seed::attractor_seeds(params, s, &starts, &known, self.watch)
     }
 

@@ -263,14 +263,14 @@ pub fn converge(
 /// max r (over R_c) from the branch's points linearly interpolated in ω; `None` if no
 /// branch spans `omega`. The interpolation between continuation points (steps ≤ 0.1 in
 /// arclength) is what limits the accuracy: see [`ON_BRANCH`].
-pub fn nearest_branch(
-    fig: &super::Figure,
+pub fn nearest_branch<'a>(
+    branches: impl IntoIterator<Item = &'a super::BranchData>,
     omega: f64,
     period: f64,
     r_max: f64,
     clearance: f64,
-) -> Option<(&str, f64)> {
-    nearest(fig, super::SolutionKind::Periodic, omega, |at| {
+) -> Option<(&'a str, f64)> {
+    nearest(branches, super::SolutionKind::Periodic, omega, |at| {
         let t = at(|p| p.period)?;
         let r = at(|p| p.r_max)?;
         Some(((t - period).abs() / period).max((r - r_max).abs() / clearance))
@@ -280,13 +280,13 @@ pub fn nearest_branch(
 /// The equilibrium branch of `fig` nearest to an equilibrium of radius `r` at `omega`,
 /// and the difference of r over R_c (interpolated linearly in ω between the branch's
 /// points); `None` if no equilibrium branch spans `omega`.
-pub fn nearest_equilibrium(
-    fig: &super::Figure,
+pub fn nearest_equilibrium<'a>(
+    branches: impl IntoIterator<Item = &'a super::BranchData>,
     omega: f64,
     r: f64,
     clearance: f64,
-) -> Option<(&str, f64)> {
-    nearest(fig, super::SolutionKind::Equilibrium, omega, |at| {
+) -> Option<(&'a str, f64)> {
+    nearest(branches, super::SolutionKind::Equilibrium, omega, |at| {
         Some((at(|p| p.r)? - r).abs() / clearance)
     })
 }
@@ -294,15 +294,15 @@ pub fn nearest_equilibrium(
 /// The branch of `kind` with the smallest `distance` at `omega`, over every pair of
 /// consecutive points that spans `omega`; `distance` is given the linear interpolation
 /// in ω of a measure of the two points.
-fn nearest(
-    fig: &super::Figure,
+fn nearest<'a>(
+    branches: impl IntoIterator<Item = &'a super::BranchData>,
     kind: super::SolutionKind,
     omega: f64,
     distance: impl Fn(&dyn Fn(fn(&super::PointData) -> Option<f64>) -> Option<f64>) -> Option<f64>,
-) -> Option<(&str, f64)> {
+) -> Option<(&'a str, f64)> {
     let distance = &distance;
-    fig.branches
-        .iter()
+    branches
+        .into_iter()
         .filter(|b| b.kind == kind)
         .flat_map(|b| {
             b.points.windows(2).filter_map(move |w| {
@@ -349,14 +349,15 @@ pub const JUMP_SETTLE: f64 = 800.0;
 /// The branch seeds through the attractors that the jumps from `starts` land on (each a
 /// stationary state and the ω past a loss of stability, see `fig9`'s jump starts): each
 /// start simulated for [`JUMP_SETTLE`], and the periodic attractor it settles on, unless
-/// it lies on a branch of `fig` already, a seed of kind [`ATTRACTOR`] followed both ways.
+/// it lies on one of the `known` branches already, a seed of kind [`ATTRACTOR`] followed
+/// both ways.
 /// Starts that settle on no periodic motion (an equilibrium, a motion at the centre, or
 /// one still drifting) seed nothing. The simulations run in parallel.
 pub fn attractor_seeds(
     params: &Params,
     s: &super::periodic_branches::PeriodicSettings,
     starts: &[(f64, SVector<f64, 6>)],
-    fig: &super::Figure,
+    known: &[&super::BranchData],
     watch: &super::Watch,
 ) -> Vec<(String, EngineSeed<Kind>)> {
     use rayon::prelude::*;
@@ -380,9 +381,15 @@ pub fn attractor_seeds(
             .ok()?;
             let seeded = converge(params, found, s.integration, &cont, PERIOD_AGREEMENT).ok()?;
             let m = seeded.problem.measures(&seeded.point.u, omega)?;
-            let known = nearest_branch(fig, omega, m.period, m.r_max, params.clearance())
-                .is_some_and(|(_, d)| d < ON_BRANCH);
-            (!known).then(|| {
+            let on_one = nearest_branch(
+                known.iter().copied(),
+                omega,
+                m.period,
+                m.r_max,
+                params.clearance(),
+            )
+            .is_some_and(|(_, d)| d < ON_BRANCH);
+            (!on_one).then(|| {
                 let name = format!("the attractor a jump to omega = {omega} lands on");
                 (name, attractor_seed(&seeded.point))
             })
@@ -438,7 +445,8 @@ pub fn continue_into(
         PERIOD_AGREEMENT,
     )?;
     if let Some(m) = seeded.problem.measures(&seeded.point.u, omega)
-        && let Some((label, d)) = nearest_branch(fig, omega, m.period, m.r_max, params.clearance())
+        && let Some((label, d)) =
+            nearest_branch(&fig.branches, omega, m.period, m.r_max, params.clearance())
         && d < ON_BRANCH
     {
         return Err(ContinueError::Known(label.to_string(), d));

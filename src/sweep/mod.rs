@@ -233,10 +233,15 @@ pub fn step_branch(
     let nearest = figures.iter().filter_map(|f| {
         let found = match (m.recurrence, m.period) {
             (Recurrence::Periodic(_), Some(t)) => {
-                crate::diagram::seed::nearest_branch(f, step.omega, t, m.r_max, clearance)
+                crate::diagram::seed::nearest_branch(&f.branches, step.omega, t, m.r_max, clearance)
             }
             _ if m.r_max - m.r_min <= CONSTANT_R * clearance => {
-                crate::diagram::seed::nearest_equilibrium(f, step.omega, m.r_mean, clearance)
+                crate::diagram::seed::nearest_equilibrium(
+                    &f.branches,
+                    step.omega,
+                    m.r_mean,
+                    clearance,
+                )
             }
             _ => None,
         };
