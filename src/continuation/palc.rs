@@ -417,6 +417,17 @@ fn correct<P: Problem>(
     correct_from(p, x_pred, x_pred, t, s, max_move, Converged::Stepped)
 }
 
+/// [`correct`] for a step of the predictor–corrector ([`Converged::Step`]), which is taken
+/// again shorter when it fails.
+fn correct_step<P: Problem>(
+    p: &P,
+    x_pred: &DVector<f64>,
+    t: &DVector<f64>,
+    s: &Settings,
+) -> Result<(DVector<f64>, usize), String> {
+    correct_from(p, x_pred, x_pred, t, s, f64::INFINITY, Converged::Step)
+}
+
 /// Which iterate Newton returns.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Converged {
@@ -825,15 +836,7 @@ impl<P: Problem, O: Observer> Run<'_, P, O> {
         let tried = self.ds;
         let (x, iters) = loop {
             let x_pred = &x_prev + &prev.tangent * self.ds;
-            match correct_from(
-                p,
-                &x_pred,
-                &x_pred,
-                &prev.tangent,
-                s,
-                f64::INFINITY,
-                Converged::Step,
-            ) {
+            match correct_step(p, &x_pred, &prev.tangent, s) {
                 Ok(ok) => break ok,
                 Err(message) => {
                     self.ds *= 0.5;
