@@ -15,7 +15,8 @@ use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Follow a bifurcation of an equilibrium figure in a second parameter, ω free.
+/// Follow a bifurcation of an equilibrium figure, or P1's Neimark–Sacker point, in a second
+/// parameter, ω free.
 ///
 /// Computes the figure (6: Whirl Model, 8: full model) at --param = --from, takes its point
 /// --bifurcation as the continuation located it, and follows it to --param = --to: a Hopf
@@ -25,13 +26,20 @@ use std::path::{Path, PathBuf};
 /// turning points, where the curve leaves its smooth piece); --yaml writes every point
 /// with ω, the parameter under its own name, the test functions and the eigenvalues.
 ///
+/// With --figure 9 the point is P1's Neimark–Sacker point (P1a.3 at the paper's values),
+/// followed by shooting: each point has the orbit's start, period and Floquet
+/// multipliers; the codimension-2 points are the strong resonances 1:1–1:4 and where P1
+/// gains or loses its stick phase (`stick_loss`), and the output says which it did not
+/// meet.
+///
 /// With --session FILE the curve is also stored in that session (the notebook's
 /// two-parameter view, key `6`), replacing a curve of the same point, parameter and range;
 /// the file is checked before the work (it loads, it is not a shipped template, no
 /// notebook has it open) and saved atomically.
 #[derive(Clone, Debug, Args)]
 pub struct CurveArgs {
-    /// Which equilibrium figure: 6 (Whirl Model) or 8 (full model).
+    /// Which figure: 6 (Whirl Model) or 8 (full model) for equilibria, 9 for P1's
+    /// Neimark–Sacker point.
     #[arg(long, value_name = "N")]
     pub figure: u32,
     /// The figure's label of the point to follow (c, f, d, g, H1, F1, …).
@@ -182,6 +190,9 @@ pub fn print(c: &Curve, out: &mut impl Write) -> std::io::Result<()> {
     if c.codim2.is_empty() {
         writeln!(out, "  no codimension-2 point on the way")?;
     }
+    for note in &c.notes {
+        writeln!(out, "  {note}")?;
+    }
     for d in &c.codim2 {
         writeln!(
             out,
@@ -227,6 +238,9 @@ impl Serialize for CurveYaml<'_> {
         m.serialize_entry("stop", &stopped(&c.stop))?;
         let codim2: Vec<_> = c.codim2.iter().map(|d| Codim2Yaml(c.param, d)).collect();
         m.serialize_entry("codim2_points", &codim2)?;
+        if !c.notes.is_empty() {
+            m.serialize_entry("notes", &c.notes)?;
+        }
         let points: Vec<_> = c.points.iter().map(|q| PointYaml(c.param, q)).collect();
         m.serialize_entry("points", &points)?;
         m.end()
@@ -242,12 +256,20 @@ impl Serialize for PointYaml<'_> {
         m.serialize_entry("omega", &q.omega)?;
         m.serialize_entry(name, &q.p)?;
         m.serialize_entry("state", &q.state)?;
+        if let Some(t) = q.period {
+            m.serialize_entry("period", &t)?;
+        }
         if let Some(f) = q.frequency {
             m.serialize_entry("frequency", &f)?;
         }
         let tests: Vec<(&str, f64)> = q.tests.clone();
         m.serialize_entry("tests", &Named(&tests))?;
-        m.serialize_entry("eigenvalues", &crate::diagram::pairs(&q.eigenvalues))?;
+        let spectrum = if q.period.is_some() {
+            "multipliers"
+        } else {
+            "eigenvalues"
+        };
+        m.serialize_entry(spectrum, &crate::diagram::pairs(&q.eigenvalues))?;
         m.end()
     }
 }

@@ -29,6 +29,8 @@ pub enum CurveKind {
     Hopf,
     Fold,
     Boundary,
+    /// P1's Neimark–Sacker point (Fig. 9), by shooting: see [`super::periodic_curve`].
+    NeimarkSacker,
 }
 
 /// One point of a curve.
@@ -37,12 +39,16 @@ pub struct CurvePoint {
     pub omega: f64,
     /// The second parameter's value.
     pub p: f64,
-    /// The equilibrium's state (in the coordinates of its piece).
+    /// The equilibrium's state (in the coordinates of its piece), or the periodic orbit's
+    /// start z0 on its section.
     pub state: Vec<f64>,
+    /// The periodic orbit's period (Neimark–Sacker curves only).
+    pub period: Option<f64>,
     /// The curve's test functions, by name (see [`Problem::test_name`]).
     pub tests: Vec<(&'static str, f64)>,
     /// The Hopf frequency √κ (Hopf curves only).
     pub frequency: Option<f64>,
+    /// The equilibrium's eigenvalues, or the orbit's Floquet multipliers.
     pub eigenvalues: Vec<Complex<f64>>,
 }
 
@@ -75,6 +81,8 @@ pub struct Curve {
     pub stop: StopReason,
     /// The curve's ω solved at p = `to` exactly, if it got there.
     pub omega_at_to: Option<f64>,
+    /// What the curve met and did not meet, in words (Neimark–Sacker curves).
+    pub notes: Vec<String>,
 }
 
 /// Why a curve could not be followed.
@@ -82,7 +90,9 @@ pub struct Curve {
 pub enum CurveError {
     #[error("{0}")]
     Diagram(#[from] DiagramError),
-    #[error("figure {0} is not an equilibrium figure: curves follow points of Figs. 6 and 8")]
+    #[error(
+        "figure {0} is not an equilibrium figure: curves follow points of Figs. 6 and 8, and P1's Neimark–Sacker point of Fig. 9"
+    )]
     Figure(u32),
     #[error("{param} = {value}: {reason}")]
     Param {
@@ -100,6 +110,10 @@ pub enum CurveError {
         "{label} is a {change:?} detection: only Hopf points, folds and boundary points have curves"
     )]
     Kind { label: String, change: Change },
+    #[error(
+        "{label} is a {change:?} detection of P1: on Fig. 9 only P1's Neimark–Sacker point has a curve"
+    )]
+    NotNeimarkSacker { label: String, change: Change },
     #[error("the curve of {label} could not be started at {param} = {value}: {reason}")]
     Start {
         label: String,
@@ -141,6 +155,9 @@ pub fn follow(params: &Params, r: &Request, watch: &Watch) -> Result<Curve, Curv
         })
     };
     let (start, _) = (at(r.from)?, at(r.to)?);
+    if r.figure == 9 {
+        return super::periodic_curve::follow(params, param, r, watch);
+    }
     let mut s = EquilibriumSettings::default();
     s.continuation.locate_tol = 1e-13;
     let (labelled, kind_of) = match r.figure {
@@ -305,12 +322,8 @@ impl Job<'_> {
             omega: q.u[omega_index],
             p: q.lambda,
             state: q.u.rows(0, omega_index).iter().copied().collect(),
-            tests: curve
-                .test_functions(&q.u, q.lambda)
-                .into_iter()
-                .enumerate()
-                .map(|(i, v)| (curve.test_name(i), v))
-                .collect(),
+            tests: named_tests(curve, q),
+            period: None,
             frequency: frequency(&q.u),
             eigenvalues: q.spectrum.values.clone(),
         };
@@ -332,17 +345,7 @@ impl Job<'_> {
                 })
             })
             .collect();
-        // The last point lies within one step of `to` when the curve got there: solved at
-        // `to` itself, it gives the curve's ω at the end value.
-        let reached = matches!(b.stop, StopReason::LeftWindow { .. })
-            && b.points
-                .last()
-                .is_some_and(|q| (q.lambda - self.to).abs() <= s.ds_max);
-        let omega_at_to = reached
-            .then(|| b.points.last())
-            .flatten()
-            .and_then(|q| solve_at(curve, &q.u, self.to, &s).ok())
-            .map(|q| q.u[omega_index]);
+        let omega_at_to = omega_at(curve, &b, self.to, &s, omega_index);
         Ok(Curve {
             figure: self.figure,
             label: self.point.label.clone(),
@@ -355,8 +358,39 @@ impl Job<'_> {
             codim2,
             stop: b.stop,
             omega_at_to,
+            notes: Vec::new(),
         })
     }
+}
+
+/// A curve point's test functions, by name.
+pub fn named_tests<P: Problem>(curve: &P, q: &Point) -> Vec<(&'static str, f64)> {
+    curve
+        .test_functions(&q.u, q.lambda)
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| (curve.test_name(i), v))
+        .collect()
+}
+
+/// The curve's ω (unknown `omega_index`) solved at p = `to` exactly, if the curve `b` got
+/// there: its last point then lies within one step of `to`.
+pub fn omega_at<P: Problem>(
+    curve: &P,
+    b: &crate::continuation::Branch,
+    to: f64,
+    s: &Settings,
+    omega_index: usize,
+) -> Option<f64> {
+    let reached = matches!(b.stop, StopReason::LeftWindow { .. })
+        && b.points
+            .last()
+            .is_some_and(|q| (q.lambda - to).abs() <= s.ds_max);
+    reached
+        .then(|| b.points.last())
+        .flatten()
+        .and_then(|q| solve_at(curve, &q.u, to, s).ok())
+        .map(|q| q.u[omega_index])
 }
 
 /// Continuation settings for a curve from `from` to `to`: steps scaled to the span (taken

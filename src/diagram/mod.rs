@@ -14,6 +14,7 @@ pub mod full_rules;
 pub mod jump;
 pub mod junction;
 pub mod periodic_branches;
+pub mod periodic_curve;
 pub mod piecewise;
 pub mod seed;
 pub mod segments;

@@ -10,7 +10,8 @@
 //! * [`hopf`]: the Hopf curve (generalised Hopf, Bogdanov–Takens on it);
 //! * [`boundary`]: the boundary curve of a non-smooth system (an equilibrium on a switching
 //!   surface);
-//! * [`model`]: the model's modes as two-parameter fields.
+//! * [`model`]: the model's modes as two-parameter fields;
+//! * [`periodic`]: the Neimark–Sacker curve of a periodic orbit, by shooting.
 //!
 //! On every curve the loop's own fold test (dp/ds changing sign) still applies: it marks
 //! where the curve turns back in p (at a cusp, the fold curve does).
@@ -26,6 +27,7 @@ pub mod field;
 pub mod fold;
 pub mod hopf;
 pub mod model;
+pub mod periodic;
 
 pub use boundary::{BoundaryCurve, Switching};
 pub use field::Field;

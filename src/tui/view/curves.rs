@@ -101,6 +101,7 @@ pub fn inspector(frame: &mut Frame, area: Rect, app: &App) {
         crate::diagram::curve::CurveKind::Hopf => "Hopf curve",
         crate::diagram::curve::CurveKind::Fold => "fold curve",
         crate::diagram::curve::CurveKind::Boundary => "boundary curve",
+        crate::diagram::curve::CurveKind::NeimarkSacker => "Neimark–Sacker curve",
     };
     let mut lines = vec![
         Line::from(Span::styled(
