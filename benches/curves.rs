@@ -5,6 +5,11 @@
 //! once, outside the measurement. `curve_h1_b2` is the whole of `stickwhirl curve --figure
 //! 8 --bifurcation H1 --param B2 --from 0.001 --to 1` without its output: Fig. 8, the
 //! label resolved, the curve followed and its two generalised Hopf points located.
+//! `p1_ns_t0` is the whole of `stickwhirl curve --figure 9 --bifurcation P1a.3 --param T0
+//! --from 0.1 --to 0.4` without its output (issue 14's target: under 10 s on 2 cores): P1
+//! continued both ways at T0 = 0.1 and its points named, the Neimark–Sacker point taken
+//! from its typed detection, the curve followed and its stick-loss point located; 10
+//! samples (groups `curves_ns`, `curves_ns_cpu`), since one takes seconds.
 
 #[path = "common/cpu_time.rs"]
 mod cpu_time;
@@ -83,6 +88,40 @@ fn group<M: Measurement>(g: &mut BenchmarkGroup<'_, M>) {
     g.bench_function("curve_h1_b2", |b| b.iter(whole));
 }
 
+fn ns_group<M: Measurement>(g: &mut BenchmarkGroup<'_, M>) {
+    let base = Params::default();
+    let request = Request {
+        figure: 9,
+        label: "P1a.3",
+        param: "T0",
+        from: 0.1,
+        to: 0.4,
+    };
+    let whole = || curve::follow(&base, &request, &Watch::default()).unwrap();
+    let c = whole();
+    eprintln!(
+        "P1a.3 in T0: {} points, {} codimension-2 points, omega at 0.4 = {:?}",
+        c.points.len(),
+        c.codim2.len(),
+        c.omega_at_to
+    );
+    g.bench_function("p1_ns_t0", |b| b.iter(whole));
+}
+
+fn ns_wall(c: &mut Criterion) {
+    let mut g = c.benchmark_group("curves_ns");
+    g.sample_size(10);
+    ns_group(&mut g);
+    g.finish();
+}
+
+fn ns_cpu(c: &mut Criterion<ProcessCpu>) {
+    let mut g = c.benchmark_group("curves_ns_cpu");
+    g.sample_size(10);
+    ns_group(&mut g);
+    g.finish();
+}
+
 fn wall(c: &mut Criterion) {
     let mut g = c.benchmark_group("curves");
     g.sample_size(20);
@@ -97,10 +136,10 @@ fn cpu(c: &mut Criterion<ProcessCpu>) {
     g.finish();
 }
 
-criterion_group!(benches, wall);
+criterion_group!(benches, wall, ns_wall);
 criterion_group! {
     name = cpu_time;
     config = Criterion::default().with_measurement(ProcessCpu);
-    targets = cpu
+    targets = cpu, ns_cpu
 }
 criterion_main!(benches, cpu_time);
