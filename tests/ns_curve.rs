@@ -228,10 +228,12 @@ fn the_test_functions_lateral_derivative_vanishes_on_p1() {
 
 #[path = "common/binary.rs"]
 mod binary;
+#[path = "common/own_session.rs"]
+mod own_session;
 
 /// From the command line: P1's other located points are refused with what they are, and
 /// P1a.3's curve is written with each point's period and multipliers, the parameter under
-/// its own name, its stick-loss point and what it did not meet.
+/// its own name, its stick-loss point and what it did not meet, and stored in the session.
 #[test]
 fn the_command_line_follows_p1s_neimark_sacker_point_and_refuses_its_other_points() {
     let (ok, _, err) = binary::stickwhirl(&[
@@ -265,7 +267,11 @@ fn the_command_line_follows_p1s_neimark_sacker_point_and_refuses_its_other_point
         "{err}"
     );
     let yaml = binary::tmp("ns.yaml");
+    let session = binary::tmp("own.yaml");
+    std::fs::write(&session, own_session::own_copy_text()).unwrap();
     let (ok, out, err) = binary::stickwhirl(&[
+        "--session",
+        session.to_str().unwrap(),
         "curve",
         "--figure",
         "9",
@@ -292,4 +298,15 @@ fn the_command_line_follows_p1s_neimark_sacker_point_and_refuses_its_other_point
     }
     assert_eq!(doc["curve"].as_str(), Some("neimark_sacker"));
     assert_eq!(doc["codim2_points"][0]["kind"].as_str(), Some("stick_loss"));
+    // Stored in the session, with the periods and multipliers.
+    let stored = stickwhirl::session::load(&session).unwrap();
+    let c = &stored.curves[0];
+    assert_eq!((c.figure, c.curve), (9, CurveKind::NeimarkSacker));
+    assert_eq!(c.points.len(), points.len());
+    assert!(
+        c.points
+            .iter()
+            .all(|q| q.period.is_some() && q.eigenvalues.len() == 6)
+    );
+    assert_eq!(c.codim2_points[0].kind, "stick_loss");
 }

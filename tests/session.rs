@@ -542,6 +542,27 @@ fn a_version_3_session_with_curves_round_trips_through_a_file() {
     assert!(!Session::leine2002().to_yaml().unwrap().contains("curves"));
 }
 
+/// P1's Neimark–Sacker curve (Fig. 9, points with a period and multipliers) round-trips
+/// beside the equilibrium curves, whose points have no period and load as before; a period
+/// of 0 is refused with its line.
+#[test]
+fn a_periodic_curve_round_trips_and_its_period_is_checked() {
+    let mut s = with_curves();
+    s.curves.push(handmade_curve::ns_p1());
+    let text = s.to_yaml().unwrap();
+    assert!(text.contains("- figure: 9") && text.contains("  curve: neimark_sacker"));
+    assert_eq!(text.matches("    period: ").count(), 5, "{text}");
+    let back = session::parse(&text, std::path::Path::new("s.yaml")).unwrap();
+    assert_eq!(back, s);
+    assert_eq!(back.curves[0].points[0].period, None);
+    assert_eq!(back.curves[2].points[0].period, Some(3.7));
+    refused_at(
+        &text.replacen("    period: 3.7", "    period: 0.0", 1),
+        "    period: 0.0",
+        "the curve point's period = 0 must be a finite number in [1e-9, 1000000]",
+    );
+}
+
 /// Each bad value of a curve entry is refused with its field and its line.
 #[test]
 fn a_bad_curve_field_is_refused_with_its_name_and_line() {

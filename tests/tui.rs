@@ -1322,3 +1322,29 @@ fn enter_uses_the_parameters_the_curve_was_followed_at() {
         a.status.1
     );
 }
+
+/// P1's Neimark–Sacker curve (Fig. 9, in T0) in the two-parameter view: its inspector
+/// names the curve, shows the orbit's period and its Floquet multipliers (not
+/// eigenvalues), and marks the stick-loss point.
+#[test]
+fn six_shows_a_neimark_sacker_curve_with_its_period_and_multipliers() {
+    let mut s = session();
+    s.curves = vec![handmade_curve::ns_p1()];
+    let (mut a, mut w) = (App::with_session(s, None, PLAIN), Worker::new());
+    press(&mut a, &mut w, "6");
+    shows(
+        &a,
+        &[
+            "curves in (ω, T0)",
+            "Fig. 9 P1a.3 in T0",
+            "Neimark–Sacker curve, Fig. 9",
+            "period T = 3.70000",
+            "multipliers (|·|):",
+            "◆stick",
+        ],
+    );
+    let screen_text = screen(&a, 80, 24);
+    assert!(!screen_text.contains("eigenvalues"), "{screen_text}");
+    press(&mut a, &mut w, "n");
+    shows(&a, &["◆ stick at T0 = 0.27000"]);
+}

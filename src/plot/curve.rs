@@ -23,7 +23,9 @@ fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 }
 
 /// The usual short name of a codimension-2 point (GH generalised Hopf, BT
-/// Bogdanov–Takens, CP cusp, LP a turn of the curve in p, wall: the curve leaves its piece).
+/// Bogdanov–Takens, CP cusp, LP a turn of the curve in p, wall: the curve leaves its piece;
+/// on a Neimark–Sacker curve R1–R4 the strong resonances 1:1–1:4, stick: P1's stick phase
+/// gained or lost).
 pub fn codim2_short(name: &str) -> &str {
     match name {
         "generalised_hopf" => "GH",
@@ -31,6 +33,11 @@ pub fn codim2_short(name: &str) -> &str {
         "cusp" => "CP",
         "turning_point" => "LP",
         "boundary" => "wall",
+        "resonance_1_1" => "R1",
+        "resonance_1_2" => "R2",
+        "resonance_1_3" => "R3",
+        "resonance_1_4" => "R4",
+        "stick_loss" => "stick",
         other => other,
     }
 }

@@ -188,12 +188,13 @@ pub fn curve_figure<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
     let v = d.deserialize_any(Whole {
         what: "curves[].figure",
         lo: 6,
-        hi: 8,
+        hi: 9,
     })?;
     match v {
-        6 | 8 => Ok(v as u32),
+        6 | 8 | 9 => Ok(v as u32),
         _ => Err(D::Error::custom(format!(
-            "curves[].figure = {v}: curves follow points of the equilibrium figures 6 and 8"
+            "curves[].figure = {v}: curves follow points of the equilibrium figures 6 and 8, \
+             and P1's Neimark–Sacker point of Fig. 9"
         ))),
     }
 }
@@ -260,6 +261,17 @@ pub fn some_curve_omega<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, 
 pub fn some_frequency<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
     d.deserialize_f64(Finite {
         what: "the curve point's frequency",
+    })
+    .map(Some)
+}
+
+/// A periodic curve point's period, in [1e-9, 1e6] s (checked in the visitor, so that the
+/// refusal carries the value's line).
+pub fn some_period<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    d.deserialize_f64(Real {
+        what: "the curve point's period",
+        lo: 1e-9,
+        hi: 1e6,
     })
     .map(Some)
 }

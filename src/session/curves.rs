@@ -18,7 +18,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StoredCurve {
-    /// The equilibrium figure the followed point was located on: 6 or 8.
+    /// The figure the followed point was located on: 6 or 8 (an equilibrium's), or 9
+    /// (P1's Neimark–Sacker point).
     #[serde(deserialize_with = "checked::curve_figure")]
     pub figure: u32,
     /// The figure's label of the point followed (c, f, d, H1, F1, …).
@@ -62,9 +63,18 @@ pub struct StoredPoint {
     /// The second parameter's value.
     #[serde(deserialize_with = "checked::curve_p")]
     pub p: f64,
-    /// The equilibrium's state (in the coordinates of its piece).
+    /// The equilibrium's state (in the coordinates of its piece), or the periodic orbit's
+    /// start on its section.
     #[serde(deserialize_with = "checked::finite_list")]
     pub state: Vec<f64>,
+    /// The periodic orbit's period (Neimark–Sacker curves only; absent in the files of
+    /// equilibrium curves, which load as before).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "checked::some_period"
+    )]
+    pub period: Option<f64>,
     /// The Hopf frequency √κ (Hopf curves only).
     #[serde(
         default,
@@ -75,7 +85,8 @@ pub struct StoredPoint {
     /// The curve's test functions, by name.
     #[serde(deserialize_with = "checked::finite_named")]
     pub tests: NamedValues,
-    /// The equilibrium's eigenvalues, `[re, im]`.
+    /// The equilibrium's eigenvalues, or the periodic orbit's Floquet multipliers (when it
+    /// has a `period`), `[re, im]`.
     #[serde(deserialize_with = "checked::finite_pairs")]
     pub eigenvalues: Vec<[f64; 2]>,
 }
@@ -120,6 +131,7 @@ impl From<&CurvePoint> for StoredPoint {
             omega: q.omega,
             p: q.p,
             state: q.state.clone(),
+            period: q.period,
             frequency: q.frequency,
             tests: NamedValues(q.tests.iter().map(|(k, v)| ((*k).into(), *v)).collect()),
             eigenvalues: crate::diagram::pairs(&q.eigenvalues),

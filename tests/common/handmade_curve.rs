@@ -13,6 +13,7 @@ fn point(omega: f64, p: f64, test: (&str, f64), hopf: bool) -> StoredPoint {
         omega,
         p,
         state: vec![0.0, 0.0, 0.0, 0.0],
+        period: None,
         frequency: hopf.then_some(0.7 + 0.1 * p),
         tests: NamedValues(vec![(test.0.into(), test.1)]),
         eigenvalues: vec![
@@ -73,6 +74,52 @@ pub fn boundary_f() -> StoredCurve {
         omega_at_to: Some(3.5),
         stop: StopReason::LeftWindow { lambda: 0.6 },
         codim2_points: Vec::new(),
+        points,
+    }
+}
+
+/// P1's Neimark–Sacker curve over T0 from 0.2 to 0.3 (Fig. 9): ω falls with T0, P1 gains
+/// its stick phase at T0 = 0.27; each point has a period and six multipliers.
+pub fn ns_p1() -> StoredCurve {
+    let points = (0..=4)
+        .map(|i| {
+            let t0 = 0.2 + 0.025 * f64::from(i);
+            let mut q = point(
+                2.256 - 0.17 * (t0 - 0.2),
+                t0,
+                ("resonance_1_4", 1.19),
+                false,
+            );
+            q.state = vec![0.0, 0.0, 0.0, 0.0, -2.44, 0.03];
+            q.period = Some(3.5 + t0);
+            q.eigenvalues = vec![
+                [1.0, 0.0],
+                [0.17, 0.0],
+                [-0.105, 0.264],
+                [-0.105, -0.264],
+                [-0.930, 0.367],
+                [-0.930, -0.367],
+            ];
+            q
+        })
+        .collect();
+    StoredCurve {
+        figure: 9,
+        bifurcation: "P1a.3".into(),
+        curve: CurveKind::NeimarkSacker,
+        mode: "P1: stick-slip at r = 0 (stationary coordinates)".into(),
+        param: "T0".into(),
+        params: stickwhirl::model::Params::leine2002(),
+        from: 0.2,
+        to: 0.3,
+        omega_at_to: Some(2.239),
+        stop: StopReason::LeftWindow { lambda: 0.305 },
+        codim2_points: vec![StoredCodim2 {
+            kind: "stick_loss".into(),
+            omega: 2.244,
+            p: 0.27,
+            located: true,
+        }],
         points,
     }
 }

@@ -135,7 +135,13 @@ pub fn inspector(frame: &mut Frame, area: Rect, app: &App) {
     for (name, v) in &q.tests.0 {
         lines.push(Line::from(format!(" {name} = {}", num(*v))));
     }
-    lines.push(Line::from("eigenvalues (|·|):"));
+    if let Some(t) = q.period {
+        lines.push(Line::from(format!("period T = {}", num(t))));
+    }
+    lines.push(Line::from(match q.period {
+        Some(_) => "multipliers (|·|):",
+        None => "eigenvalues (|·|):",
+    }));
     for [re, im] in &q.eigenvalues {
         let sign = if *im < 0.0 { '-' } else { '+' };
         lines.push(Line::from(format!(
