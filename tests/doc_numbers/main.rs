@@ -274,3 +274,64 @@ fn a_drifted_number_is_not_found_in_its_section() {
     assert!(fails(format!("ω = {}", fixed(2.65329982458, 9))));
     assert!(fails(sci(7.83e-9, 2)));
 }
+
+/// docs/results.md's section on P1's Neimark–Sacker curve: its block is what `stickwhirl
+/// curve --figure 9` prints, and the numbers of its prose (the fall of ω over the range,
+/// the critical pair's angle and its distance to the 1:2 resonance) are those of the YAML.
+#[test]
+fn results_ns_curve_section_is_what_curve_prints() {
+    let heading = "## P1's Neimark–Sacker curve in (ω, T0)";
+    let shown = block_after("docs/results.md", heading);
+    let dir = tempfile::tempdir().unwrap();
+    let command = "curve --figure 9 --bifurcation P1a.3 --param T0 --from 0.1 --to 0.4";
+    let args: Vec<String> = format!("{command} --yaml ns.yaml")
+        .split(' ')
+        .map(String::from)
+        .collect();
+    let printed = support::run_as_given(&args, dir.path());
+    shown_in(&shown, &printed).unwrap_or_else(|e| panic!("docs/results.md NS curve: {e}"));
+    let doc: yaml_serde::Value = support::yaml(dir.path(), "ns.yaml");
+    let points = doc["points"].as_sequence().unwrap();
+    let theta: Vec<f64> = points
+        .iter()
+        .map(|q| q["tests"]["resonance_1_1"].as_f64().unwrap())
+        .collect();
+    let (lo, hi) = theta
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+            (a.min(t), b.max(t))
+        });
+    let fall = points[0]["omega"].as_f64().unwrap() - doc["omega_at_to"].as_f64().unwrap();
+    let section = support::Section::of("docs/results.md", heading);
+    section.names(&format!("stickwhirl {command}"));
+    let pi = std::f64::consts::PI;
+    section.shows(
+        "the fall of ω",
+        &format!("ω falls by {} rad/s", support::fixed(fall, 3)),
+    );
+    section.shows(
+        "the angle's range",
+        &format!(
+            "from {} down to {} rad",
+            support::fixed(hi, 2),
+            support::fixed(lo, 2)
+        ),
+    );
+    section.shows(
+        "π − θ",
+        &format!(
+            "π − θ from {} to {}",
+            support::fixed(pi - hi, 2),
+            support::fixed(pi - lo, 2)
+        ),
+    );
+    let stick = &doc["codim2_points"][0];
+    assert_eq!(stick["kind"].as_str(), Some("stick_loss"));
+    section.shows(
+        "the stick-loss point",
+        &format!(
+            "At T0 = {} the curve meets",
+            support::fixed(stick["T0"].as_f64().unwrap(), 10)
+        ),
+    );
+}

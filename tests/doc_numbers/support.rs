@@ -10,8 +10,16 @@ pub fn read(doc: &str) -> String {
 
 /// What `stickwhirl ARGS` prints on stdout, run in `dir`, with the shipped session.
 pub fn run(args: &[String], dir: &Path) -> String {
+    let mut with = vec!["--session".to_string(), session_path()];
+    with.extend_from_slice(args);
+    run_as_given(&with, dir)
+}
+
+/// What `stickwhirl ARGS` prints on stdout, run in `dir` with the arguments as given (no
+/// --session: `curve` would store its curve there; in a folder without sessions/ the
+/// built-in Appendix C parameters, the shipped session's).
+pub fn run_as_given(args: &[String], dir: &Path) -> String {
     let out = Command::new(env!("CARGO_BIN_EXE_stickwhirl"))
-        .args(["--session".to_string(), session_path()])
         .args(args)
         .current_dir(dir)
         .output()
