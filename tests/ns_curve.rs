@@ -310,3 +310,47 @@ fn the_command_line_follows_p1s_neimark_sacker_point_and_refuses_its_other_point
     );
     assert_eq!(c.codim2_points[0].kind, "stick_loss");
 }
+
+/// In k_phi (from 1 down to 0.59) the curve turns twice and its critical pair sweeps from
+/// near the 1:2 end through 2π/3 and π/2: the 1:3 and 1:4 resonances are located (in this
+/// order, between the turns) and the stick phase appears. Every reported angle is that of
+/// M's pair on the unit circle by the independent root search (to 1e-6), also where the
+/// critical multiplier has moved far from the start's (another pair of M then lies nearer
+/// the start's).
+#[test]
+fn the_k_phi_curve_locates_the_1_3_and_1_4_resonances_and_reports_each_points_own_angle() {
+    let d = ns_point(0.2);
+    let r = Request {
+        figure: 9,
+        label: "P1a.3",
+        param: "k_phi",
+        from: 1.0,
+        to: 0.59,
+    };
+    let s = PeriodicSettings::default();
+    let c = follow_from(&at_t0(0.2), "k_phi", &r, &d, &s, &mut Quiet).unwrap();
+    let names: Vec<&str> = c.codim2.iter().map(|d| d.name).collect();
+    let at = |name: &str| {
+        names
+            .iter()
+            .position(|n| *n == name)
+            .unwrap_or_else(|| panic!("{names:?}"))
+    };
+    assert!(at("turning_point") < at("resonance_1_3"), "{names:?}");
+    assert!(at("resonance_1_3") < at("resonance_1_4"), "{names:?}");
+    assert!(names.contains(&"stick_loss"), "{names:?}");
+    assert!(c.codim2.iter().all(|d| d.located), "{:?}", c.codim2);
+    let base = Params::leine2002();
+    for q in c.points.iter().step_by(15) {
+        let params = base.with("k_phi", q.p).unwrap();
+        let m = monodromy(params, q.omega, &q.state, q.period.unwrap());
+        let (theta, sigma) = nearest_unit_circle_root(&m);
+        let reported = q.tests.iter().find(|t| t.0 == "resonance_1_1").unwrap().1;
+        assert!(sigma < 1e-8, "k_phi = {}: σ_min = {sigma:e}", q.p);
+        assert!(
+            (reported - theta).abs() < 1e-6,
+            "k_phi = {}: {reported} against {theta}",
+            q.p
+        );
+    }
+}

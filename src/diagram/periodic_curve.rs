@@ -17,14 +17,14 @@
 //! (its stick phase lost or gained: where the curve meets the boundary curve of stick
 //! loss). Which of them the curve met, or that it met none, is said in [`Curve::notes`].
 
-use super::curve::{
-    Codim2, Curve, CurveError, CurveKind, CurvePoint, Request, named_tests, omega_at, settings,
-};
+use super::curve::{Codim2, Curve, CurveError, CurveKind, CurvePoint, Request, omega_at, settings};
 use super::equilibria::DiagramError;
 use super::periodic_branches::{PeriodicSettings, SECTION_SPEED, r_max, settle_on_section};
 use super::segments::{Runs, add_periodic, name_segments};
 use super::{BifurcationType, Figure, Watch};
-use crate::continuation::curves::periodic::{NsCurve, TESTS, nearest_complex, unknowns};
+use crate::continuation::curves::periodic::{
+    NsCurve, TESTS, nearest_complex, resonance_tests, unknowns,
+};
 use crate::continuation::periodic::Periodic;
 use crate::continuation::{
     Branch, Change, Detection, Observer, Point, Problem, StopReason, continue_branch, solve_at,
@@ -276,7 +276,16 @@ pub fn follow_from(
         p: q.lambda,
         state: q.u.rows(0, 6).iter().copied().collect(),
         period: Some(q.u[6]),
-        tests: named_tests(&curve, q),
+        // From the point's own multipliers: at a point of the curve the critical pair is
+        // the one on the unit circle (to the corrector's tolerance). The problem's own
+        // test functions would pick the pair nearest the critical multiplier of the
+        // point recorded last, which on a long curve is another pair.
+        tests: TESTS
+            .into_iter()
+            .zip(resonance_tests(
+                critical_multiplier(q).map_or(f64::NAN, |m| m.arg()),
+            ))
+            .collect(),
         frequency: None,
         eigenvalues: q.spectrum.values.clone(),
     };
@@ -364,9 +373,9 @@ fn notes(points: &[CurvePoint], codim2: &[Codim2], b: &Branch) -> Vec<String> {
     if !codim2.iter().any(|c| c.name == "stick_loss") {
         let stick = b.points.first().is_some_and(|q| sticks(&q.signature));
         notes.push(format!(
-            "the curve does not meet the boundary curve of stick loss: P1 {} a stick phase \
+            "the curve does not meet the boundary curve of stick loss: P1 has {} stick phase \
              all along it",
-            if stick { "has" } else { "has no" }
+            if stick { "a" } else { "no" }
         ));
     }
     notes

@@ -59,6 +59,12 @@ pub const TESTS: [&str; 4] = [
     "resonance_1_2",
 ];
 
+/// The test functions of the strong resonances at the critical pair's angle θ, in the
+/// order of [`TESTS`]: θ − π/2 (1:4), θ − 2π/3 (1:3), θ (1:1), π − θ (1:2).
+pub fn resonance_tests(theta: f64) -> [f64; 4] {
+    [theta - FRAC_PI_2, theta - 2.0 * PI / 3.0, theta, PI - theta]
+}
+
 /// The relative step of the central differences of g (see the module docs).
 pub const G_STEP: f64 = 1e-4;
 
@@ -375,11 +381,11 @@ where
         self.shot(u, p).map(|s| s.signature).unwrap_or_default()
     }
 
-    /// [θ − π/2, θ − 2π/3, θ, π − θ] of the critical pair's angle θ (NaN where there is
-    /// none: a value that is not finite detects nothing).
+    /// [`resonance_tests`] of the critical pair's angle (NaN where there is none: a value
+    /// that is not finite detects nothing).
     fn test_functions(&self, u: &DVector<f64>, p: f64) -> Vec<f64> {
         let theta = self.critical_multiplier(u, p).map_or(f64::NAN, |m| m.arg());
-        vec![theta - FRAC_PI_2, theta - 2.0 * PI / 3.0, theta, PI - theta]
+        resonance_tests(theta).to_vec()
     }
 
     fn test_name(&self, i: usize) -> &'static str {
