@@ -158,14 +158,11 @@ pub fn compute(session: &Session, r: &Request) -> anyhow::Result<Curve> {
 /// The human summary: the curve's ends, why it stopped, its codimension-2 points.
 pub fn print(c: &Curve, out: &mut impl Write) -> std::io::Result<()> {
     let (first, last) = (c.points.first(), c.points.last());
-    let kind = match c.kind {
-        crate::diagram::curve::CurveKind::NeimarkSacker => "Neimark–Sacker".to_string(),
-        other => format!("{other:?}"),
-    };
     writeln!(
         out,
-        "Fig. {}: the {kind} curve of {} ({}) in (omega, {}), {} points",
+        "Fig. {}: the {} curve of {} ({}) in (omega, {}), {} points",
         c.figure,
+        c.kind.name(),
         c.label,
         c.mode,
         c.param,

@@ -33,6 +33,18 @@ pub enum CurveKind {
     NeimarkSacker,
 }
 
+impl CurveKind {
+    /// Its name in the printed summary and the SVG's title.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveKind::Hopf => "Hopf",
+            CurveKind::Fold => "Fold",
+            CurveKind::Boundary => "Boundary",
+            CurveKind::NeimarkSacker => "Neimark–Sacker",
+        }
+    }
+}
+
 /// One point of a curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurvePoint {

@@ -58,8 +58,13 @@ fn draw(
     let full = SVGBackend::with_string(svg, style.pixels()).into_drawing_area();
     full.fill(&WHITE)?;
     let title = format!(
-        "Fig. {}: the {:?} curve of {} in (ω, {}), {} → {}",
-        curve.figure, curve.kind, curve.label, curve.param, curve.from, curve.to
+        "Fig. {}: the {} curve of {} in (ω, {}), {} → {}",
+        curve.figure,
+        curve.kind.name(),
+        curve.label,
+        curve.param,
+        curve.from,
+        curve.to
     );
     let root = titled(&full, style, &title)?;
     let omega_range = range(curve.points.iter().map(|q| q.omega));
