@@ -163,6 +163,7 @@ fn problem_at_start() -> (
     let p = ns_problem(
         &at_t0(0.2),
         "T0",
+        0.2,
         &s,
         critical_multiplier(&d.point).unwrap(),
     )

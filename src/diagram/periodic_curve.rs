@@ -94,7 +94,7 @@ pub fn p1_branches(
 }
 
 /// P1's first Neimark–Sacker point above ω_start, as the one-parameter continuation
-/// locates it (the typed detection), with `locate_tol` for its bisection.
+/// locates it (the typed detection), with Fig. 9's periodic settings `s`.
 pub fn p1_neimark_sacker(
     params: &Params,
     s: &PeriodicSettings,
@@ -189,11 +189,13 @@ pub fn resolve(
     Ok(d.clone())
 }
 
-/// The curve problem of P1's Neimark–Sacker point in `param` at `params`.
+/// The curve problem of P1's Neimark–Sacker point in `param` at `params` (`from`: the
+/// value an error names).
 #[allow(clippy::type_complexity)]
 pub fn ns_problem(
     params: &Params,
     param: &'static str,
+    from: f64,
     s: &PeriodicSettings,
     critical: Complex<f64>,
 ) -> Result<
@@ -206,7 +208,7 @@ pub fn ns_problem(
 > {
     let sensitivity = Param::parse(param).map_err(|reason| CurveError::Param {
         param: param.into(),
-        value: f64::NAN,
+        value: from,
         reason,
     })?;
     let base = *params;
@@ -249,7 +251,7 @@ pub fn follow_from(
     };
     let critical = critical_multiplier(&d.point)
         .ok_or_else(|| start_error("the located point has no complex multiplier".into()))?;
-    let curve = ns_problem(params, param, s, critical)?;
+    let curve = ns_problem(params, param, r.from, s, critical)?;
     let z0 = SVector::<f64, 6>::from_iterator(d.point.u.iter().take(6).copied());
     let u0 = unknowns(&z0, d.point.u[6], d.point.lambda);
     let mut cs = settings(r.from, r.to);
@@ -280,12 +282,10 @@ pub fn follow_from(
         // the one on the unit circle (to the corrector's tolerance). The problem's own
         // test functions would pick the pair nearest the critical multiplier of the
         // point recorded last, which on a long curve is another pair.
-        tests: TESTS
-            .into_iter()
-            .zip(resonance_tests(
-                critical_multiplier(q).map_or(f64::NAN, |m| m.arg()),
-            ))
-            .collect(),
+        // (None without a complex pair, which a converged point of the curve has.)
+        tests: critical_multiplier(q)
+            .map(|m| TESTS.into_iter().zip(resonance_tests(m.arg())).collect())
+            .unwrap_or_default(),
         frequency: None,
         eigenvalues: q.spectrum.values.clone(),
     };
