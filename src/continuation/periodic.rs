@@ -30,6 +30,7 @@
 use super::palc::Point;
 use super::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
 use super::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
+use crate::dynamics::locate::golden_min;
 use crate::dynamics::{
     Event, EventKind, Filippov, Friction, IntegrationError, Observer, OmegaColumn, Options,
     ParamSet, StepView, Wall, integrate_with_sensitivity,
@@ -148,24 +149,9 @@ fn refined_max(f: impl Fn(f64) -> f64, k: f64, iterations: usize) -> f64 {
     if (k == 0.0 && f(1e-3) <= at) || (k == 8.0 && f(8.0 - 1e-3) <= at) {
         return at;
     }
-    // Golden-section search: each iteration keeps one inner point and its value, so it
-    // costs one evaluation.
-    let (mut a, mut b) = ((k - 1.0).max(0.0), (k + 1.0).min(8.0));
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..iterations {
-        if fc > fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    at.max(f(0.5 * (a + b)))
+    let window = ((k - 1.0).max(0.0), (k + 1.0).min(8.0));
+    let g = golden_min(&|x| -f(x), window, iterations, |_| false);
+    at.max(f(0.5 * (g.a + g.b)))
 }
 
 impl<F: Form<N>, const N: usize> Observer<N> for Track<'_, F, N> {
@@ -432,16 +418,7 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
         let s = self
             .shot(u, omega, false)
             .map_err(|_| SpectrumError::NonFinite)?;
-        let values = eigenvalues(&DMatrix::from_column_slice(N, N, s.phi.as_slice()))?;
-        // The trivial multiplier is left out, and beside a fold the pair near 1 is counted
-        // by its sum (see `unstable_multipliers`). The others are accurate to the
-        // integration's ~1e-9 times their condition: 1e-6 is a margin above that.
-        let unstable = unstable_multipliers(&values, 1e-6);
-        Ok(Spectrum {
-            kind: SpectrumKind::Multipliers,
-            values,
-            unstable,
-        })
+        multiplier_spectrum(&s.phi)
     }
 
     /// Two boundaries of a periodic branch:
@@ -509,6 +486,22 @@ impl<F: Form<N>, const N: usize, M: Fn(f64) -> Filippov<F, N> + Sync> Problem
         self.monodromy(u, omega)
             .map(|phi| DMatrix::from_column_slice(N, N, phi.as_slice()))
     }
+}
+
+/// The Floquet multipliers of a monodromy matrix Φ(T) and how many are unstable. The
+/// trivial multiplier is left out, and beside a fold the pair near 1 is counted by its sum
+/// (see `unstable_multipliers`). The others are accurate to the integration's ~1e-9 times
+/// their condition: 1e-6 is a margin above that.
+pub fn multiplier_spectrum<const N: usize>(
+    phi: &SMatrix<f64, N, N>,
+) -> Result<Spectrum, SpectrumError> {
+    let values = eigenvalues(&DMatrix::from_column_slice(N, N, phi.as_slice()))?;
+    let unstable = unstable_multipliers(&values, 1e-6);
+    Ok(Spectrum {
+        kind: SpectrumKind::Multipliers,
+        values,
+        unstable,
+    })
 }
 
 #[cfg(test)]

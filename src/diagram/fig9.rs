@@ -186,8 +186,7 @@ pub fn window(s: &PeriodicSettings) -> Settings {
 }
 
 /// The seed P1: the stick-slip cycle of the Stick-slip Model that simulation settles on at
-/// ω_start, embedded at r = 0 (x = y = ẋ = ẏ = 0) on the section φ̇ = [`SECTION_SPEED`],
-/// followed both ways in ω.
+/// ω_start ([`p1_start`]), followed both ways in ω.
 fn stick_slip_seed<MS, MP, St>(
     rules: &FullRules<MS, MP, St>,
     s: &PeriodicSettings,
@@ -197,8 +196,26 @@ where
     MP: Fn(f64) -> Filippov<FullPolar, 5> + Copy + Sync,
 {
     let p = (rules.equilibria.trivial)(s.omega_start).form.params;
+    let mut tangent = DVector::zeros(8);
+    tangent[7] = 1.0;
+    Ok(Seed {
+        kind: STICK_SLIP,
+        start: Start {
+            u: p1_start(&p, s)?,
+            lambda: s.omega_start,
+            tangent,
+        },
+        both_ways: true,
+        notes: vec![],
+    })
+}
+
+/// P1's start: the stick-slip cycle of the Stick-slip Model that simulation settles on at
+/// ω_start, embedded at r = 0 (x = y = ẋ = ẏ = 0) on the section φ̇ = [`SECTION_SPEED`]:
+/// u = (0, 0, 0, 0, φ, φ̇, T).
+pub fn p1_start(params: &Params, s: &PeriodicSettings) -> Result<DVector<f64>, DiagramError> {
     let ss = Filippov::exact(crate::model::StickSlip {
-        params: p,
+        params: *params,
         omega: s.omega_start,
     });
     let (z, period) = settle_on_section(
@@ -212,18 +229,9 @@ where
         figure: 9,
         message: "no stick-slip cycle found by simulation".into(),
     })?;
-    let mut tangent = DVector::zeros(8);
-    tangent[7] = 1.0;
-    Ok(Seed {
-        kind: STICK_SLIP,
-        start: Start {
-            u: DVector::from_vec(vec![0.0, 0.0, 0.0, 0.0, z[0], z[1], period]),
-            lambda: s.omega_start,
-            tangent,
-        },
-        both_ways: true,
-        notes: vec![],
-    })
+    Ok(DVector::from_vec(vec![
+        0.0, 0.0, 0.0, 0.0, z[0], z[1], period,
+    ]))
 }
 
 /// How a periodic branch's points are named: by the structure of the chain it belongs to.

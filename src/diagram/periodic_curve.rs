@@ -19,7 +19,7 @@
 
 use super::curve::{Codim2, Curve, CurveError, CurveKind, CurvePoint, Request, omega_at, settings};
 use super::equilibria::DiagramError;
-use super::periodic_branches::{PeriodicSettings, SECTION_SPEED, r_max, settle_on_section};
+use super::periodic_branches::{PeriodicSettings, SECTION_SPEED, r_max};
 use super::segments::{Runs, add_periodic, name_segments};
 use super::{BifurcationType, Figure, Watch};
 use crate::continuation::curves::periodic::{
@@ -30,7 +30,7 @@ use crate::continuation::{
     Branch, Change, Detection, Observer, Point, Problem, StopReason, continue_branch, solve_at,
 };
 use crate::dynamics::{EventKind, Filippov};
-use crate::model::{FullStationary, Param, Params, StickSlip};
+use crate::model::{FullStationary, Param, Params};
 use nalgebra::{Complex, DVector, SVector};
 
 /// The lateral components of the stationary state (x, y, ẋ, ẏ): zero on P1, odd under
@@ -54,29 +54,6 @@ pub fn p1_problem(
     Periodic::new(stationary(*params), P1_SECTION, s.integration)
 }
 
-/// P1's start: the stick-slip cycle that simulation settles on at ω_start, at r = 0 on
-/// its section (u = (0, 0, 0, 0, φ, φ̇, T)).
-pub fn p1_start(params: &Params, s: &PeriodicSettings) -> Result<DVector<f64>, DiagramError> {
-    let ss = Filippov::exact(StickSlip {
-        params: *params,
-        omega: s.omega_start,
-    });
-    let (z, period) = settle_on_section(
-        &ss,
-        SVector::from([0.0, 0.5]),
-        300.0,
-        (1, SECTION_SPEED),
-        &s.integration,
-    )
-    .ok_or_else(|| DiagramError::Failed {
-        figure: 9,
-        message: "no stick-slip cycle found by simulation".into(),
-    })?;
-    Ok(DVector::from_vec(vec![
-        0.0, 0.0, 0.0, 0.0, z[0], z[1], period,
-    ]))
-}
-
 /// P1 continued from its start down and up in ω within Fig. 9's window: (down, up).
 pub fn p1_branches(
     params: &Params,
@@ -84,7 +61,7 @@ pub fn p1_branches(
     observer: &mut impl Observer,
 ) -> Result<(Branch, Branch), DiagramError> {
     let problem = p1_problem(params, s);
-    let u0 = p1_start(params, s)?;
+    let u0 = super::fig9::p1_start(params, s)?;
     let window = super::fig9::window(s);
     let mut t = DVector::zeros(8);
     t[7] = 1.0;
@@ -101,7 +78,7 @@ pub fn p1_neimark_sacker(
     observer: &mut impl Observer,
 ) -> Result<Detection, DiagramError> {
     let problem = p1_problem(params, s);
-    let u0 = p1_start(params, s)?;
+    let u0 = super::fig9::p1_start(params, s)?;
     let mut t = DVector::zeros(8);
     t[7] = 1.0;
     let up = continue_branch(

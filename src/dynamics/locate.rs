@@ -271,26 +271,63 @@ pub fn hidden_dip(value: &impl Fn(f64) -> f64, samples: &[(f64, f64); 4]) -> Opt
     if j == 0 && value(samples[1].0 / 64.0) >= samples[0].1 {
         return None; // moving away from the surface from the start (e.g. just after an event on it)
     }
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo.0, hi.0);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut vc, mut vd) = (value(c), value(d));
-    for _ in 0..60 {
-        if vc.min(vd) <= 0.0 || b - a < 1e-13 {
+    let g = golden_min(value, (lo.0, hi.0), 60, |g| {
+        g.fc.min(g.fd) <= 0.0 || g.b - g.a < 1e-13
+    });
+    let (tm, vm) = if g.fc <= g.fd {
+        (g.c, g.fc)
+    } else {
+        (g.d, g.fd)
+    };
+    (vm <= 0.0).then(|| bracket_root(value, lo, (tm, vm)))
+}
+
+/// The bracket [a, b] of a golden-section search with its inner points c < d and their
+/// values.
+#[derive(Clone, Copy, Debug)]
+pub struct Golden {
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    pub fc: f64,
+    pub d: f64,
+    pub fd: f64,
+}
+
+/// Golden-section search for a minimum of `f` on [a, b]: at most `iterations` steps, each
+/// keeping one inner point and its value (so one evaluation a step), stopped before a step
+/// where `done` holds.
+pub fn golden_min(
+    f: &impl Fn(f64) -> f64,
+    (a, b): (f64, f64),
+    iterations: usize,
+    done: impl Fn(&Golden) -> bool,
+) -> Golden {
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let (c, d) = (b - ratio * (b - a), a + ratio * (b - a));
+    let mut g = Golden {
+        a,
+        b,
+        c,
+        fc: f(c),
+        d,
+        fd: f(d),
+    };
+    for _ in 0..iterations {
+        if done(&g) {
             break;
         }
-        if vc < vd {
-            (b, d, vd) = (d, c, vc);
-            c = b - g * (b - a);
-            vc = value(c);
+        if g.fc < g.fd {
+            (g.b, g.d, g.fd) = (g.d, g.c, g.fc);
+            g.c = g.b - ratio * (g.b - g.a);
+            g.fc = f(g.c);
         } else {
-            (a, c, vc) = (c, d, vd);
-            d = a + g * (b - a);
-            vd = value(d);
+            (g.a, g.c, g.fc) = (g.c, g.d, g.fd);
+            g.d = g.a + ratio * (g.b - g.a);
+            g.fd = f(g.d);
         }
     }
-    let (tm, vm) = if vc <= vd { (c, vc) } else { (d, vd) };
-    (vm <= 0.0).then(|| bracket_root(value, lo, (tm, vm)))
+    g
 }
 
 /// A root of `f` in [a, b] given f(a) > 0 ≥ f(b), by the Illinois variant of regula falsi.

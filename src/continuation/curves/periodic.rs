@@ -39,8 +39,8 @@
 //! gained) is located by the loop as a signature change: where the Neimark–Sacker curve
 //! meets a boundary curve.
 
-use crate::continuation::problem::{Problem, ProblemError, Spectrum, SpectrumKind, finite};
-use crate::continuation::spectrum::{SpectrumError, eigenvalues, unstable_multipliers};
+use crate::continuation::problem::{Problem, ProblemError, Spectrum, finite};
+use crate::continuation::spectrum::{SpectrumError, eigenvalues};
 use crate::dynamics::{
     Event, EventKind, Filippov, Observer, Options, ParamSet, integrate_with_sensitivity,
 };
@@ -368,13 +368,7 @@ where
 
     fn spectrum(&self, u: &DVector<f64>, p: f64) -> Result<Spectrum, SpectrumError> {
         let s = self.shot(u, p).map_err(|_| SpectrumError::NonFinite)?;
-        let values = eigenvalues(&DMatrix::from_column_slice(N, N, s.phi.as_slice()))?;
-        let unstable = unstable_multipliers(&values, 1e-6);
-        Ok(Spectrum {
-            kind: SpectrumKind::Multipliers,
-            values,
-            unstable,
-        })
+        crate::continuation::periodic::multiplier_spectrum(&s.phi)
     }
 
     fn signature(&self, u: &DVector<f64>, p: f64) -> Vec<EventKind> {
