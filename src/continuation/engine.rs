@@ -50,7 +50,7 @@ pub struct Seed<K> {
 pub trait Rules {
     /// What a branch is a solution of (an equilibrium of a mode, a periodic orbit through a
     /// section, its double …): branches are compared for identity within one kind only.
-    type Kind: Clone + PartialEq + std::fmt::Debug;
+    type Kind: Clone + PartialEq + std::fmt::Debug + Send + Sync;
     type Problem: Problem;
     /// The problem a branch of `kind` is posed in, near `start` (a problem may fix a
     /// discrete choice, such as which component carries a sliding constraint, from a
@@ -151,7 +151,9 @@ pub enum Unfollowed {
 /// What the engine computed.
 #[derive(Clone, Debug)]
 pub struct Diagram<K> {
-    pub branches: Vec<DiagramBranch<K>>,
+    /// Shared, so that the snapshot of the branches taken, which every run started next
+    /// reads, costs a pointer a branch rather than a copy of the diagram.
+    pub branches: Vec<std::sync::Arc<DiagramBranch<K>>>,
     pub unfollowed: Vec<(Origin, Unfollowed)>,
 }
 
@@ -187,14 +189,14 @@ impl<K> Diagram<K> {
             .iter()
             .zip(kinds)
             .filter_map(|(b, kind)| {
-                Some(DiagramBranch {
+                Some(std::sync::Arc::new(DiagramBranch {
                     kind: kind?,
                     halves: b.halves.clone(),
                     joins: b.joins.iter().map(|j| j.and_then(|j| index[j])).collect(),
                     depth: b.depth,
                     origins: b.origins.iter().filter_map(renumber).collect(),
                     notes: b.notes.clone(),
-                })
+                }))
             })
             .collect();
         let unfollowed = self
@@ -399,7 +401,9 @@ fn take<R: Rules>(
     let problem = rules.problem(&seed.kind, &seed.start);
     let settings = &rules.settings(&seed.kind, settings);
     if let Some(known) = lies_on(rules, &problem, &seed.kind, &probe, diagram, settings) {
-        diagram.branches[known].origins.push(origin);
+        std::sync::Arc::make_mut(&mut diagram.branches[known])
+            .origins
+            .push(origin);
         return None;
     }
     for (half, join) in halves.iter_mut().zip(joins.iter_mut()) {
@@ -427,14 +431,14 @@ fn take<R: Rules>(
             }
         }
     }
-    diagram.branches.push(DiagramBranch {
+    diagram.branches.push(std::sync::Arc::new(DiagramBranch {
         kind: seed.kind.clone(),
         halves,
         joins,
         depth: q.depth,
         origins: vec![origin],
         notes: seed.notes.clone(),
-    });
+    }));
     Some(born)
 }
 
