@@ -485,19 +485,33 @@ fn a_map_file_that_is_not_a_regular_text_is_refused_by_the_gate() {
     );
 }
 
-/// The SVG: a circle (white disc and black rim) on each cell whose starts reached more than
-/// one class, one more in the legend, and the coexistence diagonal on each cell where up
+/// The SVG: a bar of shares on each cell whose starts reached more than one class (a part
+/// per class, parted by black rules; one rule in the legend's bar), counted against the
+/// same map drawn without its basins, and the coexistence diagonal on each cell where up
 /// and down disagree.
 #[test]
 fn the_svg_marks_mixed_basins_and_coexistence_cell_by_cell() {
     let (f, _, _) = whole();
-    let mixed = f.basins.iter().filter(|b| b.shares.len() > 1).count();
-    assert!(mixed > 0, "the reference map has no mixed basin to draw");
+    let mixed: Vec<_> = f.basins.iter().filter(|b| b.shares.len() > 1).collect();
+    assert!(
+        !mixed.is_empty(),
+        "the reference map has no mixed basin to draw"
+    );
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("map.svg");
-    stickwhirl::plot::map_svg(f, &[], &path, &stickwhirl::plot::FigureStyle::default()).unwrap();
-    let svg = std::fs::read_to_string(&path).unwrap();
-    assert_eq!(svg.matches("<circle").count(), 2 * mixed + 1);
+    let draw = |map: &MapFile, name: &str| {
+        let path = dir.path().join(name);
+        stickwhirl::plot::map_svg(map, &[], &path, &stickwhirl::plot::FigureStyle::default())
+            .unwrap();
+        std::fs::read_to_string(&path).unwrap()
+    };
+    let svg = draw(f, "map.svg");
+    let mut without = f.clone();
+    without.basins.clear();
+    let plain = draw(&without, "plain.svg");
+    let rules = |svg: &str| svg.matches("<polyline").count();
+    let parts: usize = mixed.iter().map(|b| b.shares.len() - 1).sum();
+    assert_eq!(rules(&svg), rules(&plain) + parts + 1);
+    assert_eq!(svg.matches("<circle").count(), 0);
     let disagree = (0..7)
         .flat_map(|r| (0..3).map(move |c| (r, c)))
         .filter(|&(r, c)| {
@@ -602,4 +616,30 @@ fn map_with_a_session_draws_its_curve_stored_by_curve() {
         lines(&plain) + 2,
         "the curve and its legend line"
     );
+}
+
+/// Each part of a share bar is as wide as its class's fraction of the starts (to the pixel
+/// its ends are rounded to), in the order of the shares, the parts joined end to end from
+/// the bar's left to its right end.
+#[test]
+fn a_share_bar_parts_its_width_by_the_fractions() {
+    let (f, _, _) = whole();
+    for b in f.basins.iter().filter(|b| b.shares.len() > 1) {
+        let (left, width) = (100.0, 80.0);
+        let parts = stickwhirl::plot::share_parts(&b.shares, left, width);
+        assert_eq!(parts.len(), b.shares.len());
+        assert_eq!(parts[0].0, left as i32);
+        assert_eq!(parts.last().unwrap().1, (left + width) as i32);
+        for (k, (part, share)) in parts.iter().zip(&b.shares).enumerate() {
+            assert_eq!(part.2, share.class);
+            let w = f64::from(part.1 - part.0);
+            assert!(
+                (w - share.fraction * width).abs() <= 1.0,
+                "{part:?} {share:?}"
+            );
+            if k > 0 {
+                assert_eq!(part.0, parts[k - 1].1);
+            }
+        }
+    }
 }

@@ -53,6 +53,9 @@ pub enum Symbol {
     Swatch(RGBColor),
     /// An open square cut by its diagonal (a map's cells where up and down disagree).
     Diagonal,
+    /// A bar split by black rules in two parts (a map's basin shares, in their classes'
+    /// colours; the legend's is white and grey).
+    ShareBar,
 }
 
 /// Width in pixels of a symbol.
@@ -132,6 +135,22 @@ pub fn legend_strip<DB: DrawingBackend>(
                     area.draw(&PathElement::new(
                         [(a.0, b.1), (b.0, a.1)],
                         BLACK.stroke_width(2),
+                    ))?;
+                }
+                Symbol::ShareBar => {
+                    let (top, bottom) = ((cy - 0.25 * f) as i32, (cy + 0.25 * f) as i32);
+                    let split = (x0 + 0.65 * (x1 - x0)) as i32;
+                    area.draw(&Rectangle::new(
+                        [(split, top), (x1 as i32, bottom)],
+                        RGBColor(150, 150, 150).filled(),
+                    ))?;
+                    area.draw(&PathElement::new(
+                        [(split, top), (split, bottom)],
+                        BLACK.stroke_width(1),
+                    ))?;
+                    area.draw(&Rectangle::new(
+                        [(x0 as i32, top), (x1 as i32, bottom)],
+                        BLACK.stroke_width(1),
                     ))?;
                 }
             }

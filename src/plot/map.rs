@@ -5,9 +5,11 @@
 //! of the sweep down, the diagonal drawn in black, so that coexistence reads without
 //! colour. The classes' colours are the Okabe–Ito palette (told apart with the common
 //! colour-vision deficiencies) and differ in lightness, so the map also reads in grey.
-//! With random starts, a cell whose starts ended in more than one class carries a circle
-//! that grows with the share of the starts outside the most frequent class. Cells not
-//! computed yet (a shard's file) stay white.
+//! With random starts, a cell whose starts ended in more than one class carries a bar of
+//! the classes' shares: one part per class reached, most frequent first, as wide as its
+//! share of the starts and in its class's colour, the parts parted by black rules, so that
+//! the shares read without colour and the classes in colour (the legend names every class
+//! a cell or a share shows). Cells not computed yet (a shard's file) stay white.
 //!
 //! The session's two-parameter curves in the map's plane (`stickwhirl curve --session`,
 //! [`StoredCurve`]: in the map's parameter, followed at its values of the others) are
@@ -111,7 +113,14 @@ fn draw(
     let root = titled(&full, style, &title)?;
     let present: Vec<MotionClass> = MotionClass::ALL
         .into_iter()
-        .filter(|c| map.cells.iter().any(|k| k.class == *c))
+        .filter(|c| {
+            map.cells.iter().any(|k| k.class == *c)
+                || map
+                    .basins
+                    .iter()
+                    .flat_map(|b| &b.shares)
+                    .any(|s| s.class == *c)
+        })
         .collect();
     let mut items: Vec<(Symbol, &str)> = present
         .iter()
@@ -119,8 +128,8 @@ fn draw(
         .collect();
     if !map.basins.is_empty() {
         items.push((
-            Symbol::Marker(super::Marker::Smooth),
-            "random starts end in several classes (larger: more mixed)",
+            Symbol::ShareBar,
+            "random starts end in several classes: each class's share, most frequent first",
         ));
     }
     if spec.direction == Direction::Both {
@@ -196,24 +205,58 @@ fn draw(
             )))?;
         }
     }
-    // The basins: a cell whose random starts reached more than one class carries a
-    // circle, larger the more mixed the starts (radius ∝ 1 − the largest share, 0.35 of
-    // the cell from an even split on), white with a black rim so that it reads on every
-    // colour.
+    // The basins: a bar of shares on each cell whose random starts reached more than one
+    // class (see the module docs), 0.8 of the cell wide and 0.24 of it high.
     let cell_px = {
         let (a, b) = (
             chart.backend_coord(&(0.0, 0.0)),
             chart.backend_coord(&(dx, dy)),
         );
-        ((b.0 - a.0).abs().min((b.1 - a.1).abs())) as f64
+        ((b.0 - a.0).abs() as f64, (b.1 - a.1).abs() as f64)
     };
     for b in map.basins.iter().filter(|b| b.shares.len() > 1) {
-        let mixed = 1.0 - b.shares[0].fraction;
         let (u, w) = chart.backend_coord(&(b.omega, b.at.value));
-        let r = (0.35 * cell_px * (mixed / 0.5).min(1.0)).max(2.0) as i32;
-        full.draw(&Circle::new((u, w), r, WHITE.filled()))?;
-        full.draw(&Circle::new((u, w), r, BLACK.stroke_width(1)))?;
+        let (half_w, half_h) = (0.4 * cell_px.0, (0.12 * cell_px.1).max(2.0));
+        let (top, bottom) = ((w as f64 - half_h) as i32, (w as f64 + half_h) as i32);
+        for (k, (from, to, class)) in share_parts(&b.shares, u as f64 - half_w, 2.0 * half_w)
+            .into_iter()
+            .enumerate()
+        {
+            full.draw(&Rectangle::new(
+                [(from, top), (to, bottom)],
+                class_color(class).filled(),
+            ))?;
+            if k > 0 {
+                full.draw(&PathElement::new(
+                    [(from, top), (from, bottom)],
+                    BLACK.stroke_width(1),
+                ))?;
+            }
+        }
+        let left = (u as f64 - half_w) as i32;
+        full.draw(&Rectangle::new(
+            [(left, top), (left + (2.0 * half_w) as i32, bottom)],
+            BLACK.stroke_width(1),
+        ))?;
     }
     full.present()?;
     Ok(())
+}
+
+/// The parts of a bar of shares `left`..`left + width` pixels wide: (from, to, class) per
+/// share in its order, each as wide as its fraction, the last ending at the bar's end.
+pub fn share_parts(
+    shares: &[crate::map::Share],
+    left: f64,
+    width: f64,
+) -> Vec<(i32, i32, MotionClass)> {
+    let mut at = 0.0;
+    shares
+        .iter()
+        .map(|s| {
+            let from = (left + at * width).round() as i32;
+            at += s.fraction;
+            (from, (left + at * width).round() as i32, s.class)
+        })
+        .collect()
 }

@@ -23,7 +23,7 @@ pub use curve::{codim2_short, curve_svg};
 pub use diagram::{figure_svg, marker_of};
 pub use key::key_path;
 pub use legend::Marker;
-pub use map::{class_color, map_svg};
+pub use map::{class_color, map_svg, share_parts};
 pub use style::{FigureStyle, PX_PER_MM};
 pub use sweep::{stable_runs, sweep_svg};
 pub use timeseries::{SimulationTrace, simulation_svg};
