@@ -15,7 +15,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use stickwhirl::dynamics::Options;
 use stickwhirl::map::{Axis, MapError, MapFile, MapSpec, ShardId, Starts, file, merge, run_map};
 use stickwhirl::model::Params;
-use stickwhirl::sweep::Direction;
+use stickwhirl::sweep::{Direction, MotionClass};
 
 fn spec() -> MapSpec {
     MapSpec {
@@ -512,6 +512,24 @@ fn the_svg_marks_mixed_basins_and_coexistence_cell_by_cell() {
     let parts: usize = mixed.iter().map(|b| b.shares.len() - 1).sum();
     assert_eq!(rules(&svg), rules(&plain) + parts + 1);
     assert_eq!(svg.matches("<circle").count(), 0);
+    // Each part is filled in its class's colour: one filled rectangle more per part of that
+    // class, and one legend swatch more for a class that only the shares show.
+    for class in MotionClass::ALL {
+        let c = stickwhirl::plot::class_color(class);
+        let fill = format!("fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2);
+        let filled = |svg: &str| svg.matches(&fill).count();
+        let of_class = mixed
+            .iter()
+            .flat_map(|b| &b.shares)
+            .filter(|s| s.class == class);
+        let only_shares =
+            !f.cells.iter().any(|k| k.class == class) && of_class.clone().next().is_some();
+        assert_eq!(
+            filled(&svg),
+            filled(&plain) + of_class.count() + usize::from(only_shares),
+            "{class:?}"
+        );
+    }
     let disagree = (0..7)
         .flat_map(|r| (0..3).map(move |c| (r, c)))
         .filter(|&(r, c)| {
