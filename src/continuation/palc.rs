@@ -1058,9 +1058,10 @@ fn about_to_leave(points: &[Point], tried: f64) -> Option<usize> {
 /// correction counts as diverging. Newton near a solution shrinks the residual; a
 /// correction that has grown it tenfold is far from the solution it started beside, and
 /// its shots get dearer as the iterates wander (orbits with more events and longer
-/// periods: the 10 corrections of Fig. 9 that went beyond |F| = 1 cost 2.2 s of CPU before
-/// failing). In Fig. 9 the largest growth in a correction from a predictor that converged
-/// is 5.3 times; 47 of the 133 that failed grew past 10 times (docs/numerics.md).
+/// periods: in Fig. 9, 24 of the 133 corrections from a predictor that failed went beyond
+/// |F| = 1, and took two thirds of the time spent on failing ones). There the largest
+/// growth in a correction that converged is 5.3 times; 47 of those that failed grew past
+/// 10 times (docs/numerics.md).
 const DIVERGED: f64 = 10.0;
 
 /// How close (relative to |x|∞) an iterate must come back to an earlier one for Newton
