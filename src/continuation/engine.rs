@@ -246,7 +246,6 @@ pub fn explore<R, O>(
 ) -> Diagram<R::Kind>
 where
     R: Rules + Sync,
-    R::Kind: Send + Sync,
     O: Observer + Clone + Send + Sync,
 {
     let empty = Diagram {
@@ -271,7 +270,6 @@ pub fn explore_more<R, O>(
 ) -> Diagram<R::Kind>
 where
     R: Rules + Sync,
-    R::Kind: Send + Sync,
     O: Observer + Clone + Send + Sync,
 {
     // The branches taken so far, as the seeds begun next see them.
@@ -689,7 +687,6 @@ fn followed<R, O>(
 ) -> Followed
 where
     R: Rules + Sync,
-    R::Kind: Sync,
     O: Observer + Clone + Send,
 {
     if observer.cancelled() {
@@ -854,7 +851,6 @@ fn follow<R, O>(
 ) -> (Vec<Branch>, Vec<Option<usize>>)
 where
     R: Rules + Sync,
-    R::Kind: Sync,
     O: Observer + Clone + Send,
 {
     let run = |sign: f64, mut observer: O| {

@@ -185,7 +185,7 @@ impl<const N: usize, const K: usize> Dp5<N, K> {
                 let k = &mut self.kt[i];
                 k.phi = j * tan.phi;
                 if m > 0 {
-                    field_parameter_derivatives(sys, mode, z, &self.params, &mut k.sens[..m]);
+                    field_parameter_derivatives(sys, mode, z, &j, &self.params, &mut k.sens[..m]);
                     for (ks, s) in k.sens.iter_mut().zip(&tan.sens).take(m) {
                         *ks += j * s;
                     }

@@ -15,7 +15,7 @@
 use super::filippov::Filippov;
 use super::mode::{Mode, Surface};
 use crate::model::{Coefs, Form, Param};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use num_dual::Dual64;
 
 /// The most parameters one run carries sensitivities for.
@@ -113,18 +113,29 @@ fn seeded<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, param: Param) -> Coe
 }
 
 /// ∂f/∂p of the field of `mode` at z, for each parameter of `set`, into the first
-/// `set.len()` entries of `out` (the rest are left as they are).
+/// `set.len()` entries of `out` (the rest are left as they are). `jacobian` is ∂f/∂z at z.
+///
+/// Where the form sees ω only through the rotor speed w = φ̇ + ω ([`Form::TWIST`]), ∂f/∂ω
+/// is the Jacobian's φ̇ column less the kinematic row's 1, exactly: the shooting's ω column
+/// then costs no evaluation of the field (it was 6 % of Fig. 9's CPU as a dual evaluation).
 pub fn field_parameter_derivatives<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
     z: &SVector<f64, N>,
+    jacobian: &SMatrix<f64, N, N>,
     set: &ParamSet,
     out: &mut [SVector<f64, N>],
 ) {
     let zd = z.map(Dual64::from);
     for (i, &p) in set.as_slice().iter().enumerate() {
-        let f = sys.field_in(&seeded(sys, p), mode, &zd);
-        out[i] = f.map(|v| v.eps);
+        out[i] = match F::TWIST {
+            Some((phi, phidot)) if p == Param::OMEGA => {
+                let mut column = jacobian.column(phidot).into_owned();
+                column[phi] -= 1.0;
+                column
+            }
+            _ => sys.field_in(&seeded(sys, p), mode, &zd).map(|v| v.eps),
+        };
     }
 }
 
@@ -143,6 +154,59 @@ pub fn surface_parameter_derivative<F: Form<N>, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::mode::{Friction, Wall};
+    use crate::dynamics::rk::field_and_jacobian;
+    use crate::model::{FullPolar, FullStationary, Params, Sign, StickSlip};
+
+    /// ∂f/∂ω read off the Jacobian against ∂f/∂ω as a dual number in ω, in every mode of
+    /// the forms that declare `TWIST` (the two are the same function's derivatives,
+    /// so they agree to rounding).
+    fn omega_column_is_the_dual_derivative<F: Form<N>, const N: usize>(
+        form: F,
+        z: SVector<f64, N>,
+    ) {
+        let sys = Filippov::exact(form);
+        let set = ParamSet::new(&[Param::OMEGA]).unwrap();
+        let slip = [
+            Friction::Slipping(Sign::Pos),
+            Friction::Slipping(Sign::Neg),
+            Friction::Sticking,
+        ];
+        let walls = [None, Some(Wall::Free)]
+            .into_iter()
+            .chain(slip.map(|f| Some(Wall::Contact(f))));
+        for wall in walls {
+            for bit in slip {
+                let mode = Mode {
+                    bit: Some(bit),
+                    wall: wall.filter(|_| F::CONTACTS.wall),
+                };
+                let (_, j) = field_and_jacobian(&sys, mode, &z);
+                let mut out = [SVector::zeros()];
+                field_parameter_derivatives(&sys, mode, &z, &j, &set, &mut out);
+                let dual = sys.field_in(&seeded(&sys, Param::OMEGA), mode, &z.map(Dual64::from));
+                let dual = dual.map(|v| v.eps);
+                let scale = 1.0 + dual.norm();
+                assert!(
+                    (out[0] - dual).norm() < 1e-14 * scale,
+                    "{mode:?}: {out:?} against {dual:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_omega_column_of_a_form_with_torsion_is_a_column_of_its_jacobian() {
+        let (params, omega) = (Params::leine2002(), 2.4);
+        omega_column_is_the_dual_derivative(
+            StickSlip { params, omega },
+            SVector::from([0.3, -0.5]),
+        );
+        let polar = SVector::from([1.2, 0.1, 2.0, 0.3, -0.5]);
+        omega_column_is_the_dual_derivative(FullPolar { params, omega }, polar);
+        let xy = SVector::from([1.1, -0.4, 0.2, 0.9, 0.3, -0.5]);
+        omega_column_is_the_dual_derivative(FullStationary { params, omega }, xy);
+    }
 
     #[test]
     fn a_list_is_read_in_order_and_checked() {

@@ -74,6 +74,10 @@ pub trait Form<const N: usize>: Sync {
     fn params(&self) -> &Params;
     /// The rotary-table speed ω.
     fn omega(&self) -> f64;
+    /// The indices (of φ, of φ̇) in a form with torsion (9.1), where ω enters the field only
+    /// through the rotor speed w = φ̇ + ω and φ̇ enters it only through w and the kinematic
+    /// row d φ/dt = φ̇. Then ∂ż/∂ω = ∂ż/∂φ̇ − e_φ. `None` without torsion (w ≡ ω).
+    const TWIST: Option<(usize, usize)> = None;
     /// The parameters and ω (see [`Coefs`]).
     fn coefs(&self) -> Coefs<f64> {
         Coefs::of(self.params(), self.omega())
@@ -168,6 +172,7 @@ pub struct StickSlip {
 
 impl Form<2> for StickSlip {
     const NAMES: [&'static str; 2] = ["phi", "phidot"];
+    const TWIST: Option<(usize, usize)> = Some((0, 1));
     const CONTACTS: Contacts = Contacts {
         bit: true,
         wall: false,
@@ -316,6 +321,7 @@ pub struct FullPolar {
 
 impl Form<5> for FullPolar {
     const NAMES: [&'static str; 5] = ["r", "rdot", "Omega", "phi", "phidot"];
+    const TWIST: Option<(usize, usize)> = Some((3, 4));
     const CONTACTS: Contacts = Contacts {
         bit: true,
         wall: true,
@@ -472,6 +478,7 @@ pub struct FullStationary {
 
 impl Form<6> for FullStationary {
     const NAMES: [&'static str; 6] = ["x", "y", "xdot", "ydot", "phi", "phidot"];
+    const TWIST: Option<(usize, usize)> = Some((4, 5));
     const CONTACTS: Contacts = Contacts {
         bit: true,
         wall: true,

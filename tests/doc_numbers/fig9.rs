@@ -1,5 +1,5 @@
 //! The numbers docs/results.md and README take from Fig. 9 (`stickwhirl diagram --figure 9
-//! --yaml F`), computed once per test binary (about 35 s of CPU in release since the Zeno
+//! --yaml F`), computed once per test binary (about 16 s of CPU in release since the Zeno
 //! guard of the integrator, down from a minute and a half: so these run in CI again).
 
 use crate::support::{Section, fixed, read, run_str, sci, yaml};

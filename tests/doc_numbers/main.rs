@@ -11,7 +11,7 @@
 //!   to the digits the doc shows, must stand in the doc section that shows it
 //!   (`support::Section`).
 //!
-//! One Fig. 9 (about 35 s of CPU in release) and one default sweep are shared by all the
+//! One Fig. 9 (about 16 s of CPU in release) and one default sweep are shared by all the
 //! tests that need them. The sweeps at steps 0.01 and 0.02 take most of another minute, so
 //! those two tests are ignored in CI and run by hand:
 //! `cargo test --release --test doc_numbers -- --ignored`.
