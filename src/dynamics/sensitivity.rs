@@ -117,7 +117,7 @@ fn seeded<F: Form<N>, const N: usize>(sys: &Filippov<F, N>, param: Param) -> Coe
 ///
 /// Where the form sees ω only through the rotor speed w = φ̇ + ω ([`Form::TWIST`]), ∂f/∂ω
 /// is the Jacobian's φ̇ column less the kinematic row's 1, exactly: the shooting's ω column
-/// then costs no evaluation of the field (it was 6 % of Fig. 9's CPU as a dual evaluation).
+/// then costs no evaluation of the field (that evaluation was a quarter of Fig. 9's CPU).
 pub fn field_parameter_derivatives<F: Form<N>, const N: usize>(
     sys: &Filippov<F, N>,
     mode: Mode,
